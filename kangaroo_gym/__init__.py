@@ -1,0 +1,7 @@
+"""kangaroo_gym: Gymnasium MuJoCo environments of the wire-driven kangaroo robot.
+
+Paper: S. Yoshimura et al., "Design Method of a Kangaroo Robot with High Power Legs and an Articulated Soft Tail"
+(cited as [P] throughout the code).
+"""
+
+__version__ = "0.1.0"

@@ -1,0 +1,86 @@
+"""Joint torques to wire tensions: the paper's QP ([P] §III-B, eq. 3-4).
+
+    minimize ||f||^2   subject to   tau = -G^T f,   f_min <= f <= f_max
+
+with ``G = dL/dq`` the wire-length Jacobian (wires x joints). Solved through qpsolvers (default backend daqp, a
+dense dual active-set solver: ~14 us for one leg's 4 wires on this project's machines, physics.md §7).
+
+When ``tau`` cannot be produced within the bounds, no backend returns a usable answer (qpsolvers gives None, some
+backends leave a meaningless x behind), so the allocator checks every answer itself and falls back to the bounded
+least-squares problem ``min ||G^T f + tau||^2 + eps ||f||^2, f_min <= f <= f_max``, which always has one, and says
+so in ``Allocation.feasible``. It never returns a tension outside the bounds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import qpsolvers
+
+
+@dataclass(frozen=True)
+class Allocation:
+    """Result of one torque-to-tension allocation."""
+
+    tensions: np.ndarray  #: (n_wires,) N, within [f_min, f_max]
+    feasible: bool  #: True when tau = -G^T f holds (within ``tolerance``); False: bounded least squares
+    residual: float  #: ||tau + G^T f|| (N m): the torque that could not be produced
+
+
+class TensionAllocator:
+    """The torque-to-tension QP for a fixed number of wires.
+
+    Args:
+        n_wires: number of wires (columns of ``-G.T``).
+        f_min, f_max: tension bounds (N), scalars or (n_wires,) arrays. The paper uses 0 and the experiment's cap
+            (145 N, 190 N, 450 N or the module's 500 N).
+        solver: qpsolvers backend name (``qpsolvers.available_solvers``); daqp by default.
+        tolerance: largest torque residual (N m) for an answer to count as exact.
+        regularization: the eps of the least-squares fallback, which makes its answer unique.
+    """
+
+    def __init__(self, n_wires: int, f_min: float | np.ndarray = 0.0, f_max: float | np.ndarray = 500.0,
+                 solver: str = "daqp", tolerance: float = 1e-6, regularization: float = 1e-8):
+        if solver not in qpsolvers.available_solvers:
+            raise ValueError(f"unknown or uninstalled QP solver {solver!r}; available: {qpsolvers.available_solvers}")
+        self.n_wires = int(n_wires)
+        self.f_min = np.broadcast_to(np.asarray(f_min, dtype=float), (self.n_wires,)).copy()
+        self.f_max = np.broadcast_to(np.asarray(f_max, dtype=float), (self.n_wires,)).copy()
+        if not (np.all(np.isfinite(self.f_min)) and np.all(np.isfinite(self.f_max))):
+            raise ValueError("tension bounds must be finite")
+        if np.any(self.f_min < 0.0) or np.any(self.f_min > self.f_max):
+            raise ValueError(f"need 0 <= f_min <= f_max, got f_min={self.f_min}, f_max={self.f_max}")
+        self.solver = solver
+        self.tolerance = float(tolerance)
+        self.regularization = float(regularization)
+        self._eye = np.eye(self.n_wires)
+        self._zeros = np.zeros(self.n_wires)
+
+    def solve(self, G: np.ndarray, tau: np.ndarray) -> Allocation:
+        """Tensions for joint torques ``tau`` (n_joints,) given ``G = dL/dq`` (n_wires x n_joints)."""
+        G = np.asarray(G, dtype=float)
+        tau = np.asarray(tau, dtype=float)
+        if G.ndim != 2 or G.shape[0] != self.n_wires:
+            raise ValueError(f"G must be (n_wires={self.n_wires}, n_joints), got shape {G.shape}")
+        if tau.shape != (G.shape[1],):
+            raise ValueError(f"tau must have shape ({G.shape[1]},) to match G, got {tau.shape}")
+        if not (np.all(np.isfinite(G)) and np.all(np.isfinite(tau))):
+            raise ValueError("G and tau must be finite (got NaN or inf)")
+        A = -G.T
+        f = qpsolvers.solve_qp(self._eye, self._zeros, A=A, b=tau, lb=self.f_min, ub=self.f_max,
+                               solver=self.solver)
+        if f is not None:
+            f = np.clip(f, self.f_min, self.f_max)
+            residual = float(np.linalg.norm(A @ f - tau))
+            if residual <= self.tolerance * max(1.0, float(np.linalg.norm(tau))):
+                return Allocation(f, True, residual)
+        return self._least_squares(A, tau)
+
+    def _least_squares(self, A: np.ndarray, tau: np.ndarray) -> Allocation:
+        P = A.T @ A + self.regularization * self._eye
+        f = qpsolvers.solve_qp(P, -A.T @ tau, lb=self.f_min, ub=self.f_max, solver=self.solver)
+        if f is None:  # cannot happen for a strictly convex box QP; never return out-of-bounds values anyway
+            f = np.clip(np.linalg.lstsq(A, tau, rcond=None)[0], self.f_min, self.f_max)
+        f = np.clip(f, self.f_min, self.f_max)
+        return Allocation(f, False, float(np.linalg.norm(A @ f - tau)))

@@ -1,0 +1,139 @@
+"""The paper's single-jump experiment, replayed on the model ([P] §VI-A; physics.md §1.6, §6).
+
+Protocol (hardware): the robot hangs by belts at the waist and the upper body, torso about 20 deg from horizontal,
+only the hind legs on the ground, tail not driven. All leg wires hold 10 N; then constant joint torques
+hip 9.6, knee 19.2, ankle 1.4 N m (extension) are converted to tensions by the QP with a 145 N cap and held for
+0.3 s; then every wire returns to 10 N. Hardware result: the hip rose about 10 cm, the sole about 3 cm.
+With a 190 N cap the hardware rose about 15 cm (the QP never needs more than 145 N for these torques, so on the
+model the cap changes nothing unless a command delay or other limit is added; physics.md §6).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from ..allocation import TensionAllocator
+from ..model import build_model
+from ..physics import KangarooPhysics
+from ..robot import LEG_JOINTS, LEG_WIRES, SIDES, WIRE_NAMES
+
+PAPER_TORQUES = (9.6, 19.2, 1.4)  # N m, hip / knee / ankle extension, [P] §VI-A
+PAPER_CAP = 145.0  # N, [P] §VI-A
+PAPER_DURATION = 0.3  # s, [P] §VI-A
+PRETENSION = 10.0  # N on every leg wire before and after, [P] §VI-A
+
+
+@dataclass
+class SingleJumpConfig:
+    variant: str = "planar"
+    torques: tuple[float, float, float] = PAPER_TORQUES
+    max_tension: float = PAPER_CAP
+    push_duration: float = PAPER_DURATION
+    pretension: float = PRETENSION
+    settle_time: float = 1.0  # s hanging at pretension before the push (the robot sinks into its belts)
+    after_time: float = 1.2  # s recorded after the push
+    control_rate: float = 500.0  # Hz at which the QP is re-solved (PROPOSED: a driver-side loop)
+    belt_slack: float = 0.0  # m of slack in the belts at the home posture
+    command_delay: float = 0.0  # s, transport delay of the tension commands
+    record_video: bool = False
+    video_fps: int = 50
+    extra: dict = field(default_factory=dict)
+
+
+def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
+    """Run the experiment; returns a dict of results and time series (``series``) and optional video frames."""
+    model = build_model(cfg.variant, belts=cfg.belt_slack, command_delay=cfg.command_delay)
+    phys = KangarooPhysics(model)
+    phys.reset("home")
+    dt = phys.timestep
+    substeps = max(1, int(round(1.0 / (cfg.control_rate * dt))))
+    allocator = TensionAllocator(len(LEG_WIRES), 0.0, cfg.max_tension)
+    tau = np.asarray(cfg.torques, dtype=float)
+    wire_ids = {side: [WIRE_NAMES.index(f"{side}_{w}") for w in LEG_WIRES] for side in SIDES}
+    joint_cols = {side: [robot_col for robot_col in range(3 * k, 3 * k + 3)] for k, side in enumerate(SIDES)}
+    hip_body = [model.body(f"{s}_thigh").id for s in SIDES]
+    sole_geoms = [model.geom(f"{s}_sole").id for s in SIDES]
+
+    renderer = None
+    frames = []
+    if cfg.record_video:
+        renderer = mujoco.Renderer(model, 480, 640)
+    next_frame = 0.0
+
+    command = np.zeros(len(WIRE_NAMES))
+    series = {k: [] for k in ("t", "hip_z", "sole_z", "commanded", "measured", "actual", "power", "feasible")}
+    t_push0 = cfg.settle_time
+    t_push1 = cfg.settle_time + cfg.push_duration
+    t_end = t_push1 + cfg.after_time
+    infeasible_steps = 0
+    while phys.data.time < t_end - 1e-9:
+        t = phys.data.time
+        command[:] = 0.0  # tail not driven
+        pushing = t_push0 <= t < t_push1
+        for side in SIDES:
+            if pushing:
+                G = phys.leg_moment_arm_matrix()[np.ix_(wire_ids[side], joint_cols[side])]
+                alloc = allocator.solve(G, tau)
+                infeasible_steps += not alloc.feasible
+                command[wire_ids[side]] = alloc.tensions
+            else:
+                command[wire_ids[side]] = cfg.pretension
+        phys.set_tension_command(command)
+        for _ in range(substeps):
+            phys.step()
+            series["t"].append(phys.data.time)
+            series["hip_z"].append(np.mean(phys.data.xpos[hip_body, 2]))
+            series["sole_z"].append(min(_sole_bottom(model, phys.data, g) for g in sole_geoms))
+            series["commanded"].append(phys.commanded_tension())
+            series["measured"].append(phys.measured_tension())
+            series["actual"].append(phys.actual_tension())
+            series["power"].append(phys.electrical_power().sum())
+            series["feasible"].append(not pushing or infeasible_steps == 0)
+            if renderer is not None and phys.data.time >= next_frame:
+                renderer.update_scene(phys.data, camera="track")
+                frames.append(renderer.render().copy())
+                next_frame += 1.0 / cfg.video_fps
+        if phys.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
+            raise RuntimeError("simulation diverged (bad qacc)")
+    if renderer is not None:
+        renderer.close()
+
+    s = {k: np.asarray(v) for k, v in series.items()}
+    t = s["t"]
+    before = (t >= t_push0 - 0.05) & (t < t_push0)
+    after = t >= t_push0
+    hip0 = float(s["hip_z"][before].mean())
+    sole0 = float(s["sole_z"][before].mean())
+    leg_idx = [WIRE_NAMES.index(f"{side}_{w}") for side in SIDES for w in LEG_WIRES]
+    push = (t >= t_push0) & (t < t_push1 + 1e-9)
+    peak_cmd = s["commanded"][push][:, leg_idx].max(axis=0)
+    peak_meas = s["measured"][push][:, leg_idx].max(axis=0)
+    result = {
+        "experiment": "single-jump",
+        "variant": cfg.variant,
+        "torques_Nm": dict(zip(LEG_JOINTS, map(float, tau))),
+        "max_tension_N": cfg.max_tension,
+        "push_duration_s": cfg.push_duration,
+        "command_delay_s": cfg.command_delay,
+        "hip_rise_m": float(s["hip_z"][after].max() - hip0),
+        "sole_lift_m": float(max(0.0, s["sole_z"][after].max() - sole0)),
+        "apex_time_s": float(t[after][np.argmax(s["hip_z"][after])] - t_push0),
+        "peak_tension_N": {WIRE_NAMES[i]: float(v) for i, v in zip(leg_idx, peak_cmd)},
+        "peak_measured_tension_N": {WIRE_NAMES[i]: float(v) for i, v in zip(leg_idx, peak_meas)},
+        "peak_electrical_power_W": float(s["power"].max()),
+        "electrical_energy_J": float(np.sum(np.clip(s["power"][push], 0, None)) * dt),
+        "qp_always_feasible": bool(infeasible_steps == 0),
+        "paper_hardware": {"hip_rise_m": 0.10, "sole_lift_m": 0.03},
+    }
+    result["all_leg_wires_contribute"] = bool(np.all(peak_cmd > cfg.pretension))
+    return {"result": result, "series": s, "frames": frames, "t_push": (t_push0, t_push1)}
+
+
+def _sole_bottom(model: mujoco.MjModel, data: mujoco.MjData, gid: int) -> float:
+    """Height (m) of the lowest point of a sole capsule."""
+    half = model.geom_size[gid, 1]
+    axis_z = data.geom_xmat[gid, 8]  # z component of the capsule axis
+    return float(data.geom_xpos[gid, 2] - abs(axis_z) * half - model.geom_size[gid, 0])

@@ -1,0 +1,113 @@
+"""The paper's tail-bending experiment, replayed on the model ([P] §IV, §VI-B; physics.md §1.4).
+
+Torso fixed in space; the two tail wires get constant tensions (one case per row below) or anti-phase sinusoidal
+tensions. The paper's observations: at zero tension a gentle curve; one wire clearly stronger bends the tail
+toward it; equal tensions keep the shape but stiffen the tail; tensions far above the springs lock the joints at
+their +-30 deg limits; anti-phase sinusoids give a stable up-down oscillation.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from ..model import build_model
+from ..physics import KangarooPhysics
+from ..robot import WIRE_NAMES
+
+UPPER = WIRE_NAMES.index("tail_upper")
+LOWER = WIRE_NAMES.index("tail_lower")
+
+#: (name, upper N, lower N)
+CONSTANT_CASES = (
+    ("relaxed", 0.0, 0.0),
+    ("upper_stronger", 150.0, 10.0),
+    ("lower_stronger", 10.0, 150.0),
+    ("co_contraction_100", 100.0, 100.0),
+    ("co_contraction_300", 300.0, 300.0),
+    ("upper_450", 450.0, 0.0),
+    ("lower_450", 0.0, 450.0),
+)
+TEST_LOAD = 20.0  # N, downward at the tail tip, for the stiffness comparison (physics.md §4)
+
+
+class TailRig:
+    """The tail with the torso welded to the world, and helpers to read its shape."""
+
+    def __init__(self, variant: str = "planar"):
+        self.model = build_model(variant, fixed_torso=True)
+        self.phys = KangarooPhysics(self.model)
+        self._tip_body = self.model.body("tail_link8").id
+        self._base_body = self.model.body("tail_mount").id
+
+    def settle(self, upper: float, lower: float, duration: float = 2.0, tip_load: float = 0.0) -> dict:
+        """Hold constant tensions until the tail is at rest; returns its shape."""
+        mujoco.mj_resetData(self.model, self.phys.data)
+        self.phys.data.xfrc_applied[self._tip_body, 2] = -tip_load
+        command = np.zeros(len(WIRE_NAMES))
+        command[UPPER], command[LOWER] = upper, lower
+        self.phys.set_tension_command(command)
+        self.phys.step(int(round(duration / self.phys.timestep)))
+        self.phys.data.xfrc_applied[self._tip_body] = 0.0
+        return self.shape()
+
+    def tip_position(self) -> np.ndarray:
+        """Tail tip relative to the tail base, in the world frame (m)."""
+        d = self.phys.data
+        tip = d.xpos[self._tip_body] + d.xmat[self._tip_body].reshape(3, 3) @ np.array([-0.05, 0.0, 0.0])
+        return tip - d.xpos[self._base_body]
+
+    def shape(self) -> dict:
+        angles = self.phys.tail_joint_angles()
+        tip = self.tip_position()
+        return {
+            "tip_dx_m": float(tip[0]),
+            "tip_dz_m": float(tip[2]),
+            "joint_angles_deg": [float(a) for a in np.rad2deg(angles)],
+            "joints_at_limit": int(np.sum(np.abs(angles) > np.deg2rad(29.0))),
+            "speed": float(np.abs(self.phys.tail_joint_velocities()).max()),
+        }
+
+
+def run_tail_bend(variant: str = "planar", sine_mean: float = 60.0, sine_amplitude: float = 50.0,
+                  sine_frequency: float = 1.0, sine_duration: float = 5.0) -> dict:
+    rig = TailRig(variant)
+    constant = {name: {"upper_N": up, "lower_N": low, **rig.settle(up, low)} for name, up, low in CONSTANT_CASES}
+    # Stiffness: tip drop caused by an extra downward tip load, relaxed versus co-contracted.
+    stiffness = {}
+    for name, up, low in (("relaxed", 0.0, 0.0), ("co_contraction_100", 100.0, 100.0)):
+        free = rig.settle(up, low)["tip_dz_m"]
+        loaded = rig.settle(up, low, tip_load=TEST_LOAD)["tip_dz_m"]
+        stiffness[name] = {"tip_drop_under_load_m": float(free - loaded)}
+
+    # Anti-phase sinusoids.
+    mujoco.mj_resetData(rig.model, rig.phys.data)
+    dt = rig.phys.timestep
+    t_series, tip_z, commands = [], [], []
+    command = np.zeros(len(WIRE_NAMES))
+    for k in range(int(round(sine_duration / dt))):
+        t = k * dt
+        s = np.sin(2 * np.pi * sine_frequency * t)
+        command[UPPER] = sine_mean + sine_amplitude * s
+        command[LOWER] = sine_mean - sine_amplitude * s
+        rig.phys.set_tension_command(command)
+        rig.phys.step()
+        t_series.append(rig.phys.data.time)
+        tip_z.append(rig.tip_position()[2])
+        commands.append(command[[UPPER, LOWER]].copy())
+    t_arr, z_arr = np.asarray(t_series), np.asarray(tip_z)
+    period = 1.0 / sine_frequency
+    cycles = []
+    for c in range(1, int(sine_duration * sine_frequency)):  # skip the first (transient) cycle
+        window = (t_arr >= c * period) & (t_arr < (c + 1) * period)
+        cycles.append(float(z_arr[window].max() - z_arr[window].min()))
+    sinusoid = {
+        "mean_N": sine_mean, "amplitude_N": sine_amplitude, "frequency_Hz": sine_frequency,
+        "tip_z_peak_to_peak_m_per_cycle": cycles,
+        "stable": bool(len(cycles) >= 2 and np.ptp(cycles) < 0.1 * np.mean(cycles) and np.mean(cycles) > 0.02),
+    }
+    return {
+        "result": {"experiment": "tail-bend", "variant": variant, "constant": constant, "stiffness": stiffness,
+                   "sinusoid": sinusoid},
+        "series": {"t": t_arr, "tip_z": z_arr, "tension": np.asarray(commands)},
+    }

@@ -1,0 +1,245 @@
+"""Named access to the compiled kangaroo model, in the spirit of dm_control's ``Physics``.
+
+Every quantity is read by name, never by a magic index: the indices are resolved once, at construction.
+Frames: world x forward, z up, y to the robot's left. Signs: joint angles + = extension (legs) / up (tail);
+torso pitch + = nose up; wire length velocity + = the wire lengthens; tension + = the wire pulls.
+
+The wire modules (``dcmotor`` actuators, see ``wire_module.py``) give, per wire:
+  commanded tension   what the controller asked for (N)
+  motor current       after the 40 A and the 50 V back-EMF limits (A)
+  measured tension    Kt I / r: what the robot "measures" from the current ([P] §V-A); it does not see the rotor
+                      inertia nor the relay friction
+  actual tension      the tension delivered to the leg: measured tension minus the force spent accelerating the
+                      rotor (J / r^2 x wire acceleration) minus the relay friction
+  electrical power    I^2 R + Ke I w (W), w the motor speed
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from . import robot, wire_module
+from .assets import model_path
+
+
+class KangarooPhysics:
+    """A compiled kangaroo model and its data, with named accessors.
+
+    Args:
+        model: the compiled ``MjModel`` (from ``envs_assets/``), or None to load ``variant``.
+        data: its ``MjData``; a new one when None.
+        variant: ``"planar"`` or ``"3d"`` when ``model`` is None.
+    """
+
+    def __init__(self, model: mujoco.MjModel | None = None, data: mujoco.MjData | None = None,
+                 variant: str = "planar"):
+        self.model = model if model is not None else mujoco.MjModel.from_xml_path(model_path(variant))
+        self.data = data if data is not None else mujoco.MjData(self.model)
+        m = self.model
+        self.is_planar = _has(m, mujoco.mjtObj.mjOBJ_JOINT, "root_x")
+        self.wire_names = robot.WIRE_NAMES
+        self._tendon = np.array([m.tendon(n).id for n in self.wire_names])
+        self._actuator = np.array([m.actuator(f"{n}_module").id for n in self.wire_names])
+        if not np.array_equal(self._actuator, np.arange(m.nu)):
+            raise ValueError("the model's actuators are not the 10 wire modules in robot.WIRE_NAMES order")
+        self._torso = m.body("torso").id
+        self._joint_names = tuple(m.joint(i).name for i in range(m.njnt))
+        self._leg_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in robot.LEG_JOINT_NAMES])
+        self._leg_dof = np.array([m.jnt_dofadr[m.joint(n).id] for n in robot.LEG_JOINT_NAMES])
+        self._tail_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in robot.TAIL_JOINTS])
+        self._tail_dof = np.array([m.jnt_dofadr[m.joint(n).id] for n in robot.TAIL_JOINTS])
+        self._foot_touch = _sensor_slices(m, [f"{s}_foot_touch" for s in robot.SIDES])
+        self._tail_touch = _sensor_slices(m, [f"tail_link{i}_touch" for i in range(1, robot.N_TAIL_JOINTS + 1)])
+        self._toe_sites = np.array([m.site(f"{s}_toe").id for s in robot.SIDES])
+        self._gear = np.abs(m.actuator_gear[:, 0]).copy()
+        self._kt = m.actuator_gainprm[:, 1].copy()  # dcmotor gainprm = (R, K, ...)
+        self._resistance = m.actuator_gainprm[:, 0].copy()
+        self._reflected_mass = m.actuator_armature * self._gear**2
+        self._G = np.zeros((m.ntendon, m.nv))
+        self._prev_ten_velocity = np.zeros(m.ntendon)
+        self._wire_acceleration = np.zeros(len(self._tendon))
+        self._friction_rows = int(mujoco.mjtConstraint.mjCNSTR_FRICTION_TENDON)
+
+    # -- stepping ------------------------------------------------------------------------------------------------
+
+    def step(self, nstep: int = 1) -> None:
+        """Advance ``nstep`` physics steps; keeps the wire acceleration of the last step (for the actual tension)."""
+        if nstep > 1:
+            mujoco.mj_step(self.model, self.data, nstep - 1)
+        self._prev_ten_velocity[:] = self.data.ten_velocity
+        mujoco.mj_step(self.model, self.data)
+        self._wire_acceleration[:] = (self.data.ten_velocity[self._tendon] -
+                                      self._prev_ten_velocity[self._tendon]) / self.model.opt.timestep
+
+    def forward(self) -> None:
+        mujoco.mj_forward(self.model, self.data)
+
+    def reset(self, keyframe: str | None = "home") -> None:
+        """Reset to a keyframe (``None``: the model's reference configuration) and recompute derived quantities."""
+        if keyframe is None:
+            mujoco.mj_resetData(self.model, self.data)
+        else:
+            mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(keyframe).id)
+        self._wire_acceleration[:] = 0.0
+        self.forward()
+
+    @property
+    def timestep(self) -> float:
+        return float(self.model.opt.timestep)
+
+    # -- joints --------------------------------------------------------------------------------------------------
+
+    def joint_angle(self, name: str) -> float:
+        """Angle (rad) or position (m) of a 1-dof joint by name."""
+        return float(self.data.joint(name).qpos[0])
+
+    def joint_velocity(self, name: str) -> float:
+        """Velocity (rad/s or m/s) of a 1-dof joint by name."""
+        return float(self.data.joint(name).qvel[0])
+
+    def leg_joint_angles(self) -> np.ndarray:
+        """(6,) rad: left hip, knee, ankle, right hip, knee, ankle (+ = extension)."""
+        return self.data.qpos[self._leg_qpos].copy()
+
+    def leg_joint_velocities(self) -> np.ndarray:
+        return self.data.qvel[self._leg_dof].copy()
+
+    def tail_joint_angles(self) -> np.ndarray:
+        """(8,) rad, base to tip, + = up."""
+        return self.data.qpos[self._tail_qpos].copy()
+
+    def tail_joint_velocities(self) -> np.ndarray:
+        return self.data.qvel[self._tail_dof].copy()
+
+    # -- torso and whole body ------------------------------------------------------------------------------------
+
+    def torso_position(self) -> np.ndarray:
+        """(3,) m, torso centre in the world frame."""
+        return self.data.xpos[self._torso].copy()
+
+    def torso_height(self) -> float:
+        """Height of the torso centre above the floor (m)."""
+        return float(self.data.xpos[self._torso, 2])
+
+    def torso_orientation(self) -> np.ndarray:
+        """(4,) unit quaternion (w, x, y, z) of the torso in the world frame."""
+        return self.data.xquat[self._torso].copy()
+
+    def torso_pitch(self) -> float:
+        """Pitch of the torso's long axis above the horizontal (rad, + = nose up)."""
+        x_axis = self.data.xmat[self._torso].reshape(3, 3)[:, 0]
+        return float(np.arctan2(x_axis[2], np.hypot(x_axis[0], x_axis[1])))
+
+    def torso_velocity(self) -> np.ndarray:
+        """(6,) torso velocity in the world frame: linear (m/s) then angular (rad/s), at the torso centre."""
+        vel = np.zeros(6)
+        mujoco.mj_objectVelocity(self.model, self.data, mujoco.mjtObj.mjOBJ_BODY, self._torso, vel, 0)
+        return np.concatenate([vel[3:], vel[:3]])
+
+    def torso_pitch_rate(self) -> float:
+        """Nose-up pitch rate (rad/s): minus the world-y angular velocity."""
+        return float(-self.torso_velocity()[4])
+
+    def mass(self) -> float:
+        """Total mass of the robot (kg)."""
+        return float(self.model.body_subtreemass[self._torso])
+
+    def com(self) -> np.ndarray:
+        """(3,) m, centre of mass of the whole robot."""
+        return self.data.subtree_com[self._torso].copy()
+
+    def com_velocity(self) -> np.ndarray:
+        """(3,) m/s, velocity of the whole robot's centre of mass."""
+        mujoco.mj_subtreeVel(self.model, self.data)
+        return self.data.subtree_linvel[self._torso].copy()
+
+    # -- contacts ------------------------------------------------------------------------------------------------
+
+    def foot_contact_force(self) -> np.ndarray:
+        """(2,) N, normal contact force on the left and right foot (touch sensors on the soles)."""
+        return self.data.sensordata[self._foot_touch].copy()
+
+    def tail_contact_force(self) -> np.ndarray:
+        """(8,) N, normal contact force on every tail link, base to tip."""
+        return self.data.sensordata[self._tail_touch].copy()
+
+    def toe_positions(self) -> np.ndarray:
+        """(2, 3) m, left and right toe in the world frame."""
+        return self.data.site_xpos[self._toe_sites].copy()
+
+    # -- wires and modules ---------------------------------------------------------------------------------------
+
+    def wire_lengths(self) -> np.ndarray:
+        """(10,) m, wire lengths from spool to insertion, in ``wire_names`` order."""
+        return self.data.ten_length[self._tendon].copy()
+
+    def wire_velocities(self) -> np.ndarray:
+        """(10,) m/s, + = the wire lengthens (is pulled out)."""
+        return self.data.ten_velocity[self._tendon].copy()
+
+    def moment_arm_matrix(self) -> np.ndarray:
+        """``G = dL/dq`` (10 x nv): rows wires in ``wire_names`` order, columns the model's dofs.
+
+        Dense copy of MuJoCo's sparse tendon Jacobian. A tension vector f >= 0 produces the generalized force
+        ``-G.T @ f``; the moment arm of wire i about joint j (+ = extension) is ``-G[i, j]``.
+        """
+        mujoco.mju_sparse2dense(self._G, self.data.ten_J, self.model.ten_J_rownnz, self.model.ten_J_rowadr,
+                                self.model.ten_J_colind)
+        return self._G[self._tendon].copy()
+
+    def leg_moment_arm_matrix(self) -> np.ndarray:
+        """G restricted to the six leg joints (10 x 6), columns ``robot.LEG_JOINT_NAMES``."""
+        return self.moment_arm_matrix()[:, self._leg_dof]
+
+    def set_tension_command(self, tension: np.ndarray) -> None:
+        """Command wire tensions (10,) N; the module delivers what its limits allow (commanded >= 0)."""
+        self.data.ctrl[:] = wire_module.tension_to_ctrl(tension)
+
+    def commanded_tension(self) -> np.ndarray:
+        """(10,) N, the tension the modules are asked for."""
+        return self.data.ctrl * self._gear
+
+    def motor_current(self) -> np.ndarray:
+        """(10,) A, winding current after the driver's 40 A and 50 V limits."""
+        return self.data.actuator_force / self._kt
+
+    def measured_tension(self) -> np.ndarray:
+        """(10,) N, tension computed from the motor current, Kt I / r, as the robot measures it."""
+        return self.data.actuator_force * self._gear
+
+    def relay_friction(self) -> np.ndarray:
+        """(10,) N, friction force of the relay pulleys along each wire (+ = resists lengthening)."""
+        d = self.data
+        out = np.zeros(self.model.ntendon)
+        rows = np.flatnonzero(d.efc_type[: d.nefc] == self._friction_rows)
+        if rows.size:
+            out[d.efc_id[rows]] = d.efc_force[rows]
+        return out[self._tendon]
+
+    def actual_tension(self) -> np.ndarray:
+        """(10,) N, tension the wire delivers to the leg or tail.
+
+        Measured (motor) tension, less the force spent accelerating the rotor (reflected mass x wire shortening
+        acceleration, over the last physics step), less the relay friction. Because MuJoCo's armature couples the
+        rotor rigidly to the wire, a wire whose spool overruns can show a small negative value here: the real
+        wire would go slack for that instant.
+        """
+        return self.measured_tension() + self._reflected_mass * self._wire_acceleration - self.relay_friction()
+
+    def motor_speed(self) -> np.ndarray:
+        """(10,) rad/s, + = winding in (the wire shortens)."""
+        return self.data.actuator_velocity.copy()
+
+    def electrical_power(self) -> np.ndarray:
+        """(10,) W, electrical power drawn by each module: I^2 R + Ke I w (negative when regenerating)."""
+        current = self.motor_current()
+        return current**2 * self._resistance + self._kt * current * self.data.actuator_velocity
+
+
+def _has(model: mujoco.MjModel, objtype, name: str) -> bool:
+    return mujoco.mj_name2id(model, objtype, name) >= 0
+
+
+def _sensor_slices(model: mujoco.MjModel, names: list[str]) -> np.ndarray:
+    return np.array([model.sensor_adr[model.sensor(n).id] for n in names])

@@ -1,0 +1,29 @@
+"""Names and reference postures of the kangaroo robot model (envs_assets/), shared by every part of the package.
+
+The wire order below is the action layout of every environment and controller: left leg four, right leg four,
+tail upper, tail lower.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+SIDES = ("left", "right")
+LEG_JOINTS = ("hip", "knee", "ankle")  # + = extension (envs_assets/parts/leg.xml)
+#: The four wires of a leg, named after their anatomical analogue (envs_assets/parts/leg.xml).
+LEG_WIRES = ("gluteal_vastus", "rectus_femoris", "gastrocnemius", "iliopsoas_tibialis")
+TAIL_WIRES = ("tail_upper", "tail_lower")
+N_TAIL_JOINTS = 8  # [P] table "Physical parameters used in tail simulation"
+TAIL_JOINTS = tuple(f"tail_joint{i}" for i in range(1, N_TAIL_JOINTS + 1))
+
+WIRE_NAMES = tuple(f"{side}_{wire}" for side in SIDES for wire in LEG_WIRES) + TAIL_WIRES
+LEG_JOINT_NAMES = tuple(f"{side}_{joint}" for side in SIDES for joint in LEG_JOINTS)
+
+#: Standing posture (hip, knee, ankle) in rad: thigh 0.9 rad forward of vertical, shank 0.6 rad behind it, foot
+#: flat, with the torso pitched 20 deg nose-up ([P] §VI: "torso about 20 deg from horizontal"). PROPOSED.
+STANDING_PITCH = np.deg2rad(20.0)
+STANDING_POSTURE = np.array([STANDING_PITCH - 0.9, -1.5, -0.6])
+
+#: Working range of leg postures (rad) over which every joint torque must be reachable by pulling: the stance
+#: and flight postures of jumping, hopping and sitting. PROPOSED; checked by tests/test_model.py.
+WORKING_RANGE = {"hip": (-1.2, 0.2), "knee": (-2.2, -0.4), "ankle": (-0.9, 0.8)}
