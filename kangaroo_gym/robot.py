@@ -26,4 +26,4 @@ STANDING_POSTURE = np.array([STANDING_PITCH - 0.9, -1.5, -0.6])
 
 #: Working range of leg postures (rad) over which every joint torque must be reachable by pulling: the stance
 #: and flight postures of jumping, hopping and sitting. PROPOSED; checked by tests/test_model.py.
-WORKING_RANGE = {"hip": (-1.2, 0.2), "knee": (-2.2, -0.4), "ankle": (-0.9, 0.8)}
+WORKING_RANGE = {"hip": (-1.1, 0.1), "knee": (-2.1, -0.6), "ankle": (-0.8, 0.6)}
