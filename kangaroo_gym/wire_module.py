@@ -18,8 +18,8 @@ SUPPLY_VOLTAGE = 50.0  # V, [P] §V-A
 PEAK_CURRENT = 40.0  # A, [P] §V-A driver peak
 GEAR = 124.4  # 1/m, = 1 / spool radius; |gear| of the dcmotor actuators
 SPOOL_RADIUS = 1.0 / GEAR  # m, 8.04 mm: 40 A x Kt / r = 500 N ([P] §V-A: maximum tension 500 N)
-ROTOR_INERTIA = 1.6e-4  # kg m^2, PROPOSED (87 mm outrunner class value)
-REFLECTED_MASS = ROTOR_INERTIA * GEAR**2  # kg, rotor inertia felt along the wire (~2.5 kg)
+ROTOR_INERTIA = 2.6e-4  # kg m^2, calibrated within the PROPOSED 1.6-2.6e-4 (envs_assets/README.md step 7)
+REFLECTED_MASS = ROTOR_INERTIA * GEAR**2  # kg, rotor inertia felt along the wire (4.0 kg)
 MAX_TENSION = TORQUE_CONSTANT * PEAK_CURRENT * GEAR  # N, 500.1
 NO_LOAD_SPEED = SUPPLY_VOLTAGE / TORQUE_CONSTANT * SPOOL_RADIUS  # m/s of wire shortening, 4.0
 

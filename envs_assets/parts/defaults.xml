@@ -61,9 +61,10 @@
       <default class="wire">
         <!-- Wire tendon. actuatorfrcrange 0..500 N makes the wire unilateral: the module can pull, never push
              (without it the back-EMF term pushes above the no-load speed; physics.md §3).
-             frictionloss: relay-pulley friction, PROPOSED 3 N per wire (needle-bearing pulleys, [P] §V-A;
-             physics.md §2 range 2-5 N, calibrated on the single-jump replica, envs_assets/README.md step 7). -->
-        <tendon width="0.002" rgba="0.85 0.15 0.15 1" actuatorfrcrange="0 500" frictionloss="3"/>
+             frictionloss: relay-pulley friction, 3.5 N per wire: CALIBRATED within the PROPOSED 2-5 N range
+             (needle-bearing pulleys, [P] §V-A; physics.md §2) on the single-jump replica
+             (envs_assets/README.md step 7, envs_assets/tools/calibrate_single_jump.py). -->
+        <tendon width="0.002" rgba="0.85 0.15 0.15 1" actuatorfrcrange="0 500" frictionloss="3.5"/>
       </default>
       <default class="wire_module">
         <!-- Direct-drive wire module ([P] §V-A: T-Motor U8Lite L KV95, 40 A peak, 50 V), all in the motor's own
@@ -74,11 +75,12 @@
                controller Vmax = 50 V         [P] §V-A supply; the current-controlled driver (input ff)
                gear -124.4 = -1/r, r = 8.04 mm: 40 A x Kt / r = 500 N, [P] §V-A maximum tension;
                             negative so that positive torque SHORTENS the wire
-               armature 1.6e-4 kg m^2         PROPOSED rotor inertia of an 87 mm outrunner; felt along the
-                                              wire as J / r^2 = 2.5 kg (physics.md §3)
+               armature 2.6e-4 kg m^2         rotor inertia, CALIBRATED on the single-jump replica within the
+                                              PROPOSED 1.6-2.6e-4 range of an 87 mm outrunner (physics.md §2);
+                                              felt along the wire as J / r^2 = 4.0 kg (envs_assets/README.md step 7)
              ctrlrange 0..4.02 N m = 0..500 N: the module pulls only. -->
         <dcmotor gear="-124.4" input="ff" motorconst="0.1005 0.1005" resistance="0.15" saturation="0 40 0"
-                 controller="0 0 0 0 0 50" armature="1.6e-4" ctrlrange="0 4.02"/>
+                 controller="0 0 0 0 0 50" armature="2.6e-4" ctrlrange="0 4.02"/>
       </default>
     </default>
   </default>

@@ -10,7 +10,7 @@ model the cap changes nothing unless a command delay or other limit is added; ph
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -33,24 +33,33 @@ class SingleJumpConfig:
     max_tension: float = PAPER_CAP
     push_duration: float = PAPER_DURATION
     pretension: float = PRETENSION
+    # QP lower bound during the push. The pretension, not the paper's 0: the hardware keeps every wire at 10 N so that
+    # it stays on its spool, and with a strictly positive null vector the min-norm QP always leaves one wire at its
+    # lower bound (at 0 that wire would go slack mid-push).
+    qp_min_tension: float = PRETENSION
     settle_time: float = 1.0  # s hanging at pretension before the push (the robot sinks into its belts)
     after_time: float = 1.2  # s recorded after the push
     control_rate: float = 500.0  # Hz at which the QP is re-solved (PROPOSED: a driver-side loop)
     belt_slack: float = 0.0  # m of slack in the belts at the home posture
     command_delay: float = 0.0  # s, transport delay of the tension commands
+    # Re-solve the QP at every control step (constant joint torques whatever the posture), or solve it once at the
+    # start of the push and hold those tensions (constant tensions; the torques then follow the moment arms).
+    resolve_qp: bool = True
     record_video: bool = False
     video_fps: int = 50
-    extra: dict = field(default_factory=dict)
+    relay_friction: float | None = None  # N per leg wire; None keeps the model's value
 
 
 def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
     """Run the experiment; returns a dict of results and time series (``series``) and optional video frames."""
     model = build_model(cfg.variant, belts=cfg.belt_slack, command_delay=cfg.command_delay)
+    if cfg.relay_friction is not None:
+        model.tendon_frictionloss[[model.tendon(n).id for n in WIRE_NAMES[:8]]] = cfg.relay_friction
     phys = KangarooPhysics(model)
     phys.reset("home")
     dt = phys.timestep
     substeps = max(1, int(round(1.0 / (cfg.control_rate * dt))))
-    allocator = TensionAllocator(len(LEG_WIRES), 0.0, cfg.max_tension)
+    allocator = TensionAllocator(len(LEG_WIRES), cfg.qp_min_tension, cfg.max_tension)
     tau = np.asarray(cfg.torques, dtype=float)
     wire_ids = {side: [WIRE_NAMES.index(f"{side}_{w}") for w in LEG_WIRES] for side in SIDES}
     joint_cols = {side: [robot_col for robot_col in range(3 * k, 3 * k + 3)] for k, side in enumerate(SIDES)}
@@ -64,22 +73,22 @@ def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
     next_frame = 0.0
 
     command = np.zeros(len(WIRE_NAMES))
-    series = {k: [] for k in ("t", "hip_z", "sole_z", "commanded", "measured", "actual", "power", "feasible")}
+    series = {k: [] for k in ("t", "hip_z", "sole_z", "commanded", "measured", "actual", "power")}
     t_push0 = cfg.settle_time
     t_push1 = cfg.settle_time + cfg.push_duration
     t_end = t_push1 + cfg.after_time
     infeasible_steps = 0
     while phys.data.time < t_end - 1e-9:
         t = phys.data.time
-        command[:] = 0.0  # tail not driven
+        command[8:] = 0.0  # tail not driven
         pushing = t_push0 <= t < t_push1
         for side in SIDES:
-            if pushing:
+            if pushing and (cfg.resolve_qp or t < t_push0 + 0.5 * dt * substeps):
                 G = phys.leg_moment_arm_matrix()[np.ix_(wire_ids[side], joint_cols[side])]
                 alloc = allocator.solve(G, tau)
                 infeasible_steps += not alloc.feasible
                 command[wire_ids[side]] = alloc.tensions
-            else:
+            elif not pushing:
                 command[wire_ids[side]] = cfg.pretension
         phys.set_tension_command(command)
         for _ in range(substeps):
@@ -91,7 +100,6 @@ def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
             series["measured"].append(phys.measured_tension())
             series["actual"].append(phys.actual_tension())
             series["power"].append(phys.electrical_power().sum())
-            series["feasible"].append(not pushing or infeasible_steps == 0)
             if renderer is not None and phys.data.time >= next_frame:
                 renderer.update_scene(phys.data, camera="track")
                 frames.append(renderer.render().copy())
@@ -125,7 +133,7 @@ def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
         "peak_measured_tension_N": {WIRE_NAMES[i]: float(v) for i, v in zip(leg_idx, peak_meas)},
         "peak_electrical_power_W": float(s["power"].max()),
         "electrical_energy_J": float(np.sum(np.clip(s["power"][push], 0, None)) * dt),
-        "qp_always_feasible": bool(infeasible_steps == 0),
+        "qp_infeasible_solves": int(infeasible_steps),
         "paper_hardware": {"hip_rise_m": 0.10, "sole_lift_m": 0.03},
     }
     result["all_leg_wires_contribute"] = bool(np.all(peak_cmd > cfg.pretension))
