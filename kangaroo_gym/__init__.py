@@ -5,3 +5,7 @@ Paper: S. Yoshimura et al., "Design Method of a Kangaroo Robot with High Power L
 """
 
 __version__ = "0.1.0"
+
+from .envs import register as _register  # noqa: E402  (registers the six kangaroo_gym/... ids with Gymnasium)
+
+_register()

@@ -1,0 +1,1 @@
+"""Evaluation scripts of kangaroo_gym (benchmarks, and the evaluation harness of issue 4)."""

@@ -1,0 +1,597 @@
+"""The machinery shared by every kangaroo task: wire-tension actions, sensor observations, info, divergence, render.
+
+A task subclass (``jump.py``, ``hop.py``, ``tail_sit.py``) adds only its reward terms, termination and success
+rule (``_task_reset`` and ``_task_step``) and its keyword arguments; everything a user reads the same way in every
+task lives here. The data path of one ``step`` reads top to bottom:
+
+    action (10,) in [-1, 1] -> commanded tension (N) -> dcmotor control (N m) -> ``mj_step`` x frame_skip
+    -> sensor buffers (``_read_sensors``) -> observation, task reward terms and termination, info
+
+Why not ``gymnasium.envs.mujoco.MujocoEnv``: its ``step`` path adds ``mj_rnePostConstraint`` and a shape check per
+call and its ``set_state`` skips ``data.act`` (physics.md §4); we need neither, and we need our own stepping (the
+wire acceleration of the last physics step, per-substep contact peaks for TailSit), so this is a plain
+``gymnasium.Env`` that borrows only Gymnasium's ``MujocoRenderer``.
+
+Timing: quantities MuJoCo computes inside ``mj_step`` (touch sensors, wire lengths and velocities, motor current,
+contacts, centre of mass) are those of the start of the last physics step, 1 ms before the joint angles and
+velocities, which are the integrated state. That is what a sensor sampled at the last physics tick reads, and it
+avoids an extra ``mj_forward`` per control step (which would cost about a tenth of the physics time).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+from gymnasium import spaces
+
+try:  # the clip ufunc itself: np.clip's Python wrapper costs more than the clipping of ten numbers
+    from numpy._core.umath import clip as _clip
+except ImportError:  # numpy < 2
+    from numpy.core.umath import clip as _clip
+
+from .. import robot, wire_module
+from ..model import build_model
+
+#: Default control period: 10 physics steps of 1 ms = 100 Hz ([P] does not give the controller rate; physics.md §5
+#: re-solves the QP at a few hundred Hz, an RL policy at about 100 Hz is the usual choice for legged robots).
+DEFAULT_FRAME_SKIP = 10
+DEFAULT_MIN_TENSION = 10.0  # N, the paper's pretension on every leg wire ([P] §VI-A)
+DEFAULT_MAX_TENSION = 500.0  # N, the wire module's maximum ([P] §V-A)
+DEFAULT_CAMERA = "track"  # envs_assets/parts/torso.xml: follows the robot's centre of mass, side view
+_TENDON_FRICTION = int(mujoco.mjtConstraint.mjCNSTR_FRICTION_TENDON)
+
+
+class KangarooEnv(gym.Env):
+    """Base class of the kangaroo tasks; not registered itself. See a task's docstring for the documentation.
+
+    Keyword arguments shared by every task (each task documents them in its Arguments table):
+
+    Args:
+        variant: ``"planar"`` (sagittal plane: root slide x, slide z, pitch hinge) or ``"3d"`` (free-floating).
+        frame_skip: physics steps per control step; control period = frame_skip x physics_timestep.
+        physics_timestep: MuJoCo step (s), None keeps the model's 1 ms; 0.5-1 ms are stable (physics.md §4).
+        min_tension, max_tension: commanded tension (N) of action -1 and +1 for every wire.
+        reset_noise_scale: half-width of the uniform noise added at reset to every leg and tail joint angle (rad)
+            and to every joint velocity (rad/s or m/s); 0 gives exactly the ``home`` keyframe.
+        command_delay: transport delay (s) of the tension commands (MuJoCo's native actuator delay); 0 = none.
+        tension_noise_std: standard deviation (N) of Gaussian noise on the measured tensions (observation and
+            ``info["wire_tension_measured"]``), drawn from ``self.np_random``; 0 = none.
+        contact_threshold: touch-sensor force (N) above which a foot or the tail counts as touching the ground.
+        render_mode: None, ``"human"``, ``"rgb_array"`` or ``"depth_array"``.
+        width, height: render size (pixels).
+        camera_name: MJCF camera to render from (``"track"`` follows the robot), or None for a free camera.
+        default_camera_config: free-camera settings passed to Gymnasium's ``MujocoRenderer``.
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array", "depth_array"], "render_fps": 100}
+
+    #: Names of the task command entries of the observation (the Hop task's target speed), set by a subclass.
+    _command_names: tuple[str, ...] = ()
+    #: Names of the reward terms, in the order they are summed; set by a subclass.
+    _reward_names: tuple[str, ...] = ()
+    #: Track the largest ground contact force of every physics step (costs a Python loop over the substeps).
+    _track_substep_contact_peak = False
+
+    def __init__(self, *, variant: str = "planar", frame_skip: int = DEFAULT_FRAME_SKIP,
+                 physics_timestep: float | None = None, min_tension: float = DEFAULT_MIN_TENSION,
+                 max_tension: float = DEFAULT_MAX_TENSION, reset_noise_scale: float = 0.01,
+                 command_delay: float = 0.0, tension_noise_std: float = 0.0, contact_threshold: float = 5.0,
+                 render_mode: str | None = None, width: int = 640, height: int = 480,
+                 camera_name: str | None = DEFAULT_CAMERA, default_camera_config: dict | None = None):
+        if variant not in ("planar", "3d"):
+            raise ValueError(f"variant must be 'planar' or '3d', got {variant!r}")
+        if int(frame_skip) != frame_skip or frame_skip < 1:
+            raise ValueError(f"frame_skip must be an integer >= 1, got {frame_skip!r}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
+        for name, value in (("reset_noise_scale", reset_noise_scale), ("tension_noise_std", tension_noise_std),
+                            ("contact_threshold", contact_threshold)):
+            if not (np.isfinite(value) and value >= 0.0):
+                raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+
+        self.model = build_model(variant, command_delay=command_delay, timestep=physics_timestep)
+        self.model.vis.global_.offwidth = max(self.model.vis.global_.offwidth, int(width))
+        self.model.vis.global_.offheight = max(self.model.vis.global_.offheight, int(height))
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+
+        module_max = float(m.actuator_ctrlrange[:, 1].min() * np.abs(m.actuator_gear[:, 0]).min())
+        if not (0.0 <= min_tension < max_tension <= module_max + 1e-6):
+            raise ValueError(f"need 0 <= min_tension < max_tension <= {module_max:.1f} N (the wire module's limit), "
+                             f"got min_tension={min_tension}, max_tension={max_tension}")
+
+        self.variant = variant
+        self.is_planar = variant == "planar"
+        self.frame_skip = int(frame_skip)
+        self.min_tension = float(min_tension)
+        self.max_tension = float(max_tension)
+        self._reset_noise_scale = float(reset_noise_scale)
+        self._tension_noise_std = float(tension_noise_std)
+        self._contact_threshold = float(contact_threshold)
+        self.command_delay = float(command_delay)
+        self.wire_names = robot.WIRE_NAMES
+        self.render_mode = render_mode
+        self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt))}
+
+        self._resolve_indices()
+        self._allocate_buffers()
+
+        # Action: one entry per wire (robot.WIRE_NAMES), -1 -> min_tension, +1 -> max_tension.
+        self.action_space = spaces.Box(-1.0, 1.0, (m.nu,), np.float32)
+        self._ctrl_scale = np.full(m.nu, 0.5 * (self.max_tension - self.min_tension) / wire_module.GEAR)
+        self._ctrl_offset = np.full(m.nu, 0.5 * (self.max_tension + self.min_tension) / wire_module.GEAR)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (self._obs_size,), np.float32)
+
+        self._width, self._height = int(width), int(height)
+        self._camera_name = camera_name
+        self._default_camera_config = default_camera_config
+        self.mujoco_renderer = None
+        self._diverged = False
+
+    # -- model indices, resolved once by name ----------------------------------------------------------------------
+
+    def _resolve_indices(self) -> None:
+        m = self.model
+        self._torso = m.body("torso").id
+        self._leg_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in robot.LEG_JOINT_NAMES])
+        self._leg_dof = np.array([m.jnt_dofadr[m.joint(n).id] for n in robot.LEG_JOINT_NAMES])
+        self._tail_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in robot.TAIL_JOINTS])
+        self._tail_dof = np.array([m.jnt_dofadr[m.joint(n).id] for n in robot.TAIL_JOINTS])
+        self._tendon = np.array([m.tendon(n).id for n in self.wire_names])
+        actuators = np.array([m.actuator(f"{n}_module").id for n in self.wire_names])
+        if not np.array_equal(actuators, np.arange(m.nu)):
+            raise ValueError("the model's actuators are not the 10 wire modules in robot.WIRE_NAMES order")
+        self._foot_touch = np.array([m.sensor_adr[m.sensor(f"{s}_foot_touch").id] for s in robot.SIDES])
+        self._tail_touch = np.array([m.sensor_adr[m.sensor(f"tail_link{i}_touch").id]
+                                     for i in range(1, robot.N_TAIL_JOINTS + 1)])
+        # Weights that sum the ground-contact touch sensors with one dot product (feet, then the whole tail).
+        self._touch_weight = np.zeros(m.nsensordata)
+        self._touch_weight[self._foot_touch] = 1.0
+        self._touch_weight[self._tail_touch] = 1.0
+        # Geoms allowed to touch the floor (feet and tail); any other robot geom on the floor is a fall.
+        allowed_bodies = {m.body(f"{s}_foot").id for s in robot.SIDES}
+        allowed_bodies |= {m.body(f"tail_link{i}").id for i in range(1, robot.N_TAIL_JOINTS + 1)}
+        self._forbidden_geom = np.array([m.geom_bodyid[g] not in allowed_bodies and m.geom_bodyid[g] != 0
+                                         for g in range(m.ngeom)])
+        self._foot_geoms = np.array([m.geom(f"{s}_{g}").id for s in robot.SIDES for g in ("sole", "toe", "heel")])
+        self._home_key = m.key("home").id
+        self._delayed_actuators = np.flatnonzero(m.actuator_history[:, 0] > 0)
+        self._z_qpos = 1 if self.is_planar else 2  # root height coordinate in qpos
+        self._gear = np.abs(m.actuator_gear[:, 0]).copy()
+        self._kt = m.actuator_gainprm[:, 1].copy()  # dcmotor gainprm = (R, K, ...)
+        self._resistance = m.actuator_gainprm[:, 0].copy()
+        self._reflected_mass = m.actuator_armature * self._gear ** 2  # kg, rotor inertia felt along each wire
+        self.mass = float(m.body_subtreemass[self._torso])  # kg, the whole robot
+        self.body_weight = self.mass * float(np.linalg.norm(m.opt.gravity))  # N
+        self._gravity = float(np.linalg.norm(m.opt.gravity))
+        # Standing reference, from the home keyframe.
+        home = mujoco.MjData(m)
+        mujoco.mj_resetDataKeyframe(m, home, self._home_key)
+        mujoco.mj_forward(m, home)
+        self.standing_torso_height = float(home.xpos[self._torso, 2])  # m
+        self.standing_com_height = float(home.subtree_com[self._torso, 2])  # m
+        x_axis = home.xmat[self._torso].reshape(3, 3)[:, 0]
+        self.standing_pitch = float(math.atan2(x_axis[2], math.hypot(x_axis[0], x_axis[1])))  # rad
+        self._home_foot_bottom = self._lowest_foot_point(home)
+
+    def _lowest_foot_point(self, data: mujoco.MjData) -> float:
+        """Height (m) of the lowest point of the foot geoms (capsule end caps and toe spheres)."""
+        m = self.model
+        lowest = np.inf
+        for g in self._foot_geoms:
+            radius = m.geom_size[g, 0]
+            z = data.geom_xpos[g, 2]
+            if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE:
+                half_z = m.geom_size[g, 1] * data.geom_xmat[g].reshape(3, 3)[2, 2]
+                z = min(z - half_z, z + half_z)
+            lowest = min(lowest, z - radius)
+        return float(lowest)
+
+    # -- observation layout ------------------------------------------------------------------------------------------
+
+    def _observation_parts(self) -> list[tuple[str, tuple[str, ...]]]:
+        """(name, element labels) of every observation part, in order."""
+        wires = self.wire_names
+        # Angles, then velocities, each legs then tail, and torso height, pitch, velocity, pitch rate: the planar
+        # root's qpos[1:3] and qvel[0:3] in that order, so that each group is one copy in the hot path.
+        parts = [
+            ("leg_joint_angle", robot.LEG_JOINT_NAMES),
+            ("tail_joint_angle", robot.TAIL_JOINTS),
+            ("leg_joint_velocity", robot.LEG_JOINT_NAMES),
+            ("tail_joint_velocity", robot.TAIL_JOINTS),
+            ("torso_height", ("z",)),
+            ("torso_pitch", ("pitch",)),
+            ("torso_velocity", ("forward", "up") if self.is_planar else ("forward", "left", "up")),
+            ("torso_pitch_rate", ("pitch_rate",)),
+        ]
+        if not self.is_planar:
+            parts += [("torso_orientation", ("w", "x", "y", "z")), ("torso_angular_velocity", ("x", "y", "z"))]
+        parts += [
+            ("wire_length", wires),
+            ("wire_velocity", wires),
+            ("wire_tension_measured", wires),
+            ("foot_contact", robot.SIDES),
+            ("tail_contact", ("total",)),
+        ]
+        parts += [(name, ("value",)) for name in self._command_names]
+        parts.append(("previous_action", wires))
+        return parts
+
+    def _allocate_buffers(self) -> None:
+        m, d = self.model, self.data
+        layout, labels, start = {}, [], 0
+        for name, elements in self._observation_parts():
+            layout[name] = slice(start, start + len(elements))
+            labels += [f"{name}[{e}]" for e in elements]
+            start += len(elements)
+        self._obs_layout = layout
+        self.observation_labels = tuple(labels)
+        self._obs_size = start
+        self._obs = np.zeros(start)  # float64 work buffer; every call returns a float32 copy
+        self._obs_prev = np.zeros(start)  # the last finite observation, returned if the physics diverges
+        L = layout
+        self._s_angles = slice(L["leg_joint_angle"].start, L["tail_joint_angle"].stop)
+        self._s_rates = slice(L["leg_joint_velocity"].start, L["tail_joint_velocity"].stop)
+        self._angle_qpos = np.concatenate([self._leg_qpos, self._tail_qpos])
+        self._rate_dof = np.concatenate([self._leg_dof, self._tail_dof])
+        self._i_height, self._i_pitch = L["torso_height"].start, L["torso_pitch"].start
+        self._i_pitch_rate = L["torso_pitch_rate"].start
+        self._s_vel = L["torso_velocity"]
+        self._s_planar_q = slice(self._i_height, self._i_pitch + 1)  # <- qpos[1:3] (root_z, root_pitch)
+        self._s_planar_v = slice(self._s_vel.start, self._i_pitch_rate + 1)  # <- qvel[0:3] (x, z, pitch rates)
+        self._s_len, self._s_wvel = L["wire_length"], L["wire_velocity"]
+        self._s_meas = L["wire_tension_measured"]
+        self._s_foot, self._i_tail = L["foot_contact"], L["tail_contact"].start
+        self._s_prev = L["previous_action"]
+        self._s_command = [L[name] for name in self._command_names]
+        if not self.is_planar:
+            self._s_quat, self._s_gyro = L["torso_orientation"], L["torso_angular_velocity"]
+        self._rotation = np.zeros(9)
+
+        # Views into MjData's fixed-size arrays (they never move for the life of self.data).
+        self._qpos, self._qvel, self._ctrl = d.qpos, d.qvel, d.ctrl
+        self._sensordata = d.sensordata
+        self._act_force, self._act_velocity = d.actuator_force, d.actuator_velocity
+        self._com_view = d.subtree_com[self._torso]
+        self._linvel_view = d.subtree_linvel[self._torso]
+        self._warning_count = d.warning.number  # live view: MuJoCo counts a warning here when it resets bad state
+        # Wires in tendon order 0..9 (true for the shipped models) read tendon arrays without fancy indexing.
+        identity = np.array_equal(self._tendon, np.arange(m.ntendon))
+        self._ten_length = d.ten_length if identity else None
+        self._ten_velocity = d.ten_velocity
+        self._wire_tendon = None if identity else self._tendon
+        self._inv_timestep = 1.0 / m.opt.timestep
+        self._inv_kt = 1.0 / self._kt
+        self._r_over_kt2 = self._resistance / self._kt ** 2
+        self._ctrl_cost_scale = float((self._gear[0] / wire_module.MAX_TENSION) ** 2)
+        self._tail_weight = np.zeros(m.nsensordata)
+        self._tail_weight[self._tail_touch] = 1.0
+        # Relay friction: when every wire has frictionloss and no dof has any, MuJoCo's friction rows are exactly
+        # the wires' rows, in tendon order, right after the equality rows (checked here on the home pose).
+        mujoco.mj_forward(m, d)
+        rows = slice(d.ne, d.ne + d.nf)
+        self._friction_rows_are_wires = bool(
+            identity and d.nf == m.ntendon and np.all(d.efc_type[rows] == _TENDON_FRICTION)
+            and np.array_equal(d.efc_id[rows], np.arange(m.ntendon)))
+
+        # Per-step state, written by _read_sensors and read by the observation, the task and info. The arrays are
+        # new every step (they go into info as they are; allocation costs what an in-place copy would).
+        self._action = np.zeros(m.nu)  # clipped action of the last step
+        self._prev_ten_velocity = np.zeros(m.ntendon)
+        self._wire_acceleration = np.zeros(m.nu)  # m/s^2, + = lengthening, over the last physics step
+        self._measured = np.zeros(m.nu)  # N
+        self._current = np.zeros(m.nu)  # A
+        self._com_velocity = np.zeros(3)  # m/s
+        self._foot_force = np.zeros(2)  # N
+        self.com_x = 0.0  # m, forward position of the centre of mass
+        self.torso_height = 0.0
+        self.torso_pitch = 0.0
+        self.tail_force = 0.0
+        self.electrical_power = 0.0
+        self.fallen = False
+        self.fallen_contact = False
+        self.ncon = 0
+        self.step_contact_peak = 0.0  # N, largest total ground force of the physics steps of the last step
+
+    @property
+    def observation_layout(self) -> dict[str, slice]:
+        """Name -> slice of the observation vector (a copy); see the class docstring for units."""
+        return dict(self._obs_layout)
+
+    def obs_index(self, name: str) -> slice:
+        """Slice of observation part ``name`` (e.g. ``"torso_pitch"``) in the observation vector."""
+        try:
+            return self._obs_layout[name]
+        except KeyError:
+            raise KeyError(f"no observation part {name!r}; parts: {list(self._obs_layout)}") from None
+
+    @property
+    def dt(self) -> float:
+        """Control period (s): frame_skip x the physics timestep."""
+        return float(self.model.opt.timestep) * self.frame_skip
+
+    # -- Gymnasium API ------------------------------------------------------------------------------------------------
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        options = dict(options or {})
+        m, d = self.model, self.data
+        # mj_resetDataKeyframe resets everything, including act and the delay history (physics.md §4).
+        mujoco.mj_resetDataKeyframe(m, d, self._home_key)
+        s = self._reset_noise_scale
+        if s > 0.0:
+            rng = self.np_random
+            d.qpos[self._leg_qpos] += rng.uniform(-s, s, self._leg_qpos.size)
+            d.qpos[self._tail_qpos] += rng.uniform(-s, s, self._tail_qpos.size)
+            d.qvel[:] += rng.uniform(-s, s, m.nv)
+            # Keep the soles on the floor as in the home pose: shift the root height by the change of the lowest
+            # foot point that the joint noise caused.
+            mujoco.mj_kinematics(m, d)
+            d.qpos[self._z_qpos] += self._home_foot_bottom - self._lowest_foot_point(d)
+        self._action[:] = -1.0  # the robot starts with every wire at min_tension
+        np.multiply(self._action, self._ctrl_scale, out=self._ctrl)
+        self._ctrl += self._ctrl_offset
+        for i in self._delayed_actuators:  # with a command delay, the robot has held that command for a while
+            mujoco.mj_initCtrlHistory(m, d, i, None, np.full((m.actuator_history[i, 0], 1), d.ctrl[i]))
+        mujoco.mj_forward(m, d)
+        self._prev_ten_velocity[:] = d.ten_velocity  # zero wire acceleration at reset
+        self._diverged = False
+        self._read_sensors()
+        self.step_contact_peak = float(self._sensordata @ self._touch_weight)
+        self._task_reset(options)  # pops the options it understands
+        if options:
+            raise ValueError(f"unknown reset option(s) {sorted(options)}")
+        self._write_observation()
+        for part, value in zip(self._s_command, self._command()):
+            self._obs[part] = value  # constant over the episode: written once
+        self._obs_prev[:] = self._obs
+        self._last_info = self._info({name: 0.0 for name in self._reward_names}, self._task_success())
+        if self.render_mode == "human":
+            self.render()
+        return self._obs.astype(np.float32), dict(self._last_info)
+
+    def step(self, action):
+        a = self._check_action(action)
+        if self._diverged:  # stepping on after a divergence without reset: the episode stays ended
+            return self._diverged_step()
+        act, ctrl = self._action, self._ctrl
+        _clip(a, -1.0, 1.0, out=act)
+        np.multiply(act, self._ctrl_scale, out=ctrl)
+        ctrl += self._ctrl_offset
+        com_x_before = self.com_x
+
+        self._simulate()
+        if self._warning_count.any():  # MuJoCo found NaN/inf/huge values and reset the data itself
+            return self._diverged_step()
+        self._read_sensors()
+        self._write_observation()
+        obs = self._obs
+        if not math.isfinite(obs.sum()):  # a NaN or inf anywhere makes the sum non-finite
+            obs[:] = self._obs_prev
+            return self._diverged_step()
+        self._obs_prev[:] = obs
+
+        terms, terminated = self._task_step(com_x_before)
+        reward = 0.0
+        for value in terms.values():
+            reward += value
+        info = self._info(terms, self._task_success())
+        self._last_info = info
+        if self.render_mode == "human":
+            self.render()
+        return obs.astype(np.float32), reward, terminated, False, dict(info)
+
+    def render(self):
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' to gym.make")
+            return None
+        if self.mujoco_renderer is None:
+            from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer  # imports OpenGL: only when rendering
+
+            self.mujoco_renderer = MujocoRenderer(self.model, self.data, self._default_camera_config, self._width,
+                                                  self._height, camera_name=self._camera_name)
+        return self.mujoco_renderer.render(self.render_mode)
+
+    def close(self):
+        if self.mujoco_renderer is not None:
+            self.mujoco_renderer.close()
+            self.mujoco_renderer = None
+
+    # -- the hot path ---------------------------------------------------------------------------------------------
+
+    def _check_action(self, action) -> np.ndarray:
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != self._action.shape:
+            raise ValueError(f"action must have shape {self._action.shape} (one entry per wire, "
+                             f"env.unwrapped.wire_names), got shape {a.shape}")
+        if not math.isfinite(a.sum()):  # cheap test first; the sum of huge finite values may overflow too
+            bad = np.flatnonzero(~np.isfinite(a))
+            if bad.size:
+                names = ", ".join(f"{self.wire_names[i]}={a[i]}" for i in bad)
+                raise ValueError(f"action contains NaN or inf: {names}")
+        return a
+
+    def _simulate(self) -> None:
+        """frame_skip physics steps; keeps the wire velocity before the last one for the wire acceleration."""
+        m, d, n = self.model, self.data, self.frame_skip
+        if self._track_substep_contact_peak:
+            sensordata, weight = self._sensordata, self._touch_weight
+            peak = 0.0
+            for k in range(n):
+                if k == n - 1:
+                    self._prev_ten_velocity[:] = self._ten_velocity
+                mujoco.mj_step(m, d)
+                force = sensordata @ weight
+                if force > peak:
+                    peak = force
+            self.step_contact_peak = float(peak)
+        else:
+            if n > 1:
+                mujoco.mj_step(m, d, n - 1)
+            self._prev_ten_velocity[:] = self._ten_velocity
+            mujoco.mj_step(m, d)
+
+    def _read_sensors(self) -> None:
+        """Read the robot's sensors and the state the tasks need from MjData (see the module docstring: timing)."""
+        m, d = self.model, self.data
+        force = self._act_force  # dcmotor force = motor torque (N m)
+        velocity = self._ten_velocity
+        acceleration = (velocity - self._prev_ten_velocity) * self._inv_timestep
+        if self._wire_tendon is not None:
+            acceleration = acceleration[self._wire_tendon]
+        self._wire_acceleration = acceleration
+        measured = force * self._gear  # Kt I / r: what the robot measures ([P] §V-A)
+        if self._tension_noise_std > 0.0:
+            measured += self.np_random.normal(0.0, self._tension_noise_std, m.nu)
+        self._measured = measured
+        self._current = force * self._inv_kt
+        # Electrical power of all modules (W): sum of I^2 R + Ke I w = F (F R / Kt^2 + w), F the motor torque.
+        self.electrical_power = float(force @ (force * self._r_over_kt2 + self._act_velocity))
+        self.com_x = float(self._com_view[0])
+        mujoco.mj_subtreeVel(m, d)
+        self._com_velocity = self._linvel_view.copy()
+        sensordata = self._sensordata
+        self._foot_force = sensordata[self._foot_touch]
+        self.tail_force = float(sensordata @ self._tail_weight)
+        self.torso_height = float(self._qpos[self._z_qpos])
+        # Fall: any robot geom other than feet and tail on the floor (the robot has no self-collision, so every
+        # contact is robot-floor).
+        ncon = d.ncon
+        self.ncon = ncon
+        self.fallen_contact = bool(ncon and self._forbidden_geom[d.contact.geom[:ncon]].any())
+
+    def _write_observation(self) -> None:
+        """Fill self._obs (float64) from MjData and the sensor buffers."""
+        o, qpos, qvel = self._obs, self._qpos, self._qvel
+        o[self._s_angles] = qpos[self._angle_qpos]
+        o[self._s_rates] = qvel[self._rate_dof]
+        if self.is_planar:
+            # root_z, root_pitch (+ = nose up: the hinge turns about -y); root x, z, pitch velocities (world).
+            o[self._s_planar_q] = qpos[1:3]
+            o[self._s_planar_v] = qvel[0:3]
+            self.torso_pitch = float(qpos[2])
+        else:
+            o[self._i_height] = self.torso_height
+            quat = qpos[3:7]
+            r = self._rotation
+            mujoco.mju_quat2Mat(r, quat)
+            ax, ay, az = r[0], r[3], r[6]  # torso x (forward) axis in the world
+            horizontal = math.hypot(ax, ay)
+            pitch = math.atan2(az, horizontal)
+            self.torso_pitch = pitch
+            o[self._i_pitch] = pitch
+            # Linear velocity in the heading frame (world frame turned by the torso's yaw).
+            c, s = (ax / horizontal, ay / horizontal) if horizontal > 1e-9 else (1.0, 0.0)
+            vx, vy, vz = qvel[0:3]
+            o[self._s_vel] = (c * vx + s * vy, -s * vx + c * vy, vz)
+            # The free joint's angular velocity qvel[3:6] is in the torso frame: what the IMU gyro reads. The
+            # pitch rate is d/dt asin(a_z) = (w_world x a)_z / cos(pitch), with w_world = R w.
+            wx, wy, wz = qvel[3:6]
+            wwx = r[0] * wx + r[1] * wy + r[2] * wz
+            wwy = r[3] * wx + r[4] * wy + r[5] * wz
+            o[self._i_pitch_rate] = (wwx * ay - wwy * ax) / max(horizontal, 1e-9)
+            o[self._s_quat] = quat
+            o[self._s_gyro] = qvel[3:6]
+        if self._wire_tendon is None:
+            o[self._s_len] = self._ten_length
+            o[self._s_wvel] = self._ten_velocity
+        else:
+            o[self._s_len] = self.data.ten_length[self._wire_tendon]
+            o[self._s_wvel] = self._ten_velocity[self._wire_tendon]
+        o[self._s_meas] = self._measured
+        o[self._s_foot] = self._foot_force
+        o[self._i_tail] = self.tail_force
+        o[self._s_prev] = self._action
+
+    def _actual_tension(self) -> np.ndarray:
+        """(10,) N delivered to the leg or tail: measured, plus the rotor-inertia force, less the relay friction
+        (the same definition as ``KangarooPhysics.actual_tension``)."""
+        d = self.data
+        tension = self._measured + self._reflected_mass * self._wire_acceleration
+        ne, nf = d.ne, d.nf
+        if self._friction_rows_are_wires and nf == self.model.ntendon:
+            tension -= d.efc_force[ne:ne + nf]
+        elif nf:
+            friction = np.zeros(self.model.ntendon)
+            rows = slice(ne, ne + nf)
+            select = d.efc_type[rows] == _TENDON_FRICTION
+            friction[d.efc_id[rows][select]] = d.efc_force[rows][select]
+            tension -= friction[self._tendon]
+        return tension
+
+    def _info(self, terms: dict[str, float], success: bool) -> dict[str, Any]:
+        # The arrays below are new every step (see _read_sensors): no copy needed, none shared across calls.
+        info = {
+            "wire_tension": self._actual_tension(),
+            "wire_tension_measured": self._measured,
+            "motor_current": self._current,
+            "electrical_power": self.electrical_power,
+            "torso_height": self.torso_height,
+            "torso_pitch": self.torso_pitch,
+            "com_velocity": self._com_velocity,
+            "foot_contact": self._foot_force,
+            "tail_contact": self.tail_force,
+            "is_success": bool(success),
+            "physics_diverged": False,
+        }
+        for name, value in terms.items():
+            info[f"reward_{name}"] = value
+        self._task_info(info)
+        return info
+
+    def _diverged_step(self):
+        """The physics blew up (MuJoCo warning or non-finite state): end the episode with the last good values."""
+        self._diverged = True
+        info = {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in self._last_info.items()}
+        for name in self._reward_names:
+            info[f"reward_{name}"] = 0.0
+        info["is_success"] = False
+        info["physics_diverged"] = True
+        return self._obs.astype(np.float32), 0.0, False, True, info
+
+    # -- helpers for the tasks ------------------------------------------------------------------------------------
+
+    def _feet_in_contact(self) -> int:
+        """Number of feet (0-2) whose touch sensor reads above contact_threshold."""
+        f, t = self._foot_force, self._contact_threshold
+        return int(f[0] > t) + int(f[1] > t)
+
+    def _ctrl_cost(self) -> float:
+        """Sum over wires of (commanded tension / module maximum)^2 (dimensionless, 0..10)."""
+        ctrl = self._ctrl
+        return float(ctrl @ ctrl) * self._ctrl_cost_scale
+
+    def _upright_fail(self, pitch_range: tuple[float, float], max_roll: float) -> bool:
+        """Torso pitch outside ``pitch_range`` (rad) or, in 3D, |roll| above ``max_roll`` (rad)."""
+        pitch = self.torso_pitch
+        if not (pitch_range[0] <= pitch <= pitch_range[1]):
+            return True
+        if self.is_planar:
+            return False
+        w, x, y, z = self._qpos[3:7]
+        # z component of the torso's y (left) axis: sin(roll) for a level heading.
+        return bool(abs(2.0 * (y * z + w * x)) > math.sin(max_roll))
+
+    # -- task interface -------------------------------------------------------------------------------------------
+
+    def _task_reset(self, options: dict[str, Any]) -> None:
+        """Reset the task state; pop the options the task understands from ``options``."""
+        raise NotImplementedError
+
+    def _task_step(self, com_x_before: float) -> tuple[dict[str, float], bool]:
+        """Reward terms (ordered as ``_reward_names``) and terminated, from the sensor buffers."""
+        raise NotImplementedError
+
+    def _task_success(self) -> bool:
+        raise NotImplementedError
+
+    def _command(self) -> tuple[float, ...]:
+        """Values of the task command entries of the observation (``_command_names``), fixed for an episode."""
+        return ()
+
+    def _task_info(self, info: dict[str, Any]) -> None:
+        """Add the task's own entries to ``info``."""

@@ -1,0 +1,257 @@
+"""KangarooHop: continuous hopping at a commanded forward speed."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from gymnasium import utils
+
+from .base import KangarooEnv
+
+#: Target speeds (m/s) the task accepts: from hopping in place up to 1.5 x the paper's 2 m/s design gait.
+TARGET_SPEED_RANGE = (0.0, 3.0)
+DEFAULT_TARGET_SPEED = 2.0  # m/s, [P] §III-B: the design gait's constant horizontal speed
+
+
+class KangarooHopEnv(KangarooEnv, utils.EzPickle):
+    r"""
+    ## Description
+    The wire-driven kangaroo robot of Yoshimura et al. ([P], physics.md) hops continuously at a commanded forward
+    speed, the task the paper designed its legs for (2 m/s, stance 0.2 s, flight 0.3 s, [P] §III-B). Both hind
+    legs (three joints, four wires each) and the eight-joint elastic tail (two wires) are driven by ten direct-drive
+    wire modules. `variant="planar"` keeps the robot in the sagittal plane (`kangaroo_gym/KangarooHop-v0`);
+    `variant="3d"` frees it (`kangaroo_gym/KangarooHop3D-v0`), where it must also keep its heading and balance.
+
+    ## Action Space
+    `Box(-1, 1, (10,), float32)`: one commanded tension per wire, mapped linearly to
+    `min_tension + (a + 1) / 2 * (max_tension - min_tension)` newtons (default 10-500 N). Values outside
+    [-1, 1] are clipped; NaN, inf or a wrong shape raise `ValueError`. The command goes through the wire module
+    (MuJoCo `dcmotor`: 40 A, 50 V back-EMF, rotor inertia, relay friction), so the tension the leg receives is what
+    the motor can deliver at that wire speed (`info["wire_tension"]`).
+
+    | Num | Wire (`env.unwrapped.wire_names`) | MJCF actuator               | Min          | Max          | Unit |
+    |-----|-----------------------------------|-----------------------------|--------------|--------------|------|
+    | 0-3 | left_gluteal_vastus, left_rectus_femoris, left_gastrocnemius, left_iliopsoas_tibialis | `<wire>_module` | min_tension | max_tension | N |
+    | 4-7 | the same four, right leg          | `<wire>_module`             | min_tension  | max_tension  | N    |
+    | 8   | tail_upper (bends the tail up)    | `tail_upper_module`         | min_tension  | max_tension  | N    |
+    | 9   | tail_lower (bends the tail down)  | `tail_lower_module`         | min_tension  | max_tension  | N    |
+
+    ## Observation Space
+    `Box(-inf, inf, (77,), float32)` planar, `(85,)` 3D; every part by name through
+    `env.unwrapped.obs_index(name)` (a slice) or `env.unwrapped.observation_layout`, per-element labels in
+    `env.unwrapped.observation_labels`. Only what the robot senses: no world position, no privileged force.
+
+    | Part                     | Size (planar / 3D) | Content                                                    | Unit      |
+    |--------------------------|--------------------|------------------------------------------------------------|-----------|
+    | `leg_joint_angle`        | 6                  | left hip, knee, ankle, right hip, knee, ankle; + = extension | rad     |
+    | `leg_joint_velocity`     | 6                  | same order                                                 | rad/s     |
+    | `tail_joint_angle`       | 8                  | base to tip; + = up                                        | rad       |
+    | `tail_joint_velocity`    | 8                  | base to tip                                                | rad/s     |
+    | `torso_height`           | 1                  | torso centre above the floor                               | m         |
+    | `torso_pitch`            | 1                  | long axis above horizontal, + = nose up                    | rad       |
+    | `torso_pitch_rate`       | 1                  | d(torso_pitch)/dt                                          | rad/s     |
+    | `torso_velocity`         | 2 / 3              | torso centre: forward, (left,) up, in the heading frame    | m/s       |
+    | `torso_orientation`      | - / 4              | IMU quaternion (w, x, y, z), world frame                   |           |
+    | `torso_angular_velocity` | - / 3              | IMU gyro, torso frame                                      | rad/s     |
+    | `wire_length`            | 10                 | spool to insertion, `wire_names` order                     | m         |
+    | `wire_velocity`          | 10                 | + = the wire lengthens                                     | m/s       |
+    | `wire_tension_measured`  | 10                 | Kt I / r from the motor current (+ noise if enabled)       | N         |
+    | `foot_contact`           | 2                  | left, right sole touch sensor (normal force)               | N         |
+    | `tail_contact`           | 1                  | sum of the eight tail-link touch sensors                   | N         |
+    | `target_speed`           | 1                  | the commanded forward speed (constant in an episode)       | m/s       |
+    | `previous_action`        | 10                 | the last (clipped) action, -1 after reset                  |           |
+
+    Touch, wire and current readings are those of the last physics step's start (1 ms old), as a sensor sampled at
+    that tick; joint and torso states are the integrated state.
+
+    ## Rewards
+    `reward = forward + healthy + ctrl + attitude + lateral`, each returned signed in `info` as `reward_<term>`:
+    - `forward = forward_reward_weight * exp(-((v - v*) / speed_tolerance)^2)`, v the forward speed of the centre
+      of mass over the control step (`info["forward_speed"]`), v* the target speed;
+    - `healthy = healthy_reward` on every step that does not end in a fall (0 on the falling step);
+    - `ctrl = -ctrl_cost_weight * sum_i (commanded tension_i / 500 N)^2`;
+    - `attitude = -attitude_cost_weight * ((pitch - standing pitch)^2 + roll^2 + yaw^2)` (roll and yaw are 0 in
+      the planar variant; standing pitch = 20 deg, [P] §VI);
+    - `lateral = -lateral_cost_weight * v_left^2`, the sideways centre-of-mass speed (0 in the planar variant).
+
+    ## Starting State
+    Standing on flat feet in the `home` keyframe (torso 20 deg nose-up, tail relaxed), every wire commanded at
+    `min_tension`. Uniform noise in [-reset_noise_scale, reset_noise_scale] is added to the leg and tail joint
+    angles and to every velocity, then the root height is corrected so the soles still just touch the floor.
+    `reset(options={"target_speed": v})` sets the target speed of that episode (range `TARGET_SPEED_RANGE` =
+    [0, 3] m/s); without it the constructor's `target_speed` is used.
+
+    ## Episode End
+    - Termination (a fall): torso centre below `min_torso_height`, pitch outside `pitch_range`, |roll| above
+      `max_roll` (3D), or any robot body other than the feet and the tail touching the floor.
+    - Truncation: 10 s (`max_episode_steps=1000` at the default 100 Hz control), or a physics divergence (MuJoCo
+      warning or non-finite state: `info["physics_diverged"] = True`, the last finite observation is returned).
+
+    ## Success (`info["is_success"]`)
+    At the current step: no fall, at least 1 s elapsed, the mean forward speed since reset within
+    `success_speed_tolerance` x target (at least 0.1 m/s) of the target, and at least `min_hop_rate` hops per
+    second so far. A hop is a flight phase (no robot-floor contact) of at least `min_flight_time` ending in a
+    touchdown.
+
+    ## Info
+    The common entries (`wire_tension` N actual, `wire_tension_measured` N, `motor_current` A, `electrical_power`
+    W total, `torso_height` m, `torso_pitch` rad, `com_velocity` m/s world, `foot_contact` N, `tail_contact` N,
+    `is_success`, `physics_diverged`, `reward_<term>`), plus `hop_count`, `forward_speed` (m/s, centre of mass over
+    the last control step), `target_speed` (m/s) and `cost_of_transport` = electrical energy drawn since reset
+    (power sampled once per control step, regeneration not credited) / (m g x |forward distance since reset|);
+    `inf` until the robot has moved 1 cm.
+
+    ## Arguments
+    | Parameter                 | Type  | Default  | Description                                                |
+    |---------------------------|-------|----------|------------------------------------------------------------|
+    | `variant`                 | str   | "planar" | "planar" or "3d"                                           |
+    | `target_speed`            | float | 2.0      | forward speed to hold (m/s), in [0, 3]                     |
+    | `forward_reward_weight`   | float | 1.0      | weight of `forward`                                        |
+    | `speed_tolerance`         | float | 1.0      | width of the speed kernel (m/s)                            |
+    | `healthy_reward`          | float | 0.5      | reward per step without a fall                             |
+    | `ctrl_cost_weight`        | float | 0.01     | weight of the tension cost                                 |
+    | `attitude_cost_weight`    | float | 0.5      | weight of the attitude cost (1/rad^2)                      |
+    | `lateral_cost_weight`     | float | 0.5      | weight of the sideways-speed cost (s^2/m^2)                |
+    | `min_torso_height`        | float | 0.30     | fall below this torso height (m); standing is 0.55 m       |
+    | `pitch_range`             | tuple | (-0.4, 1.2) | allowed torso pitch (rad)                               |
+    | `max_roll`                | float | 0.6      | allowed |roll| in 3D (rad)                                  |
+    | `min_flight_time`         | float | 0.05     | shortest flight that counts as a hop (s)                   |
+    | `success_speed_tolerance` | float | 0.1      | relative speed tolerance of success                        |
+    | `min_hop_rate`            | float | 1.0      | hops per second needed for success                         |
+    | `frame_skip`              | int   | 10       | physics steps per control step (1 ms each: 100 Hz control) |
+    | `physics_timestep`        | float | None     | MuJoCo step (s); None = the model's 1 ms                   |
+    | `min_tension`, `max_tension` | float | 10, 500 | tension (N) of action -1 and +1 (the paper used 145 and 450 N caps) |
+    | `reset_noise_scale`       | float | 0.01     | reset noise half-width (rad, rad/s, m/s)                   |
+    | `command_delay`           | float | 0.0      | transport delay of the tension commands (s)                |
+    | `tension_noise_std`       | float | 0.0      | std of the measured-tension noise (N)                      |
+    | `contact_threshold`       | float | 5.0      | touch force (N) that counts as contact                     |
+    | `render_mode`, `width`, `height`, `camera_name`, `default_camera_config` | | | rendering (camera "track" follows the robot) |
+
+    ## Version History
+    - v0: initial release (kangaroo_gym 0.1).
+    """
+
+    _command_names = ("target_speed",)
+    _reward_names = ("forward", "healthy", "ctrl", "attitude", "lateral")
+
+    def __init__(self, *, target_speed: float = DEFAULT_TARGET_SPEED, forward_reward_weight: float = 1.0,
+                 speed_tolerance: float = 1.0, healthy_reward: float = 0.5, ctrl_cost_weight: float = 0.01,
+                 attitude_cost_weight: float = 0.5, lateral_cost_weight: float = 0.5,
+                 min_torso_height: float = 0.30, pitch_range: tuple[float, float] = (-0.4, 1.2),
+                 max_roll: float = 0.6, min_flight_time: float = 0.05, success_speed_tolerance: float = 0.1,
+                 min_hop_rate: float = 1.0, **kwargs):
+        utils.EzPickle.__init__(self, target_speed=target_speed, forward_reward_weight=forward_reward_weight,
+                                speed_tolerance=speed_tolerance, healthy_reward=healthy_reward,
+                                ctrl_cost_weight=ctrl_cost_weight, attitude_cost_weight=attitude_cost_weight,
+                                lateral_cost_weight=lateral_cost_weight, min_torso_height=min_torso_height,
+                                pitch_range=pitch_range, max_roll=max_roll, min_flight_time=min_flight_time,
+                                success_speed_tolerance=success_speed_tolerance, min_hop_rate=min_hop_rate, **kwargs)
+        self._default_target_speed = _check_target_speed(target_speed)
+        if not speed_tolerance > 0.0:
+            raise ValueError(f"speed_tolerance must be > 0 m/s, got {speed_tolerance}")
+        self._forward_reward_weight = float(forward_reward_weight)
+        self._speed_tolerance = float(speed_tolerance)
+        self._healthy_reward = float(healthy_reward)
+        self._ctrl_cost_weight = float(ctrl_cost_weight)
+        self._attitude_cost_weight = float(attitude_cost_weight)
+        self._lateral_cost_weight = float(lateral_cost_weight)
+        self._min_torso_height = float(min_torso_height)
+        self._pitch_range = (float(pitch_range[0]), float(pitch_range[1]))
+        self._max_roll = float(max_roll)
+        self._min_flight_time = float(min_flight_time)
+        self._success_speed_tolerance = float(success_speed_tolerance)
+        self._min_hop_rate = float(min_hop_rate)
+        super().__init__(**kwargs)
+        self.target_speed = self._default_target_speed
+
+    def _task_reset(self, options: dict[str, Any]) -> None:
+        if "target_speed" in options:
+            self.target_speed = _check_target_speed(options.pop("target_speed"))
+        else:
+            self.target_speed = self._default_target_speed
+        self.hop_count = 0
+        self.forward_speed = 0.0
+        self.energy = 0.0  # J drawn from the supply since reset
+        self.elapsed = 0.0  # s since reset
+        self._airborne_time = 0.0
+        self._start_x = self.com_x
+        self.fallen = False
+
+    def _command(self) -> tuple[float, ...]:
+        return (self.target_speed,)
+
+    def _task_step(self, com_x_before: float) -> tuple[dict[str, float], bool]:
+        dt = self.dt
+        self.elapsed += dt
+        v = (self.com_x - com_x_before) / dt
+        self.forward_speed = v
+        if self.ncon == 0:
+            self._airborne_time += dt
+        else:
+            if self._airborne_time >= self._min_flight_time:
+                self.hop_count += 1
+            self._airborne_time = 0.0
+        if self.electrical_power > 0.0:
+            self.energy += self.electrical_power * dt
+
+        fallen = (self.fallen_contact or self.torso_height < self._min_torso_height
+                  or self._upright_fail(self._pitch_range, self._max_roll))
+        self.fallen = fallen
+        pitch_error = self.torso_pitch - self.standing_pitch
+        attitude = pitch_error * pitch_error
+        lateral = 0.0
+        if not self.is_planar:
+            roll, yaw = self._roll_yaw()
+            attitude += roll * roll + yaw * yaw
+            lateral = self._lateral_speed() ** 2
+        speed_error = (v - self.target_speed) / self._speed_tolerance
+        terms = {
+            "forward": self._forward_reward_weight * math.exp(-speed_error * speed_error),
+            "healthy": 0.0 if fallen else self._healthy_reward,
+            "ctrl": -self._ctrl_cost_weight * self._ctrl_cost(),
+            "attitude": -self._attitude_cost_weight * attitude,
+            "lateral": -self._lateral_cost_weight * lateral,
+        }
+        return terms, fallen
+
+    def _task_success(self) -> bool:
+        if self.fallen or self.elapsed < 1.0 - 1e-9:
+            return False
+        mean_speed = (self.com_x - self._start_x) / self.elapsed
+        tolerance = max(self._success_speed_tolerance * self.target_speed, 0.1)
+        return abs(mean_speed - self.target_speed) <= tolerance and self.hop_count >= self._min_hop_rate * self.elapsed
+
+    def _task_info(self, info: dict[str, Any]) -> None:
+        distance = abs(self.com_x - self._start_x)
+        info["hop_count"] = self.hop_count
+        info["forward_speed"] = self.forward_speed
+        info["target_speed"] = self.target_speed
+        # inf, not NaN, while undefined: NaN != NaN would make equal episodes compare unequal.
+        info["cost_of_transport"] = (self.energy / (self.body_weight * distance) if distance >= 0.01
+                                     else math.inf)
+
+    # 3D helpers --------------------------------------------------------------------------------------------------
+
+    def _roll_yaw(self) -> tuple[float, float]:
+        """Roll and yaw (rad) of the torso (z-y-x Euler angles from its quaternion)."""
+        w, x, y, z = self._qpos[3:7]
+        roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+        return roll, yaw
+
+    def _lateral_speed(self) -> float:
+        """Sideways speed (m/s) of the centre of mass in the heading frame."""
+        w, x, y, z = self._qpos[3:7]
+        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+        vx, vy = self._com_velocity[0], self._com_velocity[1]
+        return float(-math.sin(yaw) * vx + math.cos(yaw) * vy)
+
+
+def _check_target_speed(value) -> float:
+    v = float(value)
+    lo, hi = TARGET_SPEED_RANGE
+    if not (np.isfinite(v) and lo <= v <= hi):
+        raise ValueError(f"target_speed must be in [{lo}, {hi}] m/s, got {value!r}")
+    return v

@@ -1,0 +1,164 @@
+"""KangarooJump: one jump as high as possible from standing, landing upright and coming to rest."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from gymnasium import utils
+
+from .base import KangarooEnv
+
+
+class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
+    r"""
+    ## Description
+    The wire-driven kangaroo robot ([P], physics.md) stands at rest, jumps once as high as it can, lands upright on
+    its feet and comes to rest: the paper's single-jump experiment ([P] §VI-A, where 145 N wires lifted the hip
+    about 10 cm) without its belts and with the whole tension range of the modules. `variant="planar"`:
+    `kangaroo_gym/KangarooJump-v0`; `variant="3d"`: `kangaroo_gym/KangarooJump3D-v0`.
+
+    ## Action Space
+    `Box(-1, 1, (10,), float32)`, one commanded tension per wire in `env.unwrapped.wire_names` order (left leg
+    gluteal_vastus, rectus_femoris, gastrocnemius, iliopsoas_tibialis; the same for the right leg; tail_upper,
+    tail_lower), mapped linearly to `[min_tension, max_tension]` N (default 10-500 N); out-of-range values are
+    clipped, NaN, inf or a wrong shape raise `ValueError`. The command passes through the wire modules (MuJoCo
+    `dcmotor`: 40 A, 50 V back-EMF limit, rotor inertia, relay friction). Table: see `KangarooHopEnv`.
+
+    ## Observation Space
+    `Box(-inf, inf, (76,), float32)` planar, `(84,)` 3D: the layout of `KangarooHopEnv` without `target_speed`
+    (leg and tail joint angles and velocities, torso height, pitch, pitch rate, velocity, 3D IMU quaternion and
+    gyro, wire lengths, velocities and measured tensions, foot and tail contact forces, previous action), by name
+    through `env.unwrapped.obs_index(name)` / `observation_layout`.
+
+    ## Rewards
+    `reward = jump + rest + healthy + ctrl`, each returned signed in `info` as `reward_<term>`:
+    - `jump = jump_reward_weight * (increase of apex_height this step)`, where `apex_height` is the highest rise
+      of the torso centre above its standing height reached while airborne (no robot-floor contact); over an
+      episode the term sums to `jump_reward_weight * apex_height`, and standing tall on the toes earns nothing;
+    - `rest = rest_reward_weight * exp(-(|v_com| / rest_speed_scale)^2)` on steps after the landing that follows a
+      clear flight, with both feet on the floor; 0 before;
+    - `healthy = healthy_reward` on every step that does not end in a fall (0 on the falling step);
+    - `ctrl = -ctrl_cost_weight * sum_i (commanded tension_i / 500 N)^2`.
+
+    ## Starting State
+    Standing on flat feet in the `home` keyframe (torso 20 deg nose-up), every wire at `min_tension`; uniform
+    noise of half-width `reset_noise_scale` on the leg and tail joint angles and on every velocity, root height
+    corrected so that the soles just touch the floor.
+
+    ## Episode End
+    - Termination (a fall): torso centre below `min_torso_height`, pitch outside `pitch_range`, |roll| above
+      `max_roll` (3D), or a robot body other than the feet and the tail touching the floor.
+    - Truncation: 3 s (`max_episode_steps=300` at 100 Hz), or a physics divergence (`info["physics_diverged"]`).
+
+    ## Success (`info["is_success"]`)
+    A clear flight (no robot-floor contact for at least `min_flight_time` in a row), then a landing without a fall,
+    then rest: both feet on the floor, centre-of-mass speed below `rest_speed` and |pitch rate| below
+    `rest_pitch_rate`, held for the last `rest_time` seconds (so at the episode's last step: at rest now).
+
+    ## Info
+    The common entries (see `KangarooHopEnv`), plus `apex_height` (m, torso rise over the standing height, highest
+    while airborne so far), `flight_time` (s, the longest flight so far) and `landed` (a clear flight ended
+    without a fall).
+
+    ## Arguments
+    | Parameter            | Type  | Default     | Description                                              |
+    |----------------------|-------|-------------|----------------------------------------------------------|
+    | `variant`            | str   | "planar"    | "planar" or "3d"                                         |
+    | `jump_reward_weight` | float | 50.0        | reward per metre of apex height                          |
+    | `rest_reward_weight` | float | 0.1         | weight of `rest`                                         |
+    | `rest_speed_scale`   | float | 0.2         | speed scale of `rest` (m/s)                              |
+    | `healthy_reward`     | float | 0.05        | reward per step without a fall                           |
+    | `ctrl_cost_weight`   | float | 0.01        | weight of the tension cost                               |
+    | `min_flight_time`    | float | 0.1         | shortest flight that counts as a clear flight (s); about 1.2 cm of sole clearance |
+    | `rest_speed`         | float | 0.05        | largest centre-of-mass speed at rest (m/s)               |
+    | `rest_pitch_rate`    | float | 0.2         | largest |pitch rate| at rest (rad/s)                     |
+    | `rest_time`          | float | 0.2         | how long rest must last (s)                              |
+    | `min_torso_height`   | float | 0.30        | fall below this torso height (m)                         |
+    | `pitch_range`        | tuple | (-0.4, 1.2) | allowed torso pitch (rad)                                |
+    | `max_roll`           | float | 0.6         | allowed |roll| in 3D (rad)                                |
+    | common arguments     |       |             | `frame_skip` (10: 100 Hz), `physics_timestep`, `min_tension`, `max_tension`, `reset_noise_scale`, `command_delay`, `tension_noise_std`, `contact_threshold`, rendering: see `KangarooHopEnv` |
+
+    ## Version History
+    - v0: initial release (kangaroo_gym 0.1).
+    """
+
+    _reward_names = ("jump", "rest", "healthy", "ctrl")
+
+    def __init__(self, *, jump_reward_weight: float = 50.0, rest_reward_weight: float = 0.1,
+                 rest_speed_scale: float = 0.2, healthy_reward: float = 0.05, ctrl_cost_weight: float = 0.01,
+                 min_flight_time: float = 0.1, rest_speed: float = 0.05, rest_pitch_rate: float = 0.2,
+                 rest_time: float = 0.2, min_torso_height: float = 0.30,
+                 pitch_range: tuple[float, float] = (-0.4, 1.2), max_roll: float = 0.6, **kwargs):
+        utils.EzPickle.__init__(self, jump_reward_weight=jump_reward_weight, rest_reward_weight=rest_reward_weight,
+                                rest_speed_scale=rest_speed_scale, healthy_reward=healthy_reward,
+                                ctrl_cost_weight=ctrl_cost_weight, min_flight_time=min_flight_time,
+                                rest_speed=rest_speed, rest_pitch_rate=rest_pitch_rate, rest_time=rest_time,
+                                min_torso_height=min_torso_height, pitch_range=pitch_range, max_roll=max_roll,
+                                **kwargs)
+        if not rest_speed_scale > 0.0:
+            raise ValueError(f"rest_speed_scale must be > 0 m/s, got {rest_speed_scale}")
+        self._jump_reward_weight = float(jump_reward_weight)
+        self._rest_reward_weight = float(rest_reward_weight)
+        self._rest_speed_scale = float(rest_speed_scale)
+        self._healthy_reward = float(healthy_reward)
+        self._ctrl_cost_weight = float(ctrl_cost_weight)
+        self._min_flight_time = float(min_flight_time)
+        self._rest_speed = float(rest_speed)
+        self._rest_pitch_rate = float(rest_pitch_rate)
+        self._rest_time = float(rest_time)
+        self._min_torso_height = float(min_torso_height)
+        self._pitch_range = (float(pitch_range[0]), float(pitch_range[1]))
+        self._max_roll = float(max_roll)
+        super().__init__(**kwargs)
+
+    def _task_reset(self, options: dict[str, Any]) -> None:
+        self.apex_height = 0.0
+        self.flight_time = 0.0
+        self.landed = False
+        self.fallen = False
+        self._airborne_time = 0.0
+        self._rest_elapsed = 0.0
+
+    def _task_step(self, com_x_before: float) -> tuple[dict[str, float], bool]:
+        dt = self.dt
+        apex_before = self.apex_height
+        if self.ncon == 0:
+            self._airborne_time += dt
+            self.flight_time = max(self.flight_time, self._airborne_time)
+            rise = self.torso_height - self.standing_torso_height
+            if rise > self.apex_height:
+                self.apex_height = rise
+        else:
+            if self._airborne_time >= self._min_flight_time - 1e-9:
+                self.landed = True
+                self._rest_elapsed = 0.0
+            self._airborne_time = 0.0
+
+        fallen = (self.fallen_contact or self.torso_height < self._min_torso_height
+                  or self._upright_fail(self._pitch_range, self._max_roll))
+        self.fallen = fallen
+        both_feet = self._feet_in_contact() == 2
+        speed = math.sqrt(float(self._com_velocity @ self._com_velocity))
+        rest = 0.0
+        if self.landed and both_feet and not fallen:
+            rest = self._rest_reward_weight * math.exp(-(speed / self._rest_speed_scale) ** 2)
+            still = speed < self._rest_speed and abs(self._obs[self._i_pitch_rate]) < self._rest_pitch_rate
+            self._rest_elapsed = self._rest_elapsed + dt if still else 0.0
+        else:
+            self._rest_elapsed = 0.0
+        terms = {
+            "jump": self._jump_reward_weight * (self.apex_height - apex_before),
+            "rest": rest,
+            "healthy": 0.0 if fallen else self._healthy_reward,
+            "ctrl": -self._ctrl_cost_weight * self._ctrl_cost(),
+        }
+        return terms, fallen
+
+    def _task_success(self) -> bool:
+        return self.landed and not self.fallen and self._rest_elapsed >= self._rest_time - 1e-9
+
+    def _task_info(self, info: dict[str, Any]) -> None:
+        info["apex_height"] = self.apex_height
+        info["flight_time"] = self.flight_time
+        info["landed"] = self.landed

@@ -1,0 +1,168 @@
+"""KangarooTailSit: settle softly from standing into three-point support on both feet and the tail, and hold it."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from gymnasium import utils
+
+from .base import KangarooEnv
+
+
+class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
+    r"""
+    ## Description
+    The paper's motion with legs and tail ([P] §VI-C: the robot "lands and sits down softly on the elastic tail"):
+    from standing, the kangaroo robot lowers itself onto its tail and holds a still three-point posture on both feet
+    and the tail, the tail carrying a real share of its weight, without hard impacts. `variant="planar"`:
+    `kangaroo_gym/KangarooTailSit-v0`; `variant="3d"`: `kangaroo_gym/KangarooTailSit3D-v0`.
+
+    ## Action Space
+    `Box(-1, 1, (10,), float32)`, one commanded tension per wire in `env.unwrapped.wire_names` order, mapped
+    linearly to `[min_tension, max_tension]` N (default 10-500 N); out-of-range values are clipped, NaN, inf or a
+    wrong shape raise `ValueError`. Table: see `KangarooHopEnv`.
+
+    ## Observation Space
+    `Box(-inf, inf, (76,), float32)` planar, `(84,)` 3D: the layout of `KangarooHopEnv` without `target_speed`,
+    by name through `env.unwrapped.obs_index(name)` / `observation_layout`.
+
+    ## Rewards
+    `reward = support + still + impact + healthy + ctrl`, each returned signed in `info` as `reward_<term>`:
+    - `support = support_reward_weight * (feet on the floor / 2) * min(tail_load_fraction / tail_load_target, 1)`:
+      grows with the weight the tail carries while the feet stay down;
+    - `still = still_reward_weight * exp(-(|v_com| / still_speed_scale)^2)` while in three-point support, else 0;
+    - `impact = -impact_cost_weight * max(0, F_peak / (m g) - 1)^2`, F_peak the largest total ground contact force
+      (feet + tail touch sensors) over the physics steps of this control step: a soft settle costs nothing;
+    - `healthy = healthy_reward` on every step that does not end in a fall (0 on the falling step);
+    - `ctrl = -ctrl_cost_weight * sum_i (commanded tension_i / 500 N)^2`.
+
+    `tail_load_fraction` = tail contact force / body weight (m g = 181.5 N for the 18.5 kg robot, [P] table
+    "Physical parameters of the kangaroo robot").
+
+    ## Starting State
+    Standing on flat feet in the `home` keyframe (torso 20 deg nose-up, tail relaxed, tip off the floor), every
+    wire at `min_tension`; uniform noise of half-width `reset_noise_scale` on the leg and tail joint angles and on
+    every velocity, root height corrected so that the soles just touch the floor.
+
+    ## Episode End
+    - Termination (a fall): torso centre below `min_torso_height`, pitch outside `pitch_range`, |roll| above
+      `max_roll` (3D), or a robot body other than the feet and the tail touching the floor.
+    - Truncation: 5 s (`max_episode_steps=500` at 100 Hz), or a physics divergence (`info["physics_diverged"]`).
+
+    ## Success (`info["is_success"]`)
+    Three-point support (both feet touching and `tail_load_fraction >= min_tail_load_fraction`, 20 % of the body
+    weight by default) held still (centre-of-mass speed below `still_speed`) without interruption for at least
+    `hold_time` (1 s) up to the current step, and `peak_contact_force` since reset at most `max_contact_force`
+    (400 N = 2.2 body weights by default; standing still is 1 body weight). The peak is taken over every physics
+    step (1 ms), not only at control steps.
+
+    ## Info
+    The common entries (see `KangarooHopEnv`), plus `tail_load_fraction` (tail contact force / m g),
+    `peak_contact_force` (N, largest total ground contact force since reset, every physics step), `hold_time` (s,
+    current uninterrupted still three-point support) and `three_point_support` (bool, now).
+
+    ## Arguments
+    | Parameter                | Type  | Default     | Description                                          |
+    |--------------------------|-------|-------------|------------------------------------------------------|
+    | `variant`                | str   | "planar"    | "planar" or "3d"                                     |
+    | `support_reward_weight`  | float | 1.0         | weight of `support`                                  |
+    | `tail_load_target`       | float | 0.3         | tail load fraction at which `support` saturates      |
+    | `still_reward_weight`    | float | 1.0         | weight of `still`                                    |
+    | `still_speed_scale`      | float | 0.1         | speed scale of `still` (m/s)                         |
+    | `impact_cost_weight`     | float | 1.0         | weight of `impact`                                   |
+    | `healthy_reward`         | float | 0.1         | reward per step without a fall                       |
+    | `ctrl_cost_weight`       | float | 0.01        | weight of the tension cost                           |
+    | `min_tail_load_fraction` | float | 0.2         | tail share of the body weight for three-point support |
+    | `still_speed`            | float | 0.05        | largest centre-of-mass speed that counts as still (m/s) |
+    | `hold_time`              | float | 1.0         | how long the still three-point support must last (s) |
+    | `max_contact_force`      | float | 400.0       | bound on `peak_contact_force` for success (N)        |
+    | `min_torso_height`       | float | 0.15        | fall below this torso height (m)                     |
+    | `pitch_range`            | tuple | (-0.4, 1.4) | allowed torso pitch (rad)                            |
+    | `max_roll`               | float | 0.6         | allowed |roll| in 3D (rad)                            |
+    | common arguments         |       |             | `frame_skip` (10: 100 Hz), `physics_timestep`, `min_tension`, `max_tension`, `reset_noise_scale`, `command_delay`, `tension_noise_std`, `contact_threshold`, rendering: see `KangarooHopEnv` |
+
+    ## Version History
+    - v0: initial release (kangaroo_gym 0.1).
+    """
+
+    _reward_names = ("support", "still", "impact", "healthy", "ctrl")
+    _track_substep_contact_peak = True
+
+    def __init__(self, *, support_reward_weight: float = 1.0, tail_load_target: float = 0.3,
+                 still_reward_weight: float = 1.0, still_speed_scale: float = 0.1, impact_cost_weight: float = 1.0,
+                 healthy_reward: float = 0.1, ctrl_cost_weight: float = 0.01, min_tail_load_fraction: float = 0.2,
+                 still_speed: float = 0.05, hold_time: float = 1.0, max_contact_force: float = 400.0,
+                 min_torso_height: float = 0.15, pitch_range: tuple[float, float] = (-0.4, 1.4),
+                 max_roll: float = 0.6, **kwargs):
+        utils.EzPickle.__init__(self, support_reward_weight=support_reward_weight, tail_load_target=tail_load_target,
+                                still_reward_weight=still_reward_weight, still_speed_scale=still_speed_scale,
+                                impact_cost_weight=impact_cost_weight, healthy_reward=healthy_reward,
+                                ctrl_cost_weight=ctrl_cost_weight, min_tail_load_fraction=min_tail_load_fraction,
+                                still_speed=still_speed, hold_time=hold_time, max_contact_force=max_contact_force,
+                                min_torso_height=min_torso_height, pitch_range=pitch_range, max_roll=max_roll,
+                                **kwargs)
+        for name, value in (("tail_load_target", tail_load_target), ("still_speed_scale", still_speed_scale)):
+            if not value > 0.0:
+                raise ValueError(f"{name} must be > 0, got {value}")
+        self._support_reward_weight = float(support_reward_weight)
+        self._tail_load_target = float(tail_load_target)
+        self._still_reward_weight = float(still_reward_weight)
+        self._still_speed_scale = float(still_speed_scale)
+        self._impact_cost_weight = float(impact_cost_weight)
+        self._healthy_reward = float(healthy_reward)
+        self._ctrl_cost_weight = float(ctrl_cost_weight)
+        self._min_tail_load_fraction = float(min_tail_load_fraction)
+        self._still_speed = float(still_speed)
+        self._hold_time = float(hold_time)
+        self._max_contact_force = float(max_contact_force)
+        self._min_torso_height = float(min_torso_height)
+        self._pitch_range = (float(pitch_range[0]), float(pitch_range[1]))
+        self._max_roll = float(max_roll)
+        super().__init__(**kwargs)
+
+    def _task_reset(self, options: dict[str, Any]) -> None:
+        self.peak_contact_force = self.step_contact_peak
+        self.tail_load_fraction = self.tail_force / self.body_weight
+        self.hold_elapsed = 0.0
+        self.three_point = False
+        self.fallen = False
+
+    def _task_step(self, com_x_before: float) -> tuple[dict[str, float], bool]:
+        weight = self.body_weight
+        peak = self.step_contact_peak
+        if peak > self.peak_contact_force:
+            self.peak_contact_force = peak
+        fraction = self.tail_force / weight
+        self.tail_load_fraction = fraction
+        feet = self._feet_in_contact()
+        fallen = (self.fallen_contact or self.torso_height < self._min_torso_height
+                  or self._upright_fail(self._pitch_range, self._max_roll))
+        self.fallen = fallen
+        three_point = feet == 2 and fraction >= self._min_tail_load_fraction and not fallen
+        self.three_point = three_point
+        speed = math.sqrt(float(self._com_velocity @ self._com_velocity))
+        if three_point and speed < self._still_speed:
+            self.hold_elapsed += self.dt
+        else:
+            self.hold_elapsed = 0.0
+        excess = max(0.0, peak / weight - 1.0)
+        terms = {
+            "support": self._support_reward_weight * 0.5 * feet * min(fraction / self._tail_load_target, 1.0),
+            "still": (self._still_reward_weight * math.exp(-(speed / self._still_speed_scale) ** 2)
+                      if three_point else 0.0),
+            "impact": -self._impact_cost_weight * excess * excess,
+            "healthy": 0.0 if fallen else self._healthy_reward,
+            "ctrl": -self._ctrl_cost_weight * self._ctrl_cost(),
+        }
+        return terms, fallen
+
+    def _task_success(self) -> bool:
+        return (self.hold_elapsed >= self._hold_time - 1e-9
+                and self.peak_contact_force <= self._max_contact_force)
+
+    def _task_info(self, info: dict[str, Any]) -> None:
+        info["tail_load_fraction"] = self.tail_load_fraction
+        info["peak_contact_force"] = self.peak_contact_force
+        info["hold_time"] = self.hold_elapsed
+        info["three_point_support"] = self.three_point

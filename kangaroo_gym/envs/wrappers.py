@@ -1,0 +1,116 @@
+"""Action wrappers of the kangaroo envs."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+from gymnasium import spaces
+
+from .. import robot
+from ..allocation import TensionAllocator
+from .base import KangarooEnv
+
+#: Default joint-torque scale (N m) of hip, knee, ankle: about what four 500 N wires on 5-9 cm moment arms give
+#: at the hip and the knee, and half of it at the ankle (physics.md §2). Requests beyond what the wires can
+#: produce are answered by the QP's bounded least squares (``info["qp_feasible"]`` is then False).
+DEFAULT_TORQUE_LIMIT = (40.0, 40.0, 20.0)
+
+
+class JointTorqueAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
+    """Take joint torques for the legs and tensions for the tail, and turn them into the ten wire tensions.
+
+    Action (8,): the six leg joint torques (left hip, knee, ankle, right hip, knee, ankle; N m, + = extension,
+    ``robot.LEG_JOINT_NAMES``), then the tail_upper and tail_lower tensions (N). Each leg's three torques become
+    its four wire tensions through the paper's QP ([P] §III-B; ``kangaroo_gym.allocation.TensionAllocator``):
+    ``minimize ||f||^2 s.t. tau = -G^T f, min_tension <= f <= max_tension``, with ``G`` the wire-length Jacobian of
+    the current posture (read from the env's MjData, so it is the same allocation the baseline controller uses).
+    When a torque cannot be produced within the bounds the QP falls back to bounded least squares and
+    ``info["qp_feasible"]`` is False. The resulting tensions are passed to the env as its normal action.
+
+    Args:
+        env: a kangaroo env (any wrapper around a ``KangarooEnv``).
+        normalized: True: ``Box(-1, 1, (8,))`` with torque = a x ``torque_limit`` and the tail tensions mapped like
+            the env's own action; False: the action in N m and N, ``Box([-limit]*6 + [min_tension]*2,
+            [limit]*6 + [max_tension]*2)``. Out-of-range values are clipped; NaN, inf or a wrong shape raise.
+        torque_limit: hip, knee, ankle torque (N m) of action +-1 (also the bound of the physical action space).
+        solver: qpsolvers backend of the allocator.
+
+    info adds ``joint_torque_command`` (6,) N m, ``qp_feasible`` (bool, both legs) and ``qp_residual`` (N m, the
+    larger of the two legs' unproduced torque).
+    """
+
+    def __init__(self, env: gym.Env, normalized: bool = True,
+                 torque_limit: tuple[float, float, float] = DEFAULT_TORQUE_LIMIT, solver: str = "daqp"):
+        gym.utils.RecordConstructorArgs.__init__(self, normalized=normalized, torque_limit=torque_limit,
+                                                 solver=solver)
+        gym.Wrapper.__init__(self, env)
+        base = env.unwrapped
+        if not isinstance(base, KangarooEnv):
+            raise TypeError(f"JointTorqueAction needs a kangaroo env, got {type(base).__name__}")
+        limit = np.asarray(torque_limit, dtype=float)
+        if limit.shape != (3,) or not np.all(np.isfinite(limit)) or np.any(limit <= 0.0):
+            raise ValueError(f"torque_limit must be three positive numbers (hip, knee, ankle N m), got {torque_limit}")
+        self._base = base
+        self._normalized = bool(normalized)
+        self._limit = np.tile(limit, 2)
+        self._t_min, self._t_max = base.min_tension, base.max_tension
+        if self._normalized:
+            self.action_space = spaces.Box(-1.0, 1.0, (8,), np.float32)
+        else:
+            low = np.concatenate([-self._limit, [self._t_min] * 2]).astype(np.float32)
+            high = np.concatenate([self._limit, [self._t_max] * 2]).astype(np.float32)
+            self.action_space = spaces.Box(low, high, dtype=np.float32)
+        self._low = self.action_space.low.astype(np.float64)
+        self._high = self.action_space.high.astype(np.float64)
+        self._allocator = TensionAllocator(len(robot.LEG_WIRES), self._t_min, self._t_max, solver=solver)
+        m = base.model
+        wire = {name: i for i, name in enumerate(robot.WIRE_NAMES)}
+        self._leg_wires = [np.array([wire[f"{side}_{w}"] for w in robot.LEG_WIRES]) for side in robot.SIDES]
+        self._leg_tendons = [base._tendon[rows] for rows in self._leg_wires]
+        self._leg_dofs = [base._leg_dof[3 * k:3 * k + 3] for k in range(len(robot.SIDES))]
+        self._G = np.zeros((m.ntendon, m.nv))
+        self._tension = np.zeros(len(robot.WIRE_NAMES))
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        info["joint_torque_command"] = np.zeros(6)
+        info["qp_feasible"] = True
+        info["qp_residual"] = 0.0
+        return obs, info
+
+    def tensions(self, action) -> tuple[np.ndarray, np.ndarray, bool, float]:
+        """(wire tensions (10,) N, leg torques (6,) N m, feasible, residual) for an action of this wrapper."""
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != (8,):
+            raise ValueError(f"action must have shape (8,) (6 leg joint torques, 2 tail tensions), got {a.shape}")
+        if not np.isfinite(a).all():
+            raise ValueError(f"action contains NaN or inf at index {np.flatnonzero(~np.isfinite(a)).tolist()}")
+        a = np.clip(a, self._low, self._high)
+        if self._normalized:
+            torque = a[:6] * self._limit
+            tail = self._t_min + 0.5 * (a[6:] + 1.0) * (self._t_max - self._t_min)
+        else:
+            torque, tail = a[:6], a[6:]
+        m, d = self._base.model, self._base.data
+        mujoco.mju_sparse2dense(self._G, d.ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
+        feasible, residual = True, 0.0
+        for k in range(len(robot.SIDES)):
+            G = self._G[np.ix_(self._leg_tendons[k], self._leg_dofs[k])]
+            result = self._allocator.solve(G, torque[3 * k:3 * k + 3])
+            self._tension[self._leg_wires[k]] = result.tensions
+            feasible &= result.feasible
+            residual = max(residual, result.residual)
+        self._tension[8:] = tail
+        return self._tension.copy(), torque.copy(), bool(feasible), float(residual)
+
+    def step(self, action) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        tension, torque, feasible, residual = self.tensions(action)
+        env_action = 2.0 * (tension - self._t_min) / (self._t_max - self._t_min) - 1.0
+        obs, reward, terminated, truncated, info = self.env.step(np.clip(env_action, -1.0, 1.0))
+        info["joint_torque_command"] = torque
+        info["qp_feasible"] = feasible
+        info["qp_residual"] = residual
+        return obs, reward, terminated, truncated, info

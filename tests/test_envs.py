@@ -1,0 +1,531 @@
+"""The six kangaroo_gym environments: the Gymnasium contract, the kangaroo-specific contract of issue 3, and the
+task bookkeeping (apex height, hop count, contact peak). Kept fast: well under a minute on two cores."""
+
+from __future__ import annotations
+
+import os
+import pickle
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+import pytest
+
+import kangaroo_gym.envs  # noqa: F401  (registers the ids even where `import kangaroo_gym` resolves oddly)
+from kangaroo_gym.envs import ENV_IDS, JointTorqueAction
+from kangaroo_gym.physics import KangarooPhysics
+from kangaroo_gym.robot import WIRE_NAMES
+
+REPO = Path(__file__).resolve().parents[1]
+PLANAR_IDS = [i for i in ENV_IDS if "3D" not in i]
+
+#: The only warnings the checkers may give, and why they are acceptable:
+#: the observation Box is unbounded (-inf, inf), as in every Gymnasium MuJoCo env (Hopper-v5 gives the same two).
+ALLOWED_WARNINGS = (
+    "A Box observation space minimum value is -infinity",
+    "A Box observation space maximum value is infinity",
+)
+
+COMMON_INFO_KEYS = {"wire_tension", "wire_tension_measured", "motor_current", "electrical_power", "torso_height",
+                    "torso_pitch", "com_velocity", "foot_contact", "tail_contact", "is_success", "physics_diverged"}
+TASK_INFO_KEYS = {
+    "Jump": {"apex_height"},
+    "Hop": {"hop_count", "forward_speed", "cost_of_transport"},
+    "TailSit": {"tail_load_fraction", "peak_contact_force"},
+}
+
+
+def task_of(env_id: str) -> str:
+    name = env_id.split("/")[1].removeprefix("Kangaroo").split("-")[0]
+    return name.removesuffix("3D")
+
+
+def random_actions(n: int, seed: int = 0) -> np.ndarray:
+    return np.random.default_rng(seed).uniform(-1.0, 1.0, (n, len(WIRE_NAMES))).astype(np.float32)
+
+
+def run(env: gym.Env, actions: np.ndarray, seed: int):
+    """Reset with seed and step until the actions run out or the episode ends; returns the whole record."""
+    obs, info = env.reset(seed=seed)
+    record = [(obs, None, None, None, info)]
+    for a in actions:
+        obs, reward, terminated, truncated, info = env.step(a)
+        record.append((obs, reward, terminated, truncated, info))
+        if terminated or truncated:
+            break
+    return record
+
+
+def assert_same_record(r1, r2):
+    assert len(r1) == len(r2)
+    for (o1, rw1, te1, tr1, i1), (o2, rw2, te2, tr2, i2) in zip(r1, r2):
+        np.testing.assert_array_equal(o1, o2)
+        assert (rw1, te1, tr1) == (rw2, te2, tr2)
+        assert i1.keys() == i2.keys()
+        for k in i1:
+            np.testing.assert_array_equal(i1[k], i2[k], err_msg=k)
+
+
+def make_planar_hop(**kwargs) -> gym.Env:
+    return gym.make("kangaroo_gym/KangarooHop-v0", **kwargs)
+
+
+# -- registration -----------------------------------------------------------------------------------------------
+
+def test_registered_with_time_limits():
+    steps = {"Jump": 300, "Hop": 1000, "TailSit": 500}
+    for env_id in ENV_IDS:
+        spec = gym.spec(env_id)
+        assert spec.max_episode_steps == steps[task_of(env_id)]
+        assert spec.kwargs["variant"] == ("3d" if "3D" in env_id else "planar")
+
+
+def test_make_with_module_prefix_in_a_fresh_interpreter():
+    """gym.make("kangaroo_gym:...") imports the package itself: no prior import needed."""
+    code = ("import gymnasium as gym\n"
+            "env = gym.make('kangaroo_gym:kangaroo_gym/KangarooHop-v0')\n"
+            "obs, _ = env.reset(seed=0)\n"
+            "print(obs.shape)\n")
+    out = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "(77,)"
+
+
+# -- the checkers -------------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_gymnasium_and_sb3_check_env(env_id):
+    from gymnasium.utils.env_checker import check_env
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        env = gym.make(env_id)
+        check_env(env.unwrapped, skip_render_check=True)  # rendering: test_render_rgb_array
+        sb3_check_env(gym.make(env_id), warn=True)
+    unexpected = [str(w.message) for w in caught if not any(a in str(w.message) for a in ALLOWED_WARNINGS)]
+    assert not unexpected, unexpected
+
+
+# -- vector envs --------------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_sync_vector_env(env_id):
+    envs = gym.vector.SyncVectorEnv([lambda: gym.make(env_id)] * 2)
+    obs, _ = envs.reset(seed=0)
+    for _ in range(60):  # long enough for random episodes to end and autoreset
+        obs, reward, terminated, truncated, info = envs.step(envs.action_space.sample())
+    assert obs.shape == (2, *gym.make(env_id).observation_space.shape) and np.isfinite(obs).all()
+    envs.close()
+
+
+@pytest.mark.parametrize("env_id", ["kangaroo_gym/KangarooHop-v0", "kangaroo_gym/KangarooTailSit3D-v0"])
+def test_async_vector_env(env_id):
+    envs = gym.vector.AsyncVectorEnv([lambda: gym.make(env_id)] * 2)
+    envs.reset(seed=0)
+    for _ in range(40):
+        obs, reward, terminated, truncated, info = envs.step(envs.action_space.sample())
+    assert np.isfinite(obs).all()
+    envs.close()
+
+
+def test_sb3_subproc_vec_env():
+    from stable_baselines3.common.env_util import make_vec_env
+    from stable_baselines3.common.vec_env import SubprocVecEnv
+
+    venv = make_vec_env("kangaroo_gym/KangarooJump3D-v0", n_envs=2, seed=0, vec_env_cls=SubprocVecEnv,
+                        vec_env_kwargs={"start_method": "fork"})
+    venv.reset()
+    for _ in range(40):
+        obs, reward, done, infos = venv.step(np.stack([venv.action_space.sample() for _ in range(2)]))
+    assert np.isfinite(obs).all() and "apex_height" in infos[0]
+    venv.close()
+
+
+# -- reproducibility ----------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("env_id", ["kangaroo_gym/KangarooHop-v0", "kangaroo_gym/KangarooTailSit3D-v0"])
+def test_pickled_env_reproduces_reset_and_step(env_id):
+    env = gym.make(env_id, tension_noise_std=2.0)
+    env.reset(seed=5)
+    env.step(random_actions(1)[0])  # a used env pickles as its constructor arguments
+    clone = pickle.loads(pickle.dumps(env))
+    actions = random_actions(15, seed=3)
+    assert_same_record(run(env, actions, seed=11), run(clone, actions, seed=11))
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_same_seed_same_episode_different_seed_different_start(env_id):
+    env = gym.make(env_id)
+    actions = random_actions(25)
+    first = run(env, actions, seed=42)
+    assert_same_record(first, run(env, actions, seed=42))
+    assert_same_record(first, run(gym.make(env_id), actions, seed=42))
+    other, _ = env.reset(seed=43)
+    assert not np.array_equal(first[0][0], other)
+
+
+@pytest.mark.parametrize("variant", ["planar", "3d"])
+def test_reset_noise_zero_is_exactly_home(variant):
+    env = gym.make(f"kangaroo_gym/KangarooJump{'3D' if variant == '3d' else ''}-v0", reset_noise_scale=0.0)
+    base = env.unwrapped
+    key = base.model.key("home")
+    obs0, _ = env.reset(seed=0)
+    np.testing.assert_array_equal(base.data.qpos, key.qpos)
+    np.testing.assert_array_equal(base.data.qvel, np.zeros(base.model.nv))
+    np.testing.assert_array_equal(base.data.act, np.zeros(base.model.na))
+    env.step(random_actions(1)[0])
+    obs1, _ = env.reset(seed=123)
+    np.testing.assert_array_equal(obs0, obs1)
+    np.testing.assert_array_equal(base.data.qpos, key.qpos)
+
+
+def test_reset_noise_keeps_the_soles_on_the_floor():
+    env = gym.make("kangaroo_gym/KangarooHop-v0", reset_noise_scale=0.05)
+    base = env.unwrapped
+    for seed in range(3):
+        env.reset(seed=seed)
+        assert base._lowest_foot_point(base.data) == pytest.approx(base._home_foot_bottom, abs=1e-9)
+
+
+# -- rewards, info, observation -----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_reward_terms_sum_to_reward_and_info_keys(env_id):
+    env = gym.make(env_id)
+    base = env.unwrapped
+    expected = COMMON_INFO_KEYS | TASK_INFO_KEYS[task_of(env_id)] | {f"reward_{t}" for t in base._reward_names}
+    record = run(env, random_actions(200, seed=1), seed=1)
+    assert expected <= record[0][4].keys()
+    previous = record[0][4]
+    for obs, reward, terminated, truncated, info in record[1:]:
+        assert expected <= info.keys()
+        assert isinstance(reward, float) and isinstance(terminated, bool) and isinstance(truncated, bool)
+        assert reward == sum(info[f"reward_{t}"] for t in base._reward_names)
+        for key, value in info.items():  # copies: nothing shared with the previous step's info
+            if isinstance(value, np.ndarray):
+                assert not np.shares_memory(value, previous[key]), key
+        assert info["physics_diverged"] is False
+        assert info["wire_tension"].shape == info["wire_tension_measured"].shape == (10,)
+        previous = info
+    last = record[-1]
+    if last[2]:  # a fall: no survive reward on the falling step
+        assert last[4]["reward_healthy"] == 0.0
+
+
+@pytest.mark.parametrize("env_id", ENV_IDS)
+def test_no_constant_observation_entry(env_id):
+    """Over an episode of random actions every entry moves, except the task command and the tail contact: random
+    tensions topple the robot forward before its tail reaches the floor (the tail contact is tested below)."""
+    env = gym.make(env_id)
+    base = env.unwrapped
+    obs = np.array([r[0] for r in run(env, random_actions(1000, seed=2), seed=2)])
+    constant = {base.observation_labels[j] for j in np.flatnonzero(obs.std(axis=0) == 0.0)}
+    assert constant <= {"target_speed[value]", "tail_contact[total]"}, constant
+    assert obs.dtype == np.float32 and np.isfinite(obs).all()
+
+
+def test_tail_contact_reads_the_tail_on_the_floor():
+    env = gym.make("kangaroo_gym/KangarooTailSit-v0", reset_noise_scale=0.0)
+    base = env.unwrapped
+    env.reset(seed=0)
+    # Lower the robot's rear onto its tail: pitch the torso nose-up about the toes and let it settle.
+    base.data.qpos[2] += 0.5
+    mujoco.mj_forward(base.model, base.data)
+    tail = []
+    for _ in range(20):
+        obs, reward, terminated, truncated, info = env.step(-np.ones(10, np.float32))
+        tail.append(obs[base.obs_index("tail_contact")][0])
+        if terminated:
+            break
+    assert max(tail) > 1.0
+    assert info["tail_load_fraction"] == pytest.approx(info["tail_contact"] / base.body_weight)
+
+
+@pytest.mark.parametrize("env_id", ["kangaroo_gym/KangarooHop-v0", "kangaroo_gym/KangarooHop3D-v0"])
+def test_observation_layout_by_name(env_id):
+    env = gym.make(env_id, reset_noise_scale=0.0)
+    base = env.unwrapped
+    obs, info = env.reset(seed=0)
+    layout = base.observation_layout
+    covered = np.zeros(obs.size, bool)
+    for part in layout.values():
+        assert not covered[part].any()
+        covered[part] = True
+    assert covered.all() and len(base.observation_labels) == obs.size
+    assert obs[base.obs_index("torso_pitch")][0] == pytest.approx(np.deg2rad(20.0), abs=1e-5)
+    assert obs[base.obs_index("torso_height")][0] == pytest.approx(base.standing_torso_height, abs=1e-6)
+    assert obs[base.obs_index("target_speed")][0] == pytest.approx(2.0)
+    np.testing.assert_array_equal(obs[base.obs_index("previous_action")], -np.ones(10))
+    np.testing.assert_allclose(obs[base.obs_index("wire_tension_measured")], base.min_tension, rtol=1e-6)
+    with pytest.raises(KeyError, match="torso_pitch"):
+        base.obs_index("torso_pich")
+
+
+def test_info_matches_the_named_physics_api():
+    env = make_planar_hop()
+    base = env.unwrapped
+    env.reset(seed=0)
+    for a in random_actions(5, seed=7):
+        obs, reward, terminated, truncated, info = env.step(a)
+    phys = KangarooPhysics(base.model, base.data)
+    np.testing.assert_allclose(info["wire_tension_measured"], phys.measured_tension())
+    np.testing.assert_allclose(info["motor_current"], phys.motor_current())
+    assert info["electrical_power"] == pytest.approx(phys.electrical_power().sum())
+    np.testing.assert_allclose(info["foot_contact"], phys.foot_contact_force())
+    assert info["tail_contact"] == pytest.approx(phys.tail_contact_force().sum())
+    without_friction = phys.measured_tension() + phys._reflected_mass * base._wire_acceleration
+    np.testing.assert_allclose(info["wire_tension"], without_friction - phys.relay_friction(), atol=1e-9)
+    np.testing.assert_allclose(obs[base.obs_index("wire_length")], phys.wire_lengths(), rtol=1e-6)
+
+
+def test_action_maps_linearly_to_tension_and_clips():
+    env = make_planar_hop(min_tension=145.0, max_tension=450.0)
+    base = env.unwrapped
+    env.reset(seed=0)
+    env.step(np.array([-1, 1, 0, 0.5, -1, 1, 0, 0.5, 2.0, -7.0], np.float32))
+    tension = base.data.ctrl * 124.4
+    np.testing.assert_allclose(tension, [145, 450, 297.5, 373.75, 145, 450, 297.5, 373.75, 450, 145])
+    with pytest.raises(ValueError, match="max_tension"):
+        make_planar_hop(max_tension=600.0)
+
+
+@pytest.mark.parametrize("bad, message", [
+    (np.full(10, np.nan), "NaN or inf"),
+    (np.r_[np.zeros(9), np.inf], "tail_lower=inf"),
+    (np.zeros(9), r"shape \(10,\)"),
+    (np.zeros((1, 10)), r"shape \(10,\)"),
+    (0.0, r"shape \(10,\)"),
+])
+def test_bad_actions_raise(bad, message):
+    env = make_planar_hop()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=message):
+        env.step(bad)
+
+
+# -- divergence ---------------------------------------------------------------------------------------------------
+
+class DivergeAt(gym.Wrapper):
+    """Poison the physics state before step ``at`` (test helper; module level so that it pickles)."""
+
+    def __init__(self, env, at: int, value: float = np.nan):
+        super().__init__(env)
+        self._at, self._value, self._count = at, value, 0
+
+    def reset(self, **kwargs):
+        self._count = 0
+        return self.env.reset(**kwargs)
+
+    def step(self, action):
+        self._count += 1
+        if self._count == self._at:
+            self.env.unwrapped.data.qvel[:] = self._value
+        return self.env.step(action)
+
+
+@pytest.mark.parametrize("value", [np.nan, 1e12])
+def test_forced_divergence_truncates_cleanly(value):
+    env = DivergeAt(make_planar_hop(), at=3, value=value)
+    env.reset(seed=0)
+    for k in range(1, 4):
+        obs, reward, terminated, truncated, info = env.step(np.zeros(10, np.float32))
+    assert truncated and not terminated and info["physics_diverged"] and not info["is_success"]
+    assert np.isfinite(obs).all() and reward == 0.0
+    assert all(info[f"reward_{t}"] == 0.0 for t in env.unwrapped._reward_names)
+    obs, reward, terminated, truncated, info = env.step(np.zeros(10, np.float32))  # stepping on: still ended
+    assert truncated and info["physics_diverged"]
+    obs, info = env.reset(seed=1)  # and a reset recovers
+    assert not info["physics_diverged"]
+    obs, reward, terminated, truncated, info = env.step(np.zeros(10, np.float32))
+    assert not truncated and np.isfinite(obs).all()
+
+
+def test_divergence_with_non_finite_state_and_no_mujoco_warning():
+    env = make_planar_hop()
+    base = env.unwrapped
+    env.reset(seed=0)
+    good, *_ = env.step(np.zeros(10, np.float32))
+    base._simulate = lambda: base.data.qpos.__setitem__(3, np.inf)  # integration itself went non-finite
+    obs, reward, terminated, truncated, info = env.step(np.zeros(10, np.float32))
+    assert truncated and info["physics_diverged"]
+    np.testing.assert_array_equal(obs, good)
+
+
+@pytest.mark.parametrize("vector", ["sync", "async"])
+def test_divergence_inside_a_vector_env(vector):
+    fns = [lambda: DivergeAt(make_planar_hop(), at=4), lambda: make_planar_hop()]
+    envs = (gym.vector.SyncVectorEnv(fns) if vector == "sync" else gym.vector.AsyncVectorEnv(fns))
+    envs.reset(seed=0)
+    zeros = np.zeros((2, 10), np.float32)
+    for _ in range(4):
+        obs, reward, terminated, truncated, info = envs.step(zeros)
+    assert truncated[0] and not truncated[1] and info["physics_diverged"][0]
+    assert np.isfinite(obs).all()
+    obs, *_ = envs.step(zeros)  # autoreset of the diverged env
+    assert np.isfinite(obs).all()
+    envs.close()
+
+
+# -- options ------------------------------------------------------------------------------------------------------
+
+def test_target_speed_argument_and_reset_option():
+    env = make_planar_hop(target_speed=1.0)
+    base = env.unwrapped
+    obs, info = env.reset(seed=0)
+    assert obs[base.obs_index("target_speed")][0] == 1.0 and info["target_speed"] == 1.0
+    obs, info = env.reset(seed=0, options={"target_speed": 2.5})
+    assert obs[base.obs_index("target_speed")][0] == 2.5 and info["target_speed"] == 2.5
+    obs, info = env.reset(seed=0)  # the option holds for one episode
+    assert info["target_speed"] == 1.0
+    with pytest.raises(ValueError, match="target_speed"):
+        env.reset(options={"target_speed": 5.0})
+    with pytest.raises(ValueError, match="target_speed"):
+        make_planar_hop(target_speed=-1.0)
+    with pytest.raises(ValueError, match="unknown reset option"):
+        env.reset(options={"speed": 1.0})
+
+
+def test_command_delay_and_tension_noise_options():
+    delayed = make_planar_hop(command_delay=0.005, reset_noise_scale=0.0, frame_skip=2)
+    assert np.all(delayed.unwrapped.model.actuator_delay == 0.005)
+    prompt = make_planar_hop(reset_noise_scale=0.0, frame_skip=2)
+    for env in (delayed, prompt):
+        env.reset(seed=0)
+        obs, *_ = env.step(np.ones(10, np.float32))
+    # 2 ms after a command step from 10 N to 500 N the delayed module still pulls 10 N, the prompt one 500 N
+    meas = delayed.unwrapped.obs_index("wire_tension_measured")
+    np.testing.assert_allclose(prompt.unwrapped._measured, 500.0, rtol=1e-6)
+    np.testing.assert_allclose(delayed.unwrapped._measured, 10.0, rtol=1e-6)  # the reset command, held
+    for _ in range(3):
+        obs, *_ = delayed.step(np.ones(10, np.float32))
+    np.testing.assert_allclose(obs[meas], 500.0, rtol=1e-6)
+
+    noisy = make_planar_hop(tension_noise_std=5.0, reset_noise_scale=0.0)
+    o1, i1 = noisy.reset(seed=0)
+    o2, i2 = noisy.reset(seed=1)
+    o0, _ = prompt.reset(seed=0)
+    assert not np.array_equal(o1[meas], o0[meas]) and not np.array_equal(o1[meas], o2[meas])
+    np.testing.assert_array_equal(o1[meas], i1["wire_tension_measured"].astype(np.float32))
+
+
+def test_frame_skip_sets_the_control_period():
+    env = make_planar_hop(frame_skip=5, physics_timestep=0.0005)
+    assert env.unwrapped.dt == pytest.approx(0.0025)
+    assert env.unwrapped.metadata["render_fps"] == 400
+    env.reset(seed=0)
+    env.step(np.zeros(10, np.float32))
+    assert env.unwrapped.data.time == pytest.approx(0.0025)
+    with pytest.raises(ValueError, match="frame_skip"):
+        make_planar_hop(frame_skip=0)
+
+
+# -- task bookkeeping ---------------------------------------------------------------------------------------------
+
+def launch(env: gym.Env, up_speed: float) -> None:
+    """Give the robot (just reset) a vertical speed, as if it had pushed off."""
+    base = env.unwrapped
+    base.data.qvel[base._z_qpos if base.is_planar else 2] = up_speed
+    mujoco.mj_forward(base.model, base.data)
+
+
+@pytest.mark.parametrize("variant", ["planar", "3d"])
+def test_jump_reward_sums_to_weight_times_apex(variant):
+    env = gym.make(f"kangaroo_gym/KangarooJump{'3D' if variant == '3d' else ''}-v0", reset_noise_scale=0.0)
+    env.reset(seed=0)
+    launch(env, 2.5)  # the slack legs first unfold (feet still down), then the robot flies
+    total, rise = 0.0, 0.0
+    for _ in range(80):
+        obs, reward, terminated, truncated, info = env.step(np.zeros(10, np.float32))
+        total += info["reward_jump"]
+        rise = max(rise, info["torso_height"] - env.unwrapped.standing_torso_height)
+        if terminated or info["landed"]:
+            break
+    assert info["landed"] and info["flight_time"] >= 0.1
+    assert 0.1 < info["apex_height"] <= rise  # the apex counts the airborne steps only
+    assert total == pytest.approx(50.0 * info["apex_height"])
+
+
+def test_hop_count_and_forward_speed():
+    env = make_planar_hop(reset_noise_scale=0.0)
+    base = env.unwrapped
+    env.reset(seed=0)
+    launch(env, 1.0)
+    base.data.qvel[0] = 0.5  # and a forward speed
+    mujoco.mj_forward(base.model, base.data)
+    hops = []
+    for _ in range(40):
+        obs, reward, terminated, truncated, info = env.step(np.zeros(10, np.float32))
+        hops.append(info["hop_count"])
+        if terminated:
+            break
+    assert hops[0] == 0 and max(hops) == 1
+    assert np.isfinite(info["cost_of_transport"]) and info["cost_of_transport"] > 0.0
+
+
+def test_tail_sit_peak_contact_covers_every_physics_step():
+    env = gym.make("kangaroo_gym/KangarooTailSit-v0", reset_noise_scale=0.0)
+    base = env.unwrapped
+    obs, info = env.reset(seed=0)
+    launch(env, 0.5)  # a hop and a landing: the impact peak lies between control steps
+    peaks, sampled = [], []
+    for _ in range(25):
+        obs, reward, terminated, truncated, info = env.step(np.zeros(10, np.float32))
+        peaks.append(info["peak_contact_force"])
+        sampled.append(info["foot_contact"].sum() + info["tail_contact"])
+    assert np.all(np.diff(peaks) >= 0.0)
+    assert peaks[-1] > max(sampled)  # the 1 ms peak is larger than what the 100 Hz samples saw
+    assert peaks[-1] > base.body_weight
+
+
+# -- the joint-torque wrapper -------------------------------------------------------------------------------------
+
+def test_joint_torque_wrapper_produces_the_requested_torques():
+    env = JointTorqueAction(make_planar_hop(reset_noise_scale=0.0), normalized=False)
+    base = env.unwrapped
+    env.reset(seed=0)
+    torque = np.array([5.0, 8.0, 2.0, 5.0, 8.0, 2.0])
+    tension, produced, feasible, residual = env.tensions(np.r_[torque, 30.0, 20.0])
+    assert feasible and residual < 1e-6
+    assert np.all(tension >= base.min_tension - 1e-9) and np.all(tension <= base.max_tension + 1e-9)
+    G = KangarooPhysics(base.model, base.data).leg_moment_arm_matrix()  # (10 wires, 6 leg joints)
+    np.testing.assert_allclose(-G.T @ tension, torque, atol=1e-6)
+    np.testing.assert_allclose(tension[8:], [30.0, 20.0])
+    obs, reward, terminated, truncated, info = env.step(np.r_[torque, 30.0, 20.0])
+    assert info["qp_feasible"] and np.allclose(info["joint_torque_command"], torque)
+    np.testing.assert_allclose(base.data.ctrl * 124.4, tension, rtol=1e-9)
+    with pytest.raises(ValueError, match="NaN"):
+        env.step(np.full(8, np.nan))
+
+
+def test_joint_torque_wrapper_normalized_passes_check_env():
+    from gymnasium.utils.env_checker import check_env
+
+    env = JointTorqueAction(gym.make("kangaroo_gym/KangarooHop3D-v0"))
+    assert env.action_space.shape == (8,) and env.action_space.high.max() == 1.0
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env, skip_render_check=True)
+    assert not [w for w in caught if not any(a in str(w.message) for a in ALLOWED_WARNINGS)
+                and "different from the unwrapped" not in str(w.message)]
+
+
+# -- rendering ----------------------------------------------------------------------------------------------------
+
+def test_render_rgb_array():
+    code = ("import gymnasium as gym, kangaroo_gym.envs, numpy as np\n"
+            "env = gym.make('kangaroo_gym/KangarooHop3D-v0', render_mode='rgb_array', width=320, height=240)\n"
+            "env.reset(seed=0)\n"
+            "frames = [env.render() for _ in range(2) if env.step(env.action_space.sample())]\n"
+            "assert frames[0].shape == (240, 320, 3) and frames[0].std() > 0\n"
+            "env.close()\n"
+            "print('ok')\n")
+    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    out = subprocess.run([sys.executable, "-c", code], cwd=REPO, env=env, capture_output=True, text=True, timeout=120)
+    if out.returncode != 0 and ("EGL" in out.stderr or "OpenGL" in out.stderr or "GL" in out.stderr):
+        pytest.skip(f"no headless OpenGL here: {out.stderr.strip().splitlines()[-1]}")
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
