@@ -114,7 +114,7 @@ def cubic_interpolation(t: np.ndarray, samples: np.ndarray, query: np.ndarray) -
 
 
 def forward_check(model: AnalysisModel, kin: StanceKinematics, dyn: StanceDynamics,
-                  substeps: int = 10) -> ForwardCheck:
+                  substeps: int = 20) -> ForwardCheck:
     """Integrate the analysis model (RK4) over the stance from the planned initial state.
 
     The joint torques go in at the hip, knee and ankle (``qfrc_applied``), the tail moment as a world torque on the

@@ -31,7 +31,7 @@ PAPER_FLIGHT_SHIFT = 0.6  # m, [P] same table: horizontal COG shift in the fligh
 #: COG height above the toe at touchdown and lift-off (m). PROPOSED: with the robot's leg (0.68 m), the torso
 #: pitched 20 deg and a 20 deg mid-stance foot it keeps every joint inside the wiring's working range
 #: (robot.WORKING_RANGE) over the whole stance; 0.55 m crouches the knee past it, 0.65 m is beyond the leg's reach
-#: at touchdown. The peak joint torques hardly depend on it (within 5 % over 0.52-0.62 m).
+#: at touchdown. The peak hip and ankle torques hardly depend on it (1 % over 0.52-0.62 m; knee 42-54 N m).
 DEFAULT_TOUCHDOWN_HEIGHT = 0.60
 
 
