@@ -7,7 +7,6 @@ import json
 import subprocess
 import sys
 from contextlib import redirect_stderr, redirect_stdout
-from dataclasses import replace
 
 import mujoco
 import numpy as np
@@ -17,7 +16,7 @@ from kangaroo_gym import robot, wire_module
 from kangaroo_gym.analysis import cli
 from kangaroo_gym.analysis.arrangements import (PAPER_SIMPLIFIED_ARMS, ConstantArmArrangement,
                                                 TorsoRoutedArrangement)
-from kangaroo_gym.analysis.dynamics import StanceDynamics, forward_check, inverse_dynamics
+from kangaroo_gym.analysis.dynamics import StanceDynamics, forward_check
 from kangaroo_gym.analysis.explore import DesignConfig, run_analysis, summarize, sweep
 from kangaroo_gym.analysis.kinematics import differentiate, differentiation_change, stance_kinematics
 from kangaroo_gym.analysis.model import AnalysisModel, LegMasses, robot_leg_geometry

@@ -19,12 +19,11 @@ from ..assets import model_path
 from .arrangements import build_arrangements
 from .dynamics import ForwardCheck, StanceDynamics, forward_check, inverse_dynamics
 from .kinematics import (DEFAULT_DIVISIONS, DEFAULT_FOOT_ANGLE, DEFAULT_ORDER, DEFAULT_PITCH, REFERENCE_POSTURE,
-                         Convergence,
-                         StanceKinematics, differentiate_converged)
-from .model import AnalysisModel, LegMasses, robot_leg_geometry
+                         Convergence, StanceKinematics, differentiate_converged)
+from .model import (PAPER_BODY_MASS, PAPER_FOOT_MASS, PAPER_SHANK_MASS, PAPER_THIGH_MASS, AnalysisModel, LegMasses,
+                    robot_leg_geometry)
 from .muscles import MuscleTrajectories, muscle_trajectories, summarize as summarize_muscles
 from .trajectory import DEFAULT_TOUCHDOWN_HEIGHT, PAPER_FLIGHT_SHIFT, PAPER_SPEED, PAPER_STANCE_SHIFT, Gait
-from .model import PAPER_BODY_MASS, PAPER_FOOT_MASS, PAPER_SHANK_MASS, PAPER_THIGH_MASS
 
 #: The paper's finding for its simplified leg ([P] §III-B, last paragraph).
 PAPER_FINDING = {

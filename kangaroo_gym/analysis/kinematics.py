@@ -6,7 +6,7 @@ over. The paper does not say how it resolved it. We fix the posture at mid-stanc
 foot's inclination (heel up; the paper's point toe needs the heel off the ground), and take at every other instant
 the posture closest to that one (Euclidean norm in joint angles) among those that put the COG on the planned point
 with the planned pitch (PROPOSED: smooth in time, independent of the path history; the foot then rolls about the
-toe, steep at touchdown and lift-off and flattest at mid-stance, as a hopping kangaroo's does).
+toe, steep at touchdown and lift-off and flattest at mid-stance).
 
 The joint trajectory is then sampled at N + 1 points over [0, T_s] (N divisions) and differentiated numerically:
 central differences inside, one-sided differences of the same order at touchdown and lift-off (so that the stance
@@ -37,7 +37,6 @@ DEFAULT_FOOT_ANGLE = float(np.deg2rad(20.0))
 REFERENCE_POSTURE = tuple(float(q) for q in robot.STANDING_POSTURE)
 DEFAULT_DIVISIONS = 200  # N over the stance phase: 1 ms steps at T_s = 0.2 s (PROPOSED; converged, see tests)
 
-_JOINT_ORDER = robot.LEG_JOINTS  # (hip, knee, ankle)
 # d(chain qpos)/d(hip, knee, ankle) at fixed pitch: toe = -pitch + ankle - knee + hip (AnalysisModel.toe_angle).
 _CHAIN_FROM_LEG = np.array([[1.0, -1.0, 1.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]])
 

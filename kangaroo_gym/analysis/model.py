@@ -160,6 +160,8 @@ def analysis_xml(geometry: LegGeometry, masses: LegMasses = LegMasses(), timeste
     def v(p):
         return f"{p[0]:.9g} 0 {p[1]:.9g}"
 
+    inertia = " ".join(f"{i:.9g}" for i in torso_inertia)
+
     return f"""<mujoco model="kangaroo_leg_analysis">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="{timestep:.9g}" integrator="RK4" gravity="0 0 -9.81">
@@ -181,7 +183,7 @@ def analysis_xml(geometry: LegGeometry, masses: LegMasses = LegMasses(), timeste
           <site name="knee" pos="0 0 0" size="0.005"/>
           <body name="torso" pos="{v(hip_in_thigh)}">
             <joint name="hip" type="hinge" axis="0 -1 0"/>
-            <inertial pos="{v(centre_in_torso)}" mass="{m:.9g}" diaginertia="{' '.join(f'{i:.9g}' for i in torso_inertia)}"/>
+            <inertial pos="{v(centre_in_torso)}" mass="{m:.9g}" diaginertia="{inertia}"/>
             <site name="hip" pos="0 0 0" size="0.005"/>
             <site name="torso_centre" pos="{v(centre_in_torso)}" size="0.005"/>
           </body>
