@@ -57,20 +57,13 @@ class KangarooPhysics:
         self._resistance = m.actuator_gainprm[:, 0].copy()
         self._reflected_mass = m.actuator_armature * self._gear**2
         self._G = np.zeros((m.ntendon, m.nv))
-        self._prev_ten_velocity = np.zeros(m.ntendon)
-        self._wire_acceleration = np.zeros(len(self._tendon))
         self._friction_rows = int(mujoco.mjtConstraint.mjCNSTR_FRICTION_TENDON)
 
     # -- stepping ------------------------------------------------------------------------------------------------
 
     def step(self, nstep: int = 1) -> None:
-        """Advance ``nstep`` physics steps; keeps the wire acceleration of the last step (for the actual tension)."""
-        if nstep > 1:
-            mujoco.mj_step(self.model, self.data, nstep - 1)
-        self._prev_ten_velocity[:] = self.data.ten_velocity
-        mujoco.mj_step(self.model, self.data)
-        self._wire_acceleration[:] = (self.data.ten_velocity[self._tendon] -
-                                      self._prev_ten_velocity[self._tendon]) / self.model.opt.timestep
+        """Advance ``nstep`` physics steps."""
+        mujoco.mj_step(self.model, self.data, nstep)
 
     def forward(self) -> None:
         mujoco.mj_forward(self.model, self.data)
@@ -81,7 +74,6 @@ class KangarooPhysics:
             mujoco.mj_resetData(self.model, self.data)
         else:
             mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(keyframe).id)
-        self._wire_acceleration[:] = 0.0
         self.forward()
 
     @property
@@ -220,12 +212,14 @@ class KangarooPhysics:
     def actual_tension(self) -> np.ndarray:
         """(10,) N, tension the wire delivers to the leg or tail.
 
-        Measured (motor) tension, less the force spent accelerating the rotor (reflected mass x wire shortening
-        acceleration, over the last physics step), less the relay friction. Because MuJoCo's armature couples the
-        rotor rigidly to the wire, a wire whose spool overruns can show a small negative value here: the real
-        wire would go slack for that instant.
+        Measured (motor) tension, less the force spent accelerating the rotor, less the relay friction. The rotor
+        term is exactly the one in MuJoCo's dynamics: the actuator armature adds ``m_r G^T G`` to the mass matrix,
+        so the rotor takes ``m_r * (G @ qacc)`` along the wire, with ``qacc`` and ``G`` of the last step. Because
+        that armature couples the rotor rigidly to the wire, a wire whose spool overruns can show a small negative
+        value here: the real wire would go slack for that instant.
         """
-        return self.measured_tension() + self._reflected_mass * self._wire_acceleration - self.relay_friction()
+        wire_acceleration = self.moment_arm_matrix() @ self.data.qacc
+        return self.measured_tension() + self._reflected_mass * wire_acceleration - self.relay_friction()
 
     def motor_speed(self) -> np.ndarray:
         """(10,) rad/s, + = winding in (the wire shortens)."""

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 KV = 95.0  # rpm/V, [P] §V-A: T-Motor U8Lite L KV95
-TORQUE_CONSTANT = 60.0 / (2.0 * np.pi * KV)  # N m/A, Kt = Ke = 0.1005
+TORQUE_CONSTANT = 0.1005  # N m/A, Kt = Ke = 60 / (2 pi KV) = 0.10051, rounded as in the MJCF
 RESISTANCE = 0.15  # ohm, PROPOSED (KV95 not published; siblings 0.13-0.23 ohm)
 SUPPLY_VOLTAGE = 50.0  # V, [P] §V-A
 PEAK_CURRENT = 40.0  # A, [P] §V-A driver peak

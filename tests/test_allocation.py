@@ -1,0 +1,115 @@
+"""The torque-to-tension QP: optimality, bounds, infeasibility handling, bad input."""
+
+import numpy as np
+import pytest
+from scipy.optimize import lsq_linear
+
+from kangaroo_gym import robot
+from kangaroo_gym.allocation import TensionAllocator
+from kangaroo_gym.physics import KangarooPhysics
+
+
+@pytest.fixture(scope="module")
+def leg_G():
+    p = KangarooPhysics(variant="planar")
+    p.reset("home")
+    return p.leg_moment_arm_matrix()[:4, :3]
+
+
+def test_paper_jump_torques_are_feasible_under_the_145N_cap(leg_G):
+    alloc = TensionAllocator(4, 0.0, 145.0).solve(leg_G, np.array([9.6, 19.2, 1.4]))  # [P] §VI-A
+    assert alloc.feasible
+    np.testing.assert_allclose(-leg_G.T @ alloc.tensions, [9.6, 19.2, 1.4], atol=1e-6)
+    assert np.all(alloc.tensions <= 145.0) and np.all(alloc.tensions >= 0.0)
+
+
+def _closed_form(G, tau, f_min, f_max):
+    """Independent reference: 3 equalities, 4 unknowns -> f = f_p + a n over the 1-D null space, a clamped."""
+    A = -G.T
+    f_p = np.linalg.pinv(A) @ tau
+    n = np.linalg.svd(A)[2][-1]
+    lo, hi = -np.inf, np.inf
+    for fp_i, n_i in zip(f_p, n):
+        if abs(n_i) < 1e-12:
+            continue
+        a, b = sorted(((f_min - fp_i) / n_i, (f_max - fp_i) / n_i))
+        lo, hi = max(lo, a), min(hi, b)
+    if lo > hi:
+        return None
+    return f_p + np.clip(-(f_p @ n) / (n @ n), lo, hi) * n
+
+
+def test_solution_is_the_minimum_norm_one(leg_G):
+    rng = np.random.default_rng(0)
+    allocator = TensionAllocator(4, 0.0, 500.0)
+    checked = 0
+    for _ in range(80):
+        tau = rng.uniform(-15.0, 15.0, 3)
+        alloc = allocator.solve(leg_G, tau)
+        ref = _closed_form(leg_G, tau, 0.0, 500.0)
+        assert alloc.feasible == (ref is not None)
+        if ref is not None:
+            np.testing.assert_allclose(alloc.tensions, ref, atol=1e-5)
+            checked += 1
+    assert checked >= 20
+
+
+def test_positive_spanning_leaves_one_wire_at_its_lower_bound(leg_G):
+    """With a strictly positive null vector n, f* is orthogonal to n when unconstrained, so one f_i must be at 0."""
+    alloc = TensionAllocator(4, 0.0, 500.0).solve(leg_G, np.array([5.0, 10.0, 1.0]))
+    assert alloc.feasible and alloc.tensions.min() == pytest.approx(0.0, abs=1e-6)
+
+
+def test_unreachable_torque_returns_bounded_least_squares_and_says_so(leg_G):
+    allocator = TensionAllocator(4, 10.0, 145.0)
+    tau = np.array([60.0, 80.0, 30.0])  # far beyond what 145 N can give
+    alloc = allocator.solve(leg_G, tau)
+    assert not alloc.feasible
+    assert np.all(alloc.tensions >= 10.0 - 1e-12) and np.all(alloc.tensions <= 145.0 + 1e-12)
+    ref = lsq_linear(-leg_G.T, tau, bounds=(10.0, 145.0))
+    assert alloc.residual == pytest.approx(np.linalg.norm(-leg_G.T @ ref.x - tau), rel=1e-4)
+    assert alloc.residual > 1.0
+
+
+def test_never_out_of_bounds_on_random_problems(leg_G):
+    rng = np.random.default_rng(3)
+    allocator = TensionAllocator(4, 5.0, 145.0)
+    for _ in range(200):
+        alloc = allocator.solve(leg_G * rng.uniform(0.5, 1.5, leg_G.shape), rng.normal(0.0, 20.0, 3))
+        assert np.all(alloc.tensions >= 5.0) and np.all(alloc.tensions <= 145.0)
+        assert alloc.feasible == (alloc.residual < 1e-5)
+
+
+def test_both_legs_and_the_tail_at_once():
+    """10 wires, 7 coordinates: the six leg joints and the tail's base joint."""
+    p = KangarooPhysics(variant="planar")
+    p.reset("home")
+    cols = np.concatenate([p._leg_dof, p._tail_dof[:1]])
+    G = p.moment_arm_matrix()[:, cols]
+    tau = np.array([9.6, 19.2, 1.4, 9.6, 19.2, 1.4, 2.0])
+    alloc = TensionAllocator(10, 0.0, 450.0).solve(G, tau)
+    assert alloc.feasible
+    np.testing.assert_allclose(-G.T @ alloc.tensions, tau, atol=1e-6)
+    tail = [robot.WIRE_NAMES.index("tail_upper"), robot.WIRE_NAMES.index("tail_lower")]
+    assert alloc.tensions[tail[0]] > alloc.tensions[tail[1]]  # tail up: the upper wire pulls
+
+
+@pytest.mark.parametrize(
+    "G, tau, match",
+    [
+        (np.zeros((3, 3)), np.zeros(3), "n_wires"),
+        (np.zeros((4, 3)), np.zeros(2), "tau must have shape"),
+        (np.zeros((4, 3)), np.array([np.nan, 0, 0]), "finite"),
+        (np.full((4, 3), np.inf), np.zeros(3), "finite"),
+    ],
+)
+def test_bad_input_raises(G, tau, match):
+    with pytest.raises(ValueError, match=match):
+        TensionAllocator(4).solve(G, tau)
+
+
+def test_bad_configuration_raises():
+    with pytest.raises(ValueError, match="f_min"):
+        TensionAllocator(4, 200.0, 100.0)
+    with pytest.raises(ValueError, match="QP solver"):
+        TensionAllocator(4, solver="no-such-solver")

@@ -1,0 +1,209 @@
+"""The MJCF models: the paper's numbers, naming, stability, the wire Jacobian and positive spanning."""
+
+import itertools
+
+import mujoco
+import numpy as np
+import pytest
+
+from kangaroo_gym import robot
+from kangaroo_gym.assets import model_path
+from kangaroo_gym.physics import KangarooPhysics
+
+VARIANTS = ("planar", "3d")
+
+
+@pytest.fixture(scope="module", params=VARIANTS)
+def phys(request):
+    p = KangarooPhysics(variant=request.param)
+    p.reset("home")
+    return p
+
+
+def _subtree_mass(model, body):
+    return model.body_subtreemass[model.body(body).id]
+
+
+def test_paper_masses_and_dimensions(phys):
+    m = phys.model
+    assert phys.mass() == pytest.approx(18.5, rel=0.01)  # [P] total mass
+    for side in robot.SIDES:
+        assert _subtree_mass(m, f"{side}_thigh") == pytest.approx(1.1, rel=0.01)  # [P] leg mass
+        length = sum(abs(m.body_pos[m.body(f"{side}_{b}").id][2]) for b in ("shank", "foot"))
+        toe = m.geom_pos[m.geom(f"{side}_toe").id][0]
+        assert length + toe == pytest.approx(0.68, rel=0.01)  # [P] leg length: thigh + shank + foot
+    torso = m.geom("torso")
+    assert 2 * torso.size == pytest.approx([0.65, 0.39, 0.19], rel=0.01)  # [P] L x W x H
+    assert _subtree_mass(m, "tail_link1") == pytest.approx(1.6, rel=0.01)  # [P] tail mass
+
+
+def test_tail_parameters(phys):
+    m = phys.model
+    ids = [m.joint(n).id for n in robot.TAIL_JOINTS]
+    assert len(ids) == 8
+    assert m.jnt_stiffness[ids] == pytest.approx(10.0)  # [P] 10 Nm/rad
+    assert np.rad2deg(m.jnt_range[ids]) == pytest.approx(np.tile([-30.0, 30.0], (8, 1)))
+    links = [m.body(f"tail_link{i}").id for i in range(2, 9)]
+    assert np.linalg.norm(m.body_pos[links], axis=1) == pytest.approx(0.05)  # [P] 0.05 m links
+    assert 7 * 0.05 + 2 * m.geom_size[m.geom("tail_link8").id][1] == pytest.approx(0.4, rel=0.01)  # [P] 0.4 m
+    # Straight tail: the wires' arms are +-0.035 m at every joint ([P] tail table).
+    phys.data.qpos[phys._tail_qpos] = 0.0
+    mujoco.mj_forward(m, phys.data)
+    G = phys.moment_arm_matrix()
+    upper, lower = robot.WIRE_NAMES.index("tail_upper"), robot.WIRE_NAMES.index("tail_lower")
+    assert -G[upper, phys._tail_dof] == pytest.approx(0.035, abs=1e-6)
+    assert -G[lower, phys._tail_dof] == pytest.approx(-0.035, abs=1e-6)
+    phys.reset("home")
+
+
+def test_every_element_is_named(phys):
+    m = phys.model
+    for objtype, count in ((mujoco.mjtObj.mjOBJ_BODY, m.nbody), (mujoco.mjtObj.mjOBJ_JOINT, m.njnt),
+                           (mujoco.mjtObj.mjOBJ_TENDON, m.ntendon), (mujoco.mjtObj.mjOBJ_ACTUATOR, m.nu),
+                           (mujoco.mjtObj.mjOBJ_SITE, m.nsite), (mujoco.mjtObj.mjOBJ_GEOM, m.ngeom)):
+        names = [mujoco.mj_id2name(m, objtype, i) for i in range(1 if objtype == mujoco.mjtObj.mjOBJ_BODY else 0,
+                                                                    count)]
+        assert all(names), f"unnamed {objtype.name}"
+        assert len(set(names)) == len(names)
+
+
+def test_both_variants_share_the_wire_layout():
+    models = [mujoco.MjModel.from_xml_path(model_path(v)) for v in VARIANTS]
+    for m in models:
+        assert m.nu == 10 and m.ntendon == 10
+        assert [m.actuator(i).name for i in range(m.nu)] == [f"{w}_module" for w in robot.WIRE_NAMES]
+        assert [m.tendon(m.actuator_trnid[i, 0]).name for i in range(m.nu)] == list(robot.WIRE_NAMES)
+    a, b = models
+    np.testing.assert_array_equal(a.actuator_gainprm, b.actuator_gainprm)
+    np.testing.assert_array_equal(a.tendon_frictionloss, b.tendon_frictionloss)
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_random_tensions_raise_no_warning(variant):
+    p = KangarooPhysics(variant=variant)
+    p.reset("home")
+    rng = np.random.default_rng(0)
+    for _ in range(200):  # 2 s at 100 Hz
+        p.set_tension_command(rng.uniform(0.0, 500.0, 10))
+        p.step(10)
+    assert [w.number for w in p.data.warning] == [0] * len(p.data.warning)
+    assert np.all(np.isfinite(p.data.qpos))
+
+
+def test_home_keyframe_stands_on_the_floor(phys):
+    phys.reset("home")
+    soles = [phys.model.geom(f"{s}_sole").id for s in robot.SIDES]
+    # Feet touch (within 1 mm), nothing else does.
+    mujoco.mj_forward(phys.model, phys.data)
+    for i in range(phys.data.ncon):
+        c = phys.data.contact[i]
+        assert {c.geom1, c.geom2} & set(soles + [phys.model.geom(f"{s}_toe").id for s in robot.SIDES])
+    assert phys.torso_pitch() == pytest.approx(robot.STANDING_PITCH, abs=1e-6)
+    assert phys.leg_joint_angles() == pytest.approx(np.tile(robot.STANDING_POSTURE, 2), abs=1e-6)
+
+
+def test_moment_arm_matrix_equals_finite_differences(phys):
+    m, d = phys.model, phys.data
+    rng = np.random.default_rng(1)
+    hinge_dofs = np.concatenate([phys._leg_dof, phys._tail_dof])
+    for _ in range(5):
+        phys.reset("home")
+        d.qpos[phys._leg_qpos] += rng.uniform(-0.3, 0.3, 6)
+        d.qpos[phys._tail_qpos] = rng.uniform(-0.4, 0.4, 8)
+        mujoco.mj_forward(m, d)
+        G = phys.moment_arm_matrix()
+        q0 = d.qpos.copy()
+        h = 1e-6
+        for dof in hinge_dofs:
+            qadr = m.jnt_qposadr[m.dof_jntid[dof]]
+            lengths = []
+            for s in (+1, -1):
+                d.qpos[:] = q0
+                d.qpos[qadr] += s * h
+                mujoco.mj_kinematics(m, d)
+                mujoco.mj_comPos(m, d)
+                mujoco.mj_tendon(m, d)
+                lengths.append(phys.wire_lengths())
+            np.testing.assert_allclose(G[:, dof], (lengths[0] - lengths[1]) / (2 * h), atol=1e-7)
+        d.qpos[:] = q0
+    phys.reset("home")
+
+
+def test_tension_shortens_its_wire_and_acts_as_minus_G_transpose_f(phys):
+    m, d = phys.model, phys.data
+    rng = np.random.default_rng(2)
+    for _ in range(3):
+        phys.reset("home")
+        d.qpos[phys._leg_qpos] += rng.uniform(-0.2, 0.2, 6)
+        f = rng.uniform(0.0, 400.0, 10)
+        phys.set_tension_command(f)
+        mujoco.mj_forward(m, d)
+        G = phys.moment_arm_matrix()
+        np.testing.assert_allclose(phys.measured_tension(), f, rtol=1e-9)  # at rest: no back-EMF limit
+        np.testing.assert_allclose(d.qfrc_actuator, -G.T @ f, atol=1e-9 * 500)
+    # Each wire, pulled alone on the robot floating without gravity, gets shorter.
+    for i in range(10):
+        phys.reset("home")
+        m.opt.gravity[:] = 0.0
+        try:
+            f = np.zeros(10)
+            f[i] = 200.0
+            phys.set_tension_command(f)
+            before = phys.wire_lengths()[i]
+            phys.step(20)
+            assert phys.wire_lengths()[i] < before - 1e-4, robot.WIRE_NAMES[i]
+        finally:
+            m.opt.gravity[:] = [0.0, 0.0, -9.81]
+    phys.reset("home")
+
+
+def test_leg_wires_start_in_the_torso_and_two_are_polyarticular(phys):
+    m = phys.model
+    torso_weld = m.body_weldid[m.body("torso").id]
+    phys.reset("home")
+    G = phys.leg_moment_arm_matrix()
+    for side_index, side in enumerate(robot.SIDES):
+        poly = 0
+        for w in robot.LEG_WIRES:
+            t = m.tendon(f"{side}_{w}").id
+            first = m.wrap_objid[m.tendon_adr[t]]
+            assert m.wrap_type[m.tendon_adr[t]] == mujoco.mjtWrap.mjWRAP_SITE
+            assert m.body_weldid[m.site_bodyid[first]] == torso_weld, f"{side}_{w} does not start in the torso"
+            arms = -G[robot.WIRE_NAMES.index(f"{side}_{w}"), 3 * side_index:3 * side_index + 3]
+            poly += np.sum(np.abs(arms) > 0.01) >= 2
+        assert poly >= 2
+
+
+def _spanning(arms):
+    _, s, vt = np.linalg.svd(arms.T)
+    null = vt[-1] * np.sign(vt[-1].sum())
+    return s[-1], null.min() / np.linalg.norm(null)
+
+
+@pytest.mark.parametrize("side", robot.SIDES)
+def test_leg_moment_arms_positively_span_over_the_working_range(phys, side):
+    """Rank 3 and a strictly positive null vector on a 7^3 grid: every joint torque is reachable by pulling."""
+    m, d = phys.model, phys.data
+    k = robot.SIDES.index(side)
+    rows = [robot.WIRE_NAMES.index(f"{side}_{w}") for w in robot.LEG_WIRES]
+    worst_margin, worst_sigma = 1.0, 1.0
+    for q in itertools.product(*(np.linspace(lo, hi, 7) for lo, hi in robot.WORKING_RANGE.values())):
+        phys.reset("home")
+        d.qpos[phys._leg_qpos[3 * k:3 * k + 3]] = q
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_tendon(m, d)
+        arms = -phys.leg_moment_arm_matrix()[rows][:, 3 * k:3 * k + 3]
+        sigma, margin = _spanning(arms)
+        worst_margin, worst_sigma = min(worst_margin, margin), min(worst_sigma, sigma)
+    assert worst_sigma > 0.01  # rank 3, well conditioned (m)
+    assert worst_margin > 0.05  # strictly positive null vector
+    phys.reset("home")
+
+
+def test_standing_moment_arms_are_the_proposed_design(phys):
+    """physics.md §2 arms at the standing posture (the routing tool's target), within 3 mm."""
+    phys.reset("home")
+    target = np.array([[0.075, 0.075, 0.0], [-0.020, 0.060, 0.0], [0.050, 0.025, 0.035], [-0.065, -0.070, -0.040]])
+    arms = -phys.leg_moment_arm_matrix()[:4, :3]
+    np.testing.assert_allclose(arms, target, atol=0.003)
