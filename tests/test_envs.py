@@ -137,8 +137,9 @@ def test_sb3_subproc_vec_env():
     from stable_baselines3.common.env_util import make_vec_env
     from stable_baselines3.common.vec_env import SubprocVecEnv
 
-    venv = make_vec_env("kangaroo_gym/KangarooJump3D-v0", n_envs=2, seed=0, vec_env_cls=SubprocVecEnv,
-                        vec_env_kwargs={"start_method": "fork"})
+    # SB3's default start method (forkserver) starts fresh interpreters: the "kangaroo_gym:" prefix makes
+    # gym.make import (and so register) the package there.
+    venv = make_vec_env("kangaroo_gym:kangaroo_gym/KangarooJump3D-v0", n_envs=2, seed=0, vec_env_cls=SubprocVecEnv)
     venv.reset()
     for _ in range(40):
         obs, reward, done, infos = venv.step(np.stack([venv.action_space.sample() for _ in range(2)]))
@@ -328,8 +329,14 @@ class DivergeAt(gym.Wrapper):
         return self.env.step(action)
 
 
+@pytest.fixture
+def in_tmp_dir(tmp_path, monkeypatch):
+    """MuJoCo writes its warnings to MUJOCO_LOG.TXT in the current directory: keep that out of the repository."""
+    monkeypatch.chdir(tmp_path)
+
+
 @pytest.mark.parametrize("value", [np.nan, 1e12])
-def test_forced_divergence_truncates_cleanly(value):
+def test_forced_divergence_truncates_cleanly(value, in_tmp_dir):
     env = DivergeAt(make_planar_hop(), at=3, value=value)
     env.reset(seed=0)
     for k in range(1, 4):
@@ -345,7 +352,7 @@ def test_forced_divergence_truncates_cleanly(value):
     assert not truncated and np.isfinite(obs).all()
 
 
-def test_divergence_with_non_finite_state_and_no_mujoco_warning():
+def test_divergence_with_non_finite_state_and_no_mujoco_warning(in_tmp_dir):
     env = make_planar_hop()
     base = env.unwrapped
     env.reset(seed=0)
@@ -357,7 +364,7 @@ def test_divergence_with_non_finite_state_and_no_mujoco_warning():
 
 
 @pytest.mark.parametrize("vector", ["sync", "async"])
-def test_divergence_inside_a_vector_env(vector):
+def test_divergence_inside_a_vector_env(vector, in_tmp_dir):
     fns = [lambda: DivergeAt(make_planar_hop(), at=4), lambda: make_planar_hop()]
     envs = (gym.vector.SyncVectorEnv(fns) if vector == "sync" else gym.vector.AsyncVectorEnv(fns))
     envs.reset(seed=0)
@@ -529,3 +536,38 @@ def test_render_rgb_array():
     if out.returncode != 0 and ("EGL" in out.stderr or "OpenGL" in out.stderr or "GL" in out.stderr):
         pytest.skip(f"no headless OpenGL here: {out.stderr.strip().splitlines()[-1]}")
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
+
+
+# -- the 3D variant reads like the planar one -----------------------------------------------------------------------
+
+def test_symmetric_3d_motion_matches_the_planar_model():
+    """Both legs driven alike from the noise-free home pose: the 3D robot stays in its sagittal plane, so its torso
+    readings (heading-frame velocity, pitch, pitch rate from the IMU quaternion and gyro) match the planar ones."""
+    planar = make_planar_hop(reset_noise_scale=0.0)
+    free = gym.make("kangaroo_gym/KangarooHop3D-v0", reset_noise_scale=0.0)
+    planar.reset(seed=0)
+    free.reset(seed=0)
+    p, f = planar.unwrapped, free.unwrapped
+    for a in random_actions(8, seed=4):
+        a[4:8] = a[0:4]
+        op, *_ = planar.step(a)
+        of, *_ = free.step(a)
+        for name in ("torso_height", "torso_pitch", "torso_pitch_rate", "leg_joint_angle", "wire_length"):
+            np.testing.assert_allclose(of[f.obs_index(name)], op[p.obs_index(name)], rtol=0.05, atol=1e-2,
+                                       err_msg=name)
+        np.testing.assert_allclose(of[f.obs_index("torso_velocity")][[0, 2]], op[p.obs_index("torso_velocity")],
+                                   rtol=0.05, atol=1e-2)
+        assert abs(of[f.obs_index("torso_velocity")][1]) < 1e-6  # no sideways motion
+
+
+@pytest.mark.parametrize("env_id", PLANAR_IDS)
+def test_docstring_documents_every_observation_part(env_id):
+    env = gym.make(env_id)
+    doc = type(env.unwrapped).__doc__ + type(gym.make("kangaroo_gym/KangarooHop-v0").unwrapped).__doc__
+    for name in env.unwrapped.observation_layout:
+        assert f"`{name}`" in doc, name
+    for variant_id in (env_id, env_id.replace("-v0", "3D-v0")):
+        size = gym.make(variant_id).observation_space.shape[0]
+        assert f"({size},)" in type(env.unwrapped).__doc__, (variant_id, size)
+    for term in env.unwrapped._reward_names:
+        assert f"`{term} =" in type(env.unwrapped).__doc__, term

@@ -120,10 +120,12 @@ class KangarooEnv(gym.Env):
         self._resolve_indices()
         self._allocate_buffers()
 
-        # Action: one entry per wire (robot.WIRE_NAMES), -1 -> min_tension, +1 -> max_tension.
+        # Action: one entry per wire (robot.WIRE_NAMES), -1 -> min_tension, +1 -> max_tension. Normalized rather
+        # than the model's ctrlrange (0..4.02 N m of motor torque) because RL libraries expect [-1, 1]; the
+        # tension range is checked against that ctrlrange above, and ctrl = tension / |gear| of each module.
         self.action_space = spaces.Box(-1.0, 1.0, (m.nu,), np.float32)
-        self._ctrl_scale = np.full(m.nu, 0.5 * (self.max_tension - self.min_tension) / wire_module.GEAR)
-        self._ctrl_offset = np.full(m.nu, 0.5 * (self.max_tension + self.min_tension) / wire_module.GEAR)
+        self._ctrl_scale = 0.5 * (self.max_tension - self.min_tension) / self._gear
+        self._ctrl_offset = 0.5 * (self.max_tension + self.min_tension) / self._gear
         self.observation_space = spaces.Box(-np.inf, np.inf, (self._obs_size,), np.float32)
 
         self._width, self._height = int(width), int(height)
@@ -167,7 +169,6 @@ class KangarooEnv(gym.Env):
         self._reflected_mass = m.actuator_armature * self._gear ** 2  # kg, rotor inertia felt along each wire
         self.mass = float(m.body_subtreemass[self._torso])  # kg, the whole robot
         self.body_weight = self.mass * float(np.linalg.norm(m.opt.gravity))  # N
-        self._gravity = float(np.linalg.norm(m.opt.gravity))
         # Standing reference, from the home keyframe.
         home = mujoco.MjData(m)
         mujoco.mj_resetDataKeyframe(m, home, self._home_key)

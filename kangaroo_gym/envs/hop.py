@@ -43,26 +43,27 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
     `env.unwrapped.obs_index(name)` (a slice) or `env.unwrapped.observation_layout`, per-element labels in
     `env.unwrapped.observation_labels`. Only what the robot senses: no world position, no privileged force.
 
-    | Part                     | Size (planar / 3D) | Content                                                    | Unit      |
-    |--------------------------|--------------------|------------------------------------------------------------|-----------|
-    | `leg_joint_angle`        | 6                  | left hip, knee, ankle, right hip, knee, ankle; + = extension | rad     |
-    | `leg_joint_velocity`     | 6                  | same order                                                 | rad/s     |
-    | `tail_joint_angle`       | 8                  | base to tip; + = up                                        | rad       |
-    | `tail_joint_velocity`    | 8                  | base to tip                                                | rad/s     |
-    | `torso_height`           | 1                  | torso centre above the floor                               | m         |
-    | `torso_pitch`            | 1                  | long axis above horizontal, + = nose up                    | rad       |
-    | `torso_pitch_rate`       | 1                  | d(torso_pitch)/dt                                          | rad/s     |
-    | `torso_velocity`         | 2 / 3              | torso centre: forward, (left,) up, in the heading frame    | m/s       |
-    | `torso_orientation`      | - / 4              | IMU quaternion (w, x, y, z), world frame                   |           |
-    | `torso_angular_velocity` | - / 3              | IMU gyro, torso frame                                      | rad/s     |
-    | `wire_length`            | 10                 | spool to insertion, `wire_names` order                     | m         |
-    | `wire_velocity`          | 10                 | + = the wire lengthens                                     | m/s       |
-    | `wire_tension_measured`  | 10                 | Kt I / r from the motor current (+ noise if enabled)       | N         |
-    | `foot_contact`           | 2                  | left, right sole touch sensor (normal force)               | N         |
-    | `tail_contact`           | 1                  | sum of the eight tail-link touch sensors                   | N         |
-    | `target_speed`           | 1                  | the commanded forward speed (constant in an episode)       | m/s       |
-    | `previous_action`        | 10                 | the last (clipped) action, -1 after reset                  |           |
+    | Index planar | Index 3D | Part                     | Content                                               | Unit  |
+    |--------------|----------|--------------------------|-------------------------------------------------------|-------|
+    | 0-5          | 0-5      | `leg_joint_angle`        | left hip, knee, ankle, right hip, knee, ankle; + = extension | rad |
+    | 6-13         | 6-13     | `tail_joint_angle`       | base to tip; + = up                                   | rad   |
+    | 14-19        | 14-19    | `leg_joint_velocity`     | same order as the angles                              | rad/s |
+    | 20-27        | 20-27    | `tail_joint_velocity`    | base to tip                                           | rad/s |
+    | 28           | 28       | `torso_height`           | torso centre above the floor                          | m     |
+    | 29           | 29       | `torso_pitch`            | long axis above the horizontal, + = nose up           | rad   |
+    | 30-31        | 30-32    | `torso_velocity`         | torso centre: forward, (left,) up, heading frame      | m/s   |
+    | 32           | 33       | `torso_pitch_rate`       | d(torso_pitch)/dt                                     | rad/s |
+    | -            | 34-37    | `torso_orientation`      | IMU quaternion (w, x, y, z), world frame              |       |
+    | -            | 38-40    | `torso_angular_velocity` | IMU gyro, torso frame                                 | rad/s |
+    | 33-42        | 41-50    | `wire_length`            | spool to insertion, `wire_names` order                | m     |
+    | 43-52        | 51-60    | `wire_velocity`          | + = the wire lengthens                                | m/s   |
+    | 53-62        | 61-70    | `wire_tension_measured`  | Kt I / r from the motor current (+ noise if enabled)  | N     |
+    | 63-64        | 71-72    | `foot_contact`           | left, right sole touch sensor (normal force)          | N     |
+    | 65           | 73       | `tail_contact`           | sum of the eight tail-link touch sensors              | N     |
+    | 66           | 74       | `target_speed`           | the commanded forward speed (constant in an episode)  | m/s   |
+    | 67-76        | 75-84    | `previous_action`        | the last (clipped) action; -1 after reset             |       |
 
+    Jump and TailSit have the same layout without `target_speed` (the parts after it move down by one).
     Touch, wire and current readings are those of the last physics step's start (1 ms old), as a sensor sampled at
     that tick; joint and torso states are the integrated state.
 
