@@ -13,14 +13,14 @@ so in ``Allocation.feasible``. It never returns a tension outside the bounds.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from typing import NamedTuple
 
 import numpy as np
 import qpsolvers
 
 
-@dataclass(frozen=True)
-class Allocation:
+class Allocation(NamedTuple):
     """Result of one torque-to-tension allocation."""
 
     tensions: np.ndarray  #: (n_wires,) N, within [f_min, f_max]
@@ -65,15 +65,16 @@ class TensionAllocator:
             raise ValueError(f"G must be (n_wires={self.n_wires}, n_joints), got shape {G.shape}")
         if tau.shape != (G.shape[1],):
             raise ValueError(f"tau must have shape ({G.shape[1]},) to match G, got {tau.shape}")
-        if not (np.all(np.isfinite(G)) and np.all(np.isfinite(tau))):
+        if not math.isfinite(G.sum() + tau.sum()):  # any NaN or inf makes the sum non-finite
             raise ValueError("G and tau must be finite (got NaN or inf)")
         A = -G.T
         f = qpsolvers.solve_qp(self._eye, self._zeros, A=A, b=tau, lb=self.f_min, ub=self.f_max,
                                solver=self.solver)
         if f is not None:
-            f = np.clip(f, self.f_min, self.f_max)
-            residual = float(np.linalg.norm(A @ f - tau))
-            if residual <= self.tolerance * max(1.0, float(np.linalg.norm(tau))):
+            np.minimum(np.maximum(f, self.f_min, out=f), self.f_max, out=f)
+            r = A @ f - tau
+            residual = math.sqrt(r @ r)
+            if residual <= self.tolerance * max(1.0, math.sqrt(tau @ tau)):
                 return Allocation(f, True, residual)
         return self._least_squares(A, tau)
 

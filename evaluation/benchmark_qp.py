@@ -1,0 +1,69 @@
+"""Benchmark of the torque-to-tension QP (kangaroo_gym.allocation), as the baseline controller calls it.
+
+Prints the median time per solve for one leg's 4-wire QP and the 10-wire whole-body QP (feasible and infeasible
+torques separately, and the bare qpsolvers call measured in the same run), and which backend ran.
+Target: under 20 us for the 4-wire QP (issue 2). Figures, not assertions: these machines are shared and noisy.
+
+    python -m evaluation.benchmark_qp [--n 2000] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numpy as np
+import qpsolvers
+
+from kangaroo_gym.allocation import TensionAllocator
+from kangaroo_gym.physics import KangarooPhysics
+
+
+def _median_us(fn, taus):
+    times = np.empty(len(taus))
+    for i, tau in enumerate(taus):
+        t0 = time.perf_counter()
+        fn(tau)
+        times[i] = time.perf_counter() - t0
+    return float(np.median(times) * 1e6)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--n", type=int, default=2000, help="solves per case")
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args(argv)
+    phys = KangarooPhysics(variant="planar")
+    phys.reset("home")
+    rng = np.random.default_rng(0)
+    leg = phys.leg_moment_arm_matrix()[:4, :3]
+    cols = np.concatenate([phys._leg_dof, phys._tail_dof[:1]])
+    body = phys.moment_arm_matrix()[:, cols]
+    out = {}
+    for name, G, n_wires in (("leg_4_wires", leg, 4), ("whole_body_10_wires", body, 10)):
+        allocator = TensionAllocator(n_wires, 0.0, 450.0)
+        taus = rng.normal(0.0, 10.0, (4 * args.n, G.shape[1]))
+        feasible = np.array([allocator.solve(G, tau).feasible for tau in taus])
+        eye, zeros = np.eye(n_wires), np.zeros(n_wires)
+        lb, ub = np.zeros(n_wires), np.full(n_wires, 450.0)
+        raw = _median_us(lambda tau: qpsolvers.solve_qp(eye, zeros, A=-G.T, b=tau, lb=lb, ub=ub,
+                                                        solver=allocator.solver), taus[feasible][: args.n])
+        out[name] = {
+            "backend": allocator.solver,
+            "median_us_feasible": _median_us(lambda tau: allocator.solve(G, tau), taus[feasible][: args.n]),
+            "median_us_infeasible": _median_us(lambda tau: allocator.solve(G, tau), taus[~feasible][: args.n]),
+            "median_us_raw_solve_qp": raw,
+        }
+    if args.json:
+        print(json.dumps(out))
+    else:
+        for name, r in out.items():
+            print(f"{name:20s} backend {r['backend']}: median {r['median_us_feasible']:5.1f} us per feasible solve, "
+                  f"{r['median_us_infeasible']:5.1f} us when infeasible (least-squares fallback); the bare "
+                  f"qpsolvers.solve_qp call alone: {r['median_us_raw_solve_qp']:5.1f} us")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
