@@ -48,14 +48,10 @@ def plot_tail_bend(run: dict, path: Path) -> Path:
     res = run["result"]
     fig, (ax0, ax1) = plt.subplots(1, 2, figsize=(11, 4.2))
     for name, case in res["constant"].items():
-        angles = np.deg2rad(np.asarray(case["joint_angles_deg"]))
-        # Reconstruct the tail's shape in its base frame from the joint angles.
-        heading = -np.pi + np.cumsum(-angles)
-        x = np.concatenate([[0.0], np.cumsum(0.05 * np.cos(heading))])
-        z = np.concatenate([[0.0], np.cumsum(-0.05 * np.sin(heading))])
-        ax0.plot(x, z, marker=".", label=f"{name} ({case['upper_N']:.0f}/{case['lower_N']:.0f} N)")
+        xz = np.asarray(case["points_xz_m"])
+        ax0.plot(xz[:, 0], xz[:, 1], marker=".", label=f"{name} ({case['upper_N']:.0f}/{case['lower_N']:.0f} N)")
     ax0.set_aspect("equal")
-    ax0.set_xlabel("x (m, base frame, gravity ignored in the sketch)")
+    ax0.set_xlabel("x (m, from the tail base; the robot faces +x)")
     ax0.set_ylabel("z (m)")
     ax0.legend(fontsize=7)
     ax0.set_title("tail shape at constant tensions (upper/lower)")

@@ -60,7 +60,11 @@ class TailRig:
     def shape(self) -> dict:
         angles = self.phys.tail_joint_angles()
         tip = self.tip_position()
+        d = self.phys.data
+        base = d.xpos[self._base_body]
+        points = [d.xpos[self.model.body(f"tail_link{i}").id] - base for i in range(1, 9)] + [tip]
         return {
+            "points_xz_m": [[float(p[0]), float(p[2])] for p in points],
             "tip_dx_m": float(tip[0]),
             "tip_dz_m": float(tip[2]),
             "joint_angles_deg": [float(a) for a in np.rad2deg(angles)],
@@ -69,8 +73,10 @@ class TailRig:
         }
 
 
-def run_tail_bend(variant: str = "planar", sine_mean: float = 60.0, sine_amplitude: float = 50.0,
-                  sine_frequency: float = 1.0, sine_duration: float = 5.0) -> dict:
+def run_tail_bend(variant: str = "planar", sine_mean: float = 40.0, sine_amplitude: float = 25.0,
+                  sine_frequency: float = 0.5, sine_duration: float = 10.0) -> dict:
+    """Constant cases, the stiffness comparison and anti-phase sinusoids (upper = mean + A sin wt, lower = mean -
+    A sin wt; defaults PROPOSED: the paper gives no values). The first two drive periods are the transient."""
     rig = TailRig(variant)
     constant = {name: {"upper_N": up, "lower_N": low, **rig.settle(up, low)} for name, up, low in CONSTANT_CASES}
     # Stiffness: tip drop caused by an extra downward tip load, relaxed versus co-contracted.
@@ -97,14 +103,21 @@ def run_tail_bend(variant: str = "planar", sine_mean: float = 60.0, sine_amplitu
         commands.append(command[[UPPER, LOWER]].copy())
     t_arr, z_arr = np.asarray(t_series), np.asarray(tip_z)
     period = 1.0 / sine_frequency
-    cycles = []
-    for c in range(1, int(sine_duration * sine_frequency)):  # skip the first (transient) cycle
+    cycles, crossings = [], []
+    steady = t_arr >= 2 * period  # skip the first two (transient) cycles
+    z_mean = float(z_arr[steady].mean())
+    for c in range(2, int(round(sine_duration * sine_frequency))):
         window = (t_arr >= c * period) & (t_arr < (c + 1) * period)
         cycles.append(float(z_arr[window].max() - z_arr[window].min()))
+        above = z_arr[window] > z_mean
+        crossings.append(int(np.count_nonzero(above[1:] != above[:-1])))
+    # Stable up-down oscillation: one rise and one fall per drive period (two mean crossings), the same swing every
+    # cycle (within 10 %), and a visible swing (> 2 cm).
     sinusoid = {
         "mean_N": sine_mean, "amplitude_N": sine_amplitude, "frequency_Hz": sine_frequency,
-        "tip_z_peak_to_peak_m_per_cycle": cycles,
-        "stable": bool(len(cycles) >= 2 and np.ptp(cycles) < 0.1 * np.mean(cycles) and np.mean(cycles) > 0.02),
+        "tip_z_peak_to_peak_m_per_cycle": cycles, "mean_crossings_per_cycle": crossings,
+        "stable": bool(len(cycles) >= 2 and all(c == 2 for c in crossings)
+                       and np.ptp(cycles) < 0.1 * np.mean(cycles) and np.mean(cycles) > 0.02),
     }
     return {
         "result": {"experiment": "tail-bend", "variant": variant, "constant": constant, "stiffness": stiffness,
