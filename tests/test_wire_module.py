@@ -123,3 +123,37 @@ def test_physics_reports_module_quantities_consistently():
     assert np.all(current <= wm.PEAK_CURRENT + 1e-9) and np.all(current >= 0.0)
     # The robot is accelerating its legs: the actual tension differs from the measured one by inertia + friction.
     assert np.max(np.abs(p.actual_tension() - p.measured_tension())) > 1.0
+
+
+def test_command_delay_postpones_the_tension():
+    """The optional transport delay (MuJoCo's native actuator delay): a step in the command reaches the wire later."""
+    from kangaroo_gym.model import build_model
+
+    delay = 0.005
+    for d_s, expect_zero_until in ((0.0, 0), (delay, 4)):
+        p = KangarooPhysics(build_model("planar", command_delay=d_s))
+        p.reset("home")
+        command = np.zeros(10)
+        command[0] = 300.0
+        p.set_tension_command(command)
+        seen = []
+        for _ in range(10):
+            p.step()
+            seen.append(p.measured_tension()[0])
+        seen = np.asarray(seen)
+        # No delay: the first step already pulls. With 5 ms at 1 ms steps: nothing for the first steps, then 300 N.
+        assert np.all(seen[:expect_zero_until] < 1.0)
+        assert seen[-1] == pytest.approx(300.0, rel=1e-6)
+        if d_s == 0.0:
+            assert seen[0] == pytest.approx(300.0, rel=1e-6)
+
+
+def test_bad_model_options_raise():
+    from kangaroo_gym.model import build_model
+
+    with pytest.raises(ValueError, match="command_delay"):
+        build_model("planar", command_delay=-0.001)
+    with pytest.raises(ValueError, match="unknown model variant"):
+        build_model("quadruped")
+    with pytest.raises(ValueError, match="timestep"):
+        build_model("planar", timestep=0.01)
