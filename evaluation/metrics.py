@@ -1,0 +1,133 @@
+"""Episode metrics of the kangaroo tasks, defined once for the evaluation harness and for training callbacks.
+
+An episode is recorded step by step with ``EpisodeRecorder.add(reward, info)`` (the ``info`` of ``env.step``);
+``EpisodeRecorder.metrics()`` returns a flat dict of floats:
+
+  return                  sum of rewards
+  length                  control steps
+  duration_s              simulated time (s)
+  success                 1.0 if ``info["is_success"]`` at the last step, else 0.0
+  fell                    1.0 if the episode terminated (a fall), else 0.0 (truncation: time limit or divergence)
+  peak_wire_tension_N     largest tension any wire delivered (``info["wire_tension"]``, actual tension)
+  electrical_energy_J     energy drawn from the supply: sum of max(0, electrical power) x dt (no regeneration)
+Hop (when ``info`` has ``hop_count``):
+  hop_count               hops counted by the env (a flight of at least min_flight_time ending in a touchdown)
+  hop_rate_per_s          hop_count / duration_s
+  mean_speed_m_s          mean forward speed of the centre of mass (mean of ``info["forward_speed"]``)
+  speed_error_m_s         |mean_speed - target_speed|
+  cost_of_transport       ``info["cost_of_transport"]`` at the last step (electrical energy / (m g distance))
+Jump (``apex_height``):   apex_height_m (highest torso rise while airborne), flight_time_s
+TailSit (``tail_load_fraction``): tail_load_fraction (mean over the last ``hold`` s of the episode),
+                          peak_contact_force_N (largest total ground force, every physics step)
+
+``count_hops`` gives the hop count of a contact time series by the env's own rule, so that a recorded or
+synthetic trajectory can be checked against it.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+#: Metrics shown by default in the harness table, per task (the common ones first).
+COMMON_METRICS = ("return", "success", "length", "duration_s", "peak_wire_tension_N", "electrical_energy_J")
+TASK_METRICS = {
+    "hop": ("hop_count", "mean_speed_m_s", "speed_error_m_s", "cost_of_transport"),
+    "jump": ("apex_height_m", "flight_time_s"),
+    "tailsit": ("tail_load_fraction", "peak_contact_force_N"),
+}
+
+
+def task_of(info: dict[str, Any]) -> str:
+    """Task name ("hop", "jump", "tailsit" or "") from the keys of an env ``info``."""
+    if "hop_count" in info:
+        return "hop"
+    if "apex_height" in info:
+        return "jump"
+    if "tail_load_fraction" in info:
+        return "tailsit"
+    return ""
+
+
+def count_hops(airborne: np.ndarray, dt: float, min_flight_time: float = 0.05) -> int:
+    """Hops in a boolean series (True = no robot-floor contact) sampled every ``dt`` s: flights of at least
+    ``min_flight_time`` that end in a touchdown (a flight still going at the end does not count), the rule of
+    ``KangarooHopEnv``."""
+    hops, flight = 0, 0.0
+    for up in np.asarray(airborne, bool):
+        if up:
+            flight += dt
+        else:
+            if flight >= min_flight_time - 1e-12:
+                hops += 1
+            flight = 0.0
+    return hops
+
+
+class EpisodeRecorder:
+    """Collects one episode's rewards and infos and turns them into metrics (see the module docstring).
+
+    Args:
+        dt: control period (s) of the env.
+        hold: window (s) at the end of the episode over which TailSit's tail load fraction is averaged.
+    """
+
+    def __init__(self, dt: float, hold: float = 1.0):
+        self.dt = float(dt)
+        self.hold = float(hold)
+        self.rewards: list[float] = []
+        self.infos: list[dict[str, Any]] = []
+        self.terminated = False
+
+    def add(self, reward: float, info: dict[str, Any], terminated: bool = False) -> None:
+        self.rewards.append(float(reward))
+        self.infos.append(info)
+        self.terminated = self.terminated or bool(terminated)
+
+    def metrics(self) -> dict[str, float]:
+        infos = self.infos
+        n = len(infos)
+        out = {"return": float(np.sum(self.rewards)), "length": float(n), "duration_s": n * self.dt,
+               "success": 0.0, "fell": float(self.terminated), "peak_wire_tension_N": 0.0,
+               "electrical_energy_J": 0.0}
+        if n == 0:
+            return out
+        last = infos[-1]
+        out["success"] = float(bool(last.get("is_success", False)))
+        if "wire_tension" in last:
+            out["peak_wire_tension_N"] = float(max(np.max(i["wire_tension"]) for i in infos))
+        if "electrical_power" in last:
+            out["electrical_energy_J"] = float(sum(max(0.0, i["electrical_power"]) for i in infos) * self.dt)
+        task = task_of(last)
+        if task == "hop":
+            out["hop_count"] = float(last["hop_count"])
+            out["hop_rate_per_s"] = out["hop_count"] / out["duration_s"]
+            speed = float(np.mean([i["forward_speed"] for i in infos]))
+            out["mean_speed_m_s"] = speed
+            out["speed_error_m_s"] = abs(speed - float(last["target_speed"]))
+            out["cost_of_transport"] = float(last["cost_of_transport"])
+        elif task == "jump":
+            out["apex_height_m"] = float(max(i["apex_height"] for i in infos))
+            out["flight_time_s"] = float(last.get("flight_time", 0.0))
+        elif task == "tailsit":
+            window = max(1, int(round(self.hold / self.dt)))
+            out["tail_load_fraction"] = float(np.mean([i["tail_load_fraction"] for i in infos[-window:]]))
+            out["peak_contact_force_N"] = float(last["peak_contact_force"])
+        return out
+
+
+def summarize(episodes: list[dict[str, float]]) -> dict[str, dict[str, float]]:
+    """Mean and standard deviation of every metric over episodes (non-finite values are left out of both; ``n``
+    says how many finite values there were)."""
+    keys = []
+    for ep in episodes:
+        keys += [k for k, v in ep.items() if isinstance(v, (int, float)) and k not in keys]
+    out = {}
+    for k in keys:
+        values = np.array([ep[k] for ep in episodes if k in ep], dtype=float)
+        finite = values[np.isfinite(values)]
+        out[k] = {"mean": float(finite.mean()) if finite.size else math.nan,
+                  "std": float(finite.std()) if finite.size else math.nan, "n": int(finite.size)}
+    return out

@@ -1,0 +1,116 @@
+"""The policy interface shared by the analytic controllers: stable-baselines3's ``predict`` on one or many envs.
+
+A controller is built from an env (only its model variant, observation layout, control period and tension range
+are read, at construction) and then maps observations to actions like a trained policy:
+
+    action, state = controller.predict(obs, state=None, episode_start=None, deterministic=True)
+
+``obs`` is one observation (``(n_obs,)``) or a batch (``(n_envs, n_obs)``, e.g. from a vector env). The internal
+state of a controller (phase, time in the episode, last stance duration...) lives in ``state``: one dict per env,
+a list of them for a batch. Pass back the returned ``state`` on the next call; ``state=None`` or
+``episode_start[i] = True`` starts env ``i`` afresh. ``state[i]["phase"]`` names the current phase (a string) and
+``state[i]["phase_id"]`` its index in ``controller.PHASES`` so that plots can show it.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from .. import robot
+from ..allocation import TensionAllocator
+from .kinematics import Kinematics, ObservationReader
+
+
+class KangarooController:
+    """Base class: observation bookkeeping, own kinematics, the QP, and tension -> action.
+
+    Args:
+        env: a kangaroo env (any wrapper around a ``KangarooEnv``); read at construction only.
+        max_tension: upper bound (N) of the QP for the leg wires.
+        min_tension: lower bound (N) of the QP; None = the env's ``min_tension`` (the pretension, 10 N).
+    """
+
+    PHASES: tuple[str, ...] = ()
+
+    def __init__(self, env: gym.Env, max_tension: float = 450.0, min_tension: float | None = None):
+        base = env.unwrapped
+        self.variant = base.variant
+        self.dt = float(base.dt)  # s, control period
+        self.env_min_tension = float(base.min_tension)
+        self.env_max_tension = float(base.max_tension)
+        self.reader = ObservationReader(base.observation_layout)
+        self.kin = Kinematics(self.variant, self.reader)
+        lo = self.env_min_tension if min_tension is None else float(min_tension)
+        hi = min(float(max_tension), self.env_max_tension)
+        if not lo < hi:
+            raise ValueError(f"need min_tension < max_tension (after the env's cap {self.env_max_tension} N), "
+                             f"got {lo} and {hi}")
+        self.min_tension, self.max_tension = lo, hi
+        self.allocator = TensionAllocator(len(robot.LEG_WIRES), lo, hi)
+        self.mass = self.kin.mass
+        self.gravity = self.kin.gravity
+
+    # -- SB3 interface ------------------------------------------------------------------------------------------------
+
+    def predict(self, obs, state=None, episode_start=None, deterministic: bool = True):
+        """Action(s) for observation(s); see the module docstring. ``deterministic`` is accepted and ignored."""
+        obs = np.asarray(obs, dtype=np.float64)
+        if obs.ndim == 1:
+            st = state[0] if isinstance(state, (list, tuple)) else state
+            start = bool(np.asarray(episode_start).reshape(-1)[0]) if episode_start is not None else False
+            if st is None or start:
+                st = self.initial_state()
+            return self._act(obs, st).astype(np.float32), st
+        if obs.ndim != 2:
+            raise ValueError(f"obs must be (n_obs,) or (n_envs, n_obs), got shape {obs.shape}")
+        n = obs.shape[0]
+        states = list(state) if state is not None else [None] * n
+        if len(states) != n:
+            raise ValueError(f"got {len(states)} states for {n} observations")
+        starts = np.zeros(n, bool) if episode_start is None else np.asarray(episode_start, bool).reshape(n)
+        actions = np.zeros((n, len(robot.WIRE_NAMES)), np.float32)
+        for i in range(n):
+            if states[i] is None or starts[i]:
+                states[i] = self.initial_state()
+            actions[i] = self._act(obs[i], states[i])
+        return actions, states
+
+    def initial_state(self) -> dict[str, Any]:
+        """A fresh per-episode state."""
+        phase = self.PHASES[0] if self.PHASES else ""
+        return {"t": 0.0, "phase": phase, "phase_id": 0, "phase_time": 0.0, "qp_feasible": True}
+
+    def _act(self, obs: np.ndarray, state: dict[str, Any]) -> np.ndarray:
+        """Action (10,) for one observation; updates ``state`` in place."""
+        raise NotImplementedError
+
+    # -- helpers -------------------------------------------------------------------------------------------------------
+
+    def _set_phase(self, state: dict[str, Any], phase: str) -> None:
+        if state["phase"] != phase:
+            state["phase"] = phase
+            state["phase_id"] = self.PHASES.index(phase)
+            state["phase_time"] = 0.0
+
+    def _advance(self, state: dict[str, Any]) -> None:
+        state["t"] += self.dt
+        state["phase_time"] += self.dt
+
+    def leg_tensions(self, torques: np.ndarray, allocator: TensionAllocator | None = None) -> tuple[np.ndarray, bool]:
+        """Wire tensions (8,) N for the six leg joint torques (N m, ``robot.LEG_JOINT_NAMES``) at the posed state."""
+        allocator = allocator or self.allocator
+        out = np.zeros(8)
+        feasible = True
+        for side in range(2):
+            result = allocator.solve(self.kin.leg_moment_arm_matrix(side), torques[3 * side:3 * side + 3])
+            out[4 * side:4 * side + 4] = result.tensions
+            feasible &= result.feasible
+        return out, bool(feasible)
+
+    def tension_to_action(self, tensions: np.ndarray) -> np.ndarray:
+        """Commanded tensions (10,) N -> env action in [-1, 1]."""
+        a = 2.0 * (np.asarray(tensions, float) - self.env_min_tension) / (self.env_max_tension - self.env_min_tension) - 1.0
+        return np.clip(a, -1.0, 1.0)

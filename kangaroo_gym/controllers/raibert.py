@@ -1,0 +1,179 @@
+"""Raibert hopping with energy shaping for the kangaroo robot (physics.md §5; [P] §III-C).
+
+Both legs in phase, one virtual leg from the centre of mass c to the contact point p of each foot (a point on the
+sole ``contact_along`` m ahead of the ankle: with the 0.034 m heel arm the ankle cannot hold the ground force at
+the toe, so the centre of pressure is kept near the ankle, docs/analysis.md).
+
+- Phases: ``"flight"`` -> ``"stance"`` when the summed foot touch force exceeds ``touchdown_force``;
+  ``"stance"`` -> ``"flight"`` when it drops below it again after ``min_stance_time``, or when the virtual leg is
+  back at ``rest_length`` while extending. ``state["stance_time"]`` = T_s, the duration of the last stance.
+- Stance: ground force per leg ``F = ([k (l0 - l) - b dl/dt + u_E] e + F_pitch e_perp) / 2``, e the unit vector
+  p -> c, ``k = m (pi / T_s*)^2``; energy shaping ``u_E = sat(K_E (E* - E))`` during decompression only, with
+  ``E = m|dc/dt|^2/2 + m g c_z + k (l0 - l)^2/2`` and ``E* = m g h* + m v*^2/2`` (h* = ``apex_height`` + l0);
+  pitch servo ``M = -k_phi (phi - phi*) - d_phi dphi/dt`` as a force perpendicular to the leg, ``F_pitch = M / l``
+  (the moment about the COM), plus the tail. Joint torques ``tau = -J_p^T F``.
+- Flight (CG-print): foot target relative to the COM ``x_f = v T_s / 2 + k_v (v - v*)``,
+  ``z_f = -sqrt(l_td^2 - x_f^2)``, tracked by a task-space PD on (x, z, foot angle) through ``J^T``.
+- Tail: the paper's tail wrench ``J_tail^T f_tail``: a vertical force ``f_tail = M_tail / r`` at the tail's centre,
+  ``r`` its horizontal distance from the tail base, realised by the difference of the two tail tensions over the
+  tail's moment arms; ``M_tail = -k_tail (phi - phi*) - d_tail dphi/dt``.
+- Tensions: the QP per leg (``max_tension``, 450 N by default, the paper's simulation cap).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from .base import KangarooController
+
+#: Foot-angle row of the foot-point task: d(foot pitch)/d(hip, knee, ankle) in the sagittal plane
+#: (foot pitch = torso pitch - hip + knee - ankle, from the joint axes of envs_assets/parts/leg.xml).
+_FOOT_ANGLE_ROW = np.array([-1.0, 1.0, -1.0])
+
+
+class RaibertHopper(KangarooController):
+    """Raibert hopper for KangarooHop (see the module docstring for the control law).
+
+    Args:
+        env: a KangarooHop env (reads ``target_speed`` from the observation; other envs: ``target_speed`` arg).
+        target_speed: forward speed (m/s) used when the observation has no ``target_speed`` part.
+        stance_time: T_s* (s), the desired stance duration that sets the leg stiffness k = m (pi / T_s*)^2.
+        rest_length: l0 (m), virtual leg length at touchdown and lift-off.
+        damping: b (N s/m) of the virtual leg.
+        apex_height: h* - l0 (m), the COM height above the rest leg length at the flight apex.
+        energy_gain: K_E (1/m, N per J), with saturation ``energy_force_max`` (N).
+        pitch_target: phi* (rad); pitch_kp (N m/rad), pitch_kd (N m s/rad).
+        speed_gain: k_v (s) of the foot placement; foot_kp (N/m), foot_kd (N s/m), foot_angle_kp (N m/rad),
+            foot_angle_kd of the flight task-space PD.
+        tail_kp, tail_kd: pitch gains of the tail wrench (N m/rad, N m s/rad); tail_cocontraction (N): base
+            tension of both tail wires.
+        contact_along: centre of pressure on the sole (m ahead of the ankle).
+        touchdown_force: summed foot touch force (N) of touchdown / lift-off.
+        min_stance_time: shortest stance (s) before a lift-off can be detected.
+        max_tension: QP cap (N) of the leg wires.
+    """
+
+    PHASES = ("flight", "stance")
+
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.2, rest_length: float = 0.50,
+                 damping: float = 60.0, apex_height: float = 0.06, energy_gain: float = 20.0,
+                 energy_force_max: float = 300.0, pitch_target: float | None = None, pitch_kp: float = 150.0,
+                 pitch_kd: float = 15.0, speed_gain: float = 0.05, foot_kp: float = 1500.0, foot_kd: float = 60.0,
+                 foot_angle_kp: float = 3.0, foot_angle_kd: float = 0.1, tail_kp: float = 0.0,
+                 tail_kd: float = 0.0, tail_cocontraction: float = 30.0, contact_along: float = 0.03,
+                 touchdown_force: float = 20.0, min_stance_time: float = 0.05, max_tension: float = 450.0):
+        super().__init__(env, max_tension=max_tension)
+        base = env.unwrapped
+        self.default_target_speed = float(target_speed)
+        self.stance_time = float(stance_time)
+        self.stiffness = self.mass * (math.pi / self.stance_time) ** 2  # N/m, both legs together
+        self.rest_length = float(rest_length)
+        self.damping = float(damping)
+        self.apex_height = float(apex_height)
+        self.energy_gain = float(energy_gain)
+        self.energy_force_max = float(energy_force_max)
+        self.pitch_target = float(base.standing_pitch if pitch_target is None else pitch_target)
+        self.pitch_kp, self.pitch_kd = float(pitch_kp), float(pitch_kd)
+        self.speed_gain = float(speed_gain)
+        self.foot_kp, self.foot_kd = float(foot_kp), float(foot_kd)
+        self.foot_angle_kp, self.foot_angle_kd = float(foot_angle_kp), float(foot_angle_kd)
+        self.tail_kp, self.tail_kd = float(tail_kp), float(tail_kd)
+        self.tail_cocontraction = float(tail_cocontraction)
+        self.contact_along = float(contact_along)
+        self.touchdown_force = float(touchdown_force)
+        self.min_stance_time = float(min_stance_time)
+        self._has_target = "target_speed" in self.reader.layout
+
+    def initial_state(self) -> dict[str, Any]:
+        state = super().initial_state()
+        # The episode starts standing on the ground: a stance whose "last stance" is the desired one.
+        state.update(phase="stance", phase_id=1, stance_time=self.stance_time, hops=0, energy=0.0)
+        return state
+
+    # -- control law ---------------------------------------------------------------------------------------------------
+
+    def _act(self, obs: np.ndarray, state: dict[str, Any]) -> np.ndarray:
+        kin, r = self.kin, self.reader
+        kin.pose(obs)
+        v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
+        com = kin.com()
+        com_vel = kin.com_velocity()
+        pitch = r.scalar(obs, "torso_pitch")
+        pitch_rate = r.scalar(obs, "torso_pitch_rate")
+        foot_force = float(np.sum(r(obs, "foot_contact")))
+        points = [kin.foot_point(s, self.contact_along) for s in range(2)]
+        p = 0.5 * (points[0] + points[1])
+        leg = com - p
+        leg[1] = 0.0
+        length = float(np.linalg.norm(leg))
+        e = leg / max(length, 1e-6)
+        p_vel = 0.5 * (kin.point_velocity(0, points[0]) + kin.point_velocity(1, points[1]))
+        length_rate = float(e @ (com_vel - p_vel))
+
+        # Phase logic.
+        if state["phase"] == "flight":
+            if foot_force > self.touchdown_force and state["phase_time"] > 0.02:
+                self._set_phase(state, "stance")
+        else:
+            done = state["phase_time"] >= self.min_stance_time and (
+                foot_force < self.touchdown_force
+                or (length >= self.rest_length and length_rate > 0.0 and state["phase_time"] > 0.5 * self.stance_time))
+            if done:
+                state["stance_time"] = state["phase_time"]
+                state["hops"] += 1
+                self._set_phase(state, "flight")
+
+        pitch_moment = -self.pitch_kp * (pitch - self.pitch_target) - self.pitch_kd * pitch_rate
+        if state["phase"] == "stance":
+            compression = self.rest_length - length
+            energy = (0.5 * self.mass * float(com_vel @ com_vel) + self.mass * self.gravity * com[2]
+                      + 0.5 * self.stiffness * compression * compression)
+            energy_target = (self.mass * self.gravity * (self.rest_length + self.apex_height)
+                             + 0.5 * self.mass * v_target * v_target)
+            state["energy"] = energy
+            u_energy = 0.0
+            if length_rate > 0.0:  # decompression
+                u_energy = float(np.clip(self.energy_gain * (energy_target - energy), 0.0, self.energy_force_max))
+            axial = self.stiffness * compression - self.damping * length_rate + u_energy
+            axial = max(axial, 0.0)  # the ground only pushes
+            e_perp = np.array([e[2], 0.0, -e[0]])  # e turned by -90 deg about y: a force along it pitches nose-up
+            force = axial * e + (pitch_moment / max(length, 0.2)) * e_perp
+            tau = np.zeros(6)
+            for s in range(2):
+                J = kin.point_jacobian(s, points[s])
+                tau[3 * s:3 * s + 3] = -J.T @ (0.5 * force)
+        else:
+            v = float(com_vel[0])
+            x_f = v * state["stance_time"] / 2.0 + self.speed_gain * (v - v_target)
+            x_f = float(np.clip(x_f, -0.6 * self.rest_length, 0.6 * self.rest_length))
+            z_f = -math.sqrt(self.rest_length ** 2 - x_f ** 2)
+            tau = np.zeros(6)
+            for s in range(2):
+                rel = points[s] - com
+                rel_vel = kin.point_velocity(s, points[s]) - com_vel
+                fx = self.foot_kp * (x_f - rel[0]) - self.foot_kd * rel_vel[0]
+                fz = self.foot_kp * (z_f - rel[2]) - self.foot_kd * rel_vel[2]
+                J = kin.point_jacobian(s, points[s])
+                angle = kin.foot_pitch(s)
+                angle_rate = float(_FOOT_ANGLE_ROW @ kin.leg_velocities()[3 * s:3 * s + 3]) - pitch_rate
+                m_foot = -self.foot_angle_kp * angle - self.foot_angle_kd * angle_rate
+                tau[3 * s:3 * s + 3] = J[0] * fx + J[2] * fz + _FOOT_ANGLE_ROW * m_foot
+
+        tensions = np.zeros(10)
+        tensions[:8], state["qp_feasible"] = self.leg_tensions(tau)
+        tensions[8:] = self._tail_tensions(pitch, pitch_rate)
+        self._advance(state)
+        return self.tension_to_action(tensions)
+
+    def _tail_tensions(self, pitch: float, pitch_rate: float) -> np.ndarray:
+        """Tail (upper, lower) tensions (N) for the pitch moment of the tail wrench."""
+        moment = -self.tail_kp * (pitch - self.pitch_target) - self.tail_kd * pitch_rate  # N m on the torso, nose-up
+        # Pulling the lower wire swings the tail down, which pitches the torso nose-up: 8 joints x 0.035 m arm.
+        difference = moment / 0.035
+        upper = self.tail_cocontraction + max(-difference, 0.0)
+        lower = self.tail_cocontraction + max(difference, 0.0)
+        return np.clip([upper, lower], self.env_min_tension, self.max_tension)
