@@ -9,8 +9,8 @@ For KangarooHop-v0, KangarooHop3D-v0 and, as the reference, Gymnasium's Hopper-v
            of ``mj_step`` calls per control step, no Python around it.
 
 ratio = env control steps per second / physics control steps per second. Resets are not timed (episodes of
-random actions are short: timing resets would measure ``reset()``, not ``step()``). Every repeat runs env and
-physics back to back and the median of the per-repeat figures is printed, because the machine is shared.
+random actions are short: timing resets would measure ``reset()``, not ``step()``). Env and physics take turns
+episode by episode, so that both see the same load on a shared machine, and the median over repeats is printed.
 
     python -m evaluation.benchmark_env                 # table
     python -m evaluation.benchmark_env --json          # {"kangaroo_gym/KangarooHop-v0": {"env_steps_per_s": ..,
@@ -56,35 +56,32 @@ def _record(env: gym.Env, actions: np.ndarray, seed: int):
     return ctrls, segments
 
 
-def _time_env(env: gym.Env, actions: np.ndarray, seed: int) -> float:
-    """Seconds spent in env.step over all actions (resets excluded)."""
+def _time_interleaved(env: gym.Env, actions: np.ndarray, seed: int, ctrls: np.ndarray, segments,
+                      physics_data: mujoco.MjData) -> tuple[float, float]:
+    """Seconds in env.step and in the bare physics loop, episode by episode in turns, so that both see the same
+    load on a shared machine. Resets (env.reset, mj_setState) are not timed."""
+    base = env.unwrapped
+    model, frame_skip = base.model, base.frame_skip
+    ctrl, mj_step, step = physics_data.ctrl, mujoco.mj_step, env.step
+    env_time = physics_time = 0.0
     env.reset(seed=seed)
-    elapsed, start = 0.0, time.perf_counter()
-    step = env.step
-    for action in actions:
-        _, _, terminated, truncated, _ = step(action)
-        if terminated or truncated:
-            elapsed += time.perf_counter() - start
-            env.reset()
-            start = time.perf_counter()
-    return elapsed + time.perf_counter() - start
-
-
-def _time_physics(model: mujoco.MjModel, ctrls: np.ndarray, segments, frame_skip: int) -> float:
-    """Seconds of the bare physics loop over the same segments and controls."""
-    data = mujoco.MjData(model)
-    ctrl, step = data.ctrl, mujoco.mj_step
-    elapsed = 0.0
     for begin, end, state in segments:
-        mujoco.mj_setState(model, data, state, _STATE)
-        mujoco.mj_forward(model, data)
-        segment = ctrls[begin:end]
+        episode = actions[begin:end]
         start = time.perf_counter()
-        for c in segment:
+        for action in episode:
+            step(action)
+        env_time += time.perf_counter() - start
+        env.reset()
+
+        mujoco.mj_setState(model, physics_data, state, _STATE)
+        mujoco.mj_forward(model, physics_data)
+        episode_ctrls = ctrls[begin:end]
+        start = time.perf_counter()
+        for c in episode_ctrls:
             ctrl[:] = c
-            step(model, data, frame_skip)
-        elapsed += time.perf_counter() - start
-    return elapsed
+            mj_step(model, physics_data, frame_skip)
+        physics_time += time.perf_counter() - start
+    return env_time, physics_time
 
 
 def benchmark(env_id: str, steps: int, repeats: int, seed: int = 0) -> dict:
@@ -93,25 +90,24 @@ def benchmark(env_id: str, steps: int, repeats: int, seed: int = 0) -> dict:
     space = env.action_space
     actions = rng.uniform(space.low, space.high, (steps, space.shape[0])).astype(np.float32)
     ctrls, segments = _record(env, actions, seed)
-    model, frame_skip = env.unwrapped.model, env.unwrapped.frame_skip
+    physics_data = mujoco.MjData(env.unwrapped.model)
     env_rates, physics_rates, ratios = [], [], []
     for _ in range(repeats):
-        env_rate = steps / _time_env(env, actions, seed)
-        physics_rate = steps / _time_physics(model, ctrls, segments, frame_skip)
-        env_rates.append(env_rate)
-        physics_rates.append(physics_rate)
-        ratios.append(env_rate / physics_rate)
+        env_time, physics_time = _time_interleaved(env, actions, seed, ctrls, segments, physics_data)
+        env_rates.append(steps / env_time)
+        physics_rates.append(steps / physics_time)
+        ratios.append(physics_time / env_time)
     env.close()
     return {"env_steps_per_s": statistics.median(env_rates),
             "physics_steps_per_s": statistics.median(physics_rates),
             "ratio": statistics.median(ratios),
-            "frame_skip": frame_skip, "episodes": len(segments), "repeats": repeats, "steps": steps}
+            "frame_skip": env.unwrapped.frame_skip, "episodes": len(segments), "repeats": repeats, "steps": steps}
 
 
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--steps", type=int, default=5000, help="control steps per measurement")
-    parser.add_argument("--repeats", type=int, default=5, help="env/physics measurement pairs (median is shown)")
+    parser.add_argument("--repeats", type=int, default=5, help="measurements per env (the median is shown)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     args = parser.parse_args(argv)

@@ -279,8 +279,7 @@ def test_info_matches_the_named_physics_api():
     assert info["electrical_power"] == pytest.approx(phys.electrical_power().sum())
     np.testing.assert_allclose(info["foot_contact"], phys.foot_contact_force())
     assert info["tail_contact"] == pytest.approx(phys.tail_contact_force().sum())
-    without_friction = phys.measured_tension() + phys._reflected_mass * base._wire_acceleration
-    np.testing.assert_allclose(info["wire_tension"], without_friction - phys.relay_friction(), atol=1e-9)
+    np.testing.assert_allclose(info["wire_tension"], phys.actual_tension(), atol=1e-9)
     np.testing.assert_allclose(obs[base.obs_index("wire_length")], phys.wire_lengths(), rtol=1e-6)
 
 

@@ -7,10 +7,11 @@ task lives here. The data path of one ``step`` reads top to bottom:
     action (10,) in [-1, 1] -> commanded tension (N) -> dcmotor control (N m) -> ``mj_step`` x frame_skip
     -> sensor buffers (``_read_sensors``) -> observation, task reward terms and termination, info
 
-Why not ``gymnasium.envs.mujoco.MujocoEnv``: its ``step`` path adds ``mj_rnePostConstraint`` and a shape check per
-call and its ``set_state`` skips ``data.act`` (physics.md §4); we need neither, and we need our own stepping (the
-wire acceleration of the last physics step, per-substep contact peaks for TailSit), so this is a plain
-``gymnasium.Env`` that borrows only Gymnasium's ``MujocoRenderer``.
+Why not ``gymnasium.envs.mujoco.MujocoEnv``: its ``step`` path adds ``mj_rnePostConstraint`` (about 9 us, 2 % of the
+physics here) and a shape check per call, and its ``set_state`` skips ``data.act`` (physics.md §4); we need neither,
+and TailSit needs its own stepping (the contact-force peak of every physics step), so this is a plain
+``gymnasium.Env`` that borrows only Gymnasium's ``MujocoRenderer``. Reset goes through ``mj_resetDataKeyframe``,
+which resets ``act`` and the command-delay history too.
 
 Timing: quantities MuJoCo computes inside ``mj_step`` (touch sensors, wire lengths and velocities, motor current,
 contacts, centre of mass) are those of the start of the last physics step, 1 ms before the joint angles and
@@ -133,6 +134,7 @@ class KangarooEnv(gym.Env):
         self._default_camera_config = default_camera_config
         self.mujoco_renderer = None
         self._diverged = False
+        self._reward_keys = tuple(f"reward_{name}" for name in self._reward_names)
 
     # -- model indices, resolved once by name ----------------------------------------------------------------------
 
@@ -257,6 +259,7 @@ class KangarooEnv(gym.Env):
         self._qpos, self._qvel, self._ctrl = d.qpos, d.qvel, d.ctrl
         self._sensordata = d.sensordata
         self._act_force, self._act_velocity = d.actuator_force, d.actuator_velocity
+        self._qacc, self._ten_J = d.qacc, d.ten_J
         self._com_view = d.subtree_com[self._torso]
         self._linvel_view = d.subtree_linvel[self._torso]
         self._warning_count = d.warning.number  # live view: MuJoCo counts a warning here when it resets bad state
@@ -265,7 +268,6 @@ class KangarooEnv(gym.Env):
         self._ten_length = d.ten_length if identity else None
         self._ten_velocity = d.ten_velocity
         self._wire_tendon = None if identity else self._tendon
-        self._inv_timestep = 1.0 / m.opt.timestep
         self._inv_kt = 1.0 / self._kt
         self._r_over_kt2 = self._resistance / self._kt ** 2
         self._ctrl_cost_scale = float((self._gear[0] / wire_module.MAX_TENSION) ** 2)
@@ -282,8 +284,7 @@ class KangarooEnv(gym.Env):
         # Per-step state, written by _read_sensors and read by the observation, the task and info. The arrays are
         # new every step (they go into info as they are; allocation costs what an in-place copy would).
         self._action = np.zeros(m.nu)  # clipped action of the last step
-        self._prev_ten_velocity = np.zeros(m.ntendon)
-        self._wire_acceleration = np.zeros(m.nu)  # m/s^2, + = lengthening, over the last physics step
+        self._G = np.zeros((m.ntendon, m.nv))  # dense wire-length Jacobian, for the rotor term of the tension
         self._measured = np.zeros(m.nu)  # N
         self._current = np.zeros(m.nu)  # A
         self._com_velocity = np.zeros(3)  # m/s
@@ -339,7 +340,6 @@ class KangarooEnv(gym.Env):
         for i in self._delayed_actuators:  # with a command delay, the robot has held that command for a while
             mujoco.mj_initCtrlHistory(m, d, i, None, np.full((m.actuator_history[i, 0], 1), d.ctrl[i]))
         mujoco.mj_forward(m, d)
-        self._prev_ten_velocity[:] = d.ten_velocity  # zero wire acceleration at reset
         self._diverged = False
         self._read_sensors()
         self.step_contact_peak = float(self._sensordata @ self._touch_weight)
@@ -350,10 +350,12 @@ class KangarooEnv(gym.Env):
         for part, value in zip(self._s_command, self._command()):
             self._obs[part] = value  # constant over the episode: written once
         self._obs_prev[:] = self._obs
-        self._last_info = self._info({name: 0.0 for name in self._reward_names}, self._task_success())
+        info = self._info((0.0,) * len(self._reward_names), self._task_success())
+        self._info_keys = tuple(info)
+        self._last_info = info
         if self.render_mode == "human":
             self.render()
-        return self._obs.astype(np.float32), dict(self._last_info)
+        return self._obs.astype(np.float32), dict(info)
 
     def step(self, action):
         a = self._check_action(action)
@@ -377,14 +379,12 @@ class KangarooEnv(gym.Env):
         self._obs_prev[:] = obs
 
         terms, terminated = self._task_step(com_x_before)
-        reward = 0.0
-        for value in terms.values():
-            reward += value
+        reward = sum(terms)  # left to right from 0, as sum(info[f"reward_{t}"] for t in _reward_names) is
         info = self._info(terms, self._task_success())
-        self._last_info = info
+        self._last_info = info  # read back (own keys only) if the next step diverges
         if self.render_mode == "human":
             self.render()
-        return obs.astype(np.float32), reward, terminated, False, dict(info)
+        return obs.astype(np.float32), reward, terminated, False, info
 
     def render(self):
         if self.render_mode is None:
@@ -417,34 +417,24 @@ class KangarooEnv(gym.Env):
         return a
 
     def _simulate(self) -> None:
-        """frame_skip physics steps; keeps the wire velocity before the last one for the wire acceleration."""
+        """frame_skip physics steps."""
         m, d, n = self.model, self.data, self.frame_skip
         if self._track_substep_contact_peak:
             sensordata, weight = self._sensordata, self._touch_weight
             peak = 0.0
-            for k in range(n):
-                if k == n - 1:
-                    self._prev_ten_velocity[:] = self._ten_velocity
+            for _ in range(n):
                 mujoco.mj_step(m, d)
                 force = sensordata @ weight
                 if force > peak:
                     peak = force
             self.step_contact_peak = float(peak)
         else:
-            if n > 1:
-                mujoco.mj_step(m, d, n - 1)
-            self._prev_ten_velocity[:] = self._ten_velocity
-            mujoco.mj_step(m, d)
+            mujoco.mj_step(m, d, n)
 
     def _read_sensors(self) -> None:
         """Read the robot's sensors and the state the tasks need from MjData (see the module docstring: timing)."""
         m, d = self.model, self.data
         force = self._act_force  # dcmotor force = motor torque (N m)
-        velocity = self._ten_velocity
-        acceleration = (velocity - self._prev_ten_velocity) * self._inv_timestep
-        if self._wire_tendon is not None:
-            acceleration = acceleration[self._wire_tendon]
-        self._wire_acceleration = acceleration
         measured = force * self._gear  # Kt I / r: what the robot measures ([P] §V-A)
         if self._tension_noise_std > 0.0:
             measured += self.np_random.normal(0.0, self._tension_noise_std, m.nu)
@@ -509,10 +499,17 @@ class KangarooEnv(gym.Env):
         o[self._s_prev] = self._action
 
     def _actual_tension(self) -> np.ndarray:
-        """(10,) N delivered to the leg or tail: measured, plus the rotor-inertia force, less the relay friction
-        (the same definition as ``KangarooPhysics.actual_tension``)."""
-        d = self.data
-        tension = self._measured + self._reflected_mass * self._wire_acceleration
+        """(10,) N delivered to the leg or tail: measured, less the force that accelerates the rotor, less the
+        relay friction (the definition of ``KangarooPhysics.actual_tension``, without its allocations)."""
+        m, d = self.model, self.data
+        # Rotor term as in MuJoCo's dynamics (the actuator armature adds m_r G^T G to the mass matrix): the rotor
+        # takes m_r (G qacc) along the wire, G and qacc of the last physics step.
+        G = self._G
+        mujoco.mju_sparse2dense(G, self._ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
+        acceleration = G @ self._qacc
+        if self._wire_tendon is not None:
+            acceleration = acceleration[self._wire_tendon]
+        tension = self._measured + self._reflected_mass * acceleration
         ne, nf = d.ne, d.nf
         if self._friction_rows_are_wires and nf == self.model.ntendon:
             tension -= d.efc_force[ne:ne + nf]
@@ -524,7 +521,7 @@ class KangarooEnv(gym.Env):
             tension -= friction[self._tendon]
         return tension
 
-    def _info(self, terms: dict[str, float], success: bool) -> dict[str, Any]:
+    def _info(self, terms: tuple[float, ...], success: bool) -> dict[str, Any]:
         # The arrays below are new every step (see _read_sensors): no copy needed, none shared across calls.
         info = {
             "wire_tension": self._actual_tension(),
@@ -539,17 +536,17 @@ class KangarooEnv(gym.Env):
             "is_success": bool(success),
             "physics_diverged": False,
         }
-        for name, value in terms.items():
-            info[f"reward_{name}"] = value
+        info.update(zip(self._reward_keys, terms))
         self._task_info(info)
         return info
 
     def _diverged_step(self):
         """The physics blew up (MuJoCo warning or non-finite state): end the episode with the last good values."""
         self._diverged = True
-        info = {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in self._last_info.items()}
-        for name in self._reward_names:
-            info[f"reward_{name}"] = 0.0
+        last = self._last_info
+        info = {k: (last[k].copy() if isinstance(last[k], np.ndarray) else last[k]) for k in self._info_keys}
+        for key in self._reward_keys:
+            info[key] = 0.0
         info["is_success"] = False
         info["physics_diverged"] = True
         return self._obs.astype(np.float32), 0.0, False, True, info
@@ -583,8 +580,8 @@ class KangarooEnv(gym.Env):
         """Reset the task state; pop the options the task understands from ``options``."""
         raise NotImplementedError
 
-    def _task_step(self, com_x_before: float) -> tuple[dict[str, float], bool]:
-        """Reward terms (ordered as ``_reward_names``) and terminated, from the sensor buffers."""
+    def _task_step(self, com_x_before: float) -> tuple[tuple[float, ...], bool]:
+        """The reward terms (values in ``_reward_names`` order) and terminated, from the sensor buffers."""
         raise NotImplementedError
 
     def _task_success(self) -> bool:

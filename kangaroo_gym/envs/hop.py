@@ -183,7 +183,7 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
     def _command(self) -> tuple[float, ...]:
         return (self.target_speed,)
 
-    def _task_step(self, com_x_before: float) -> tuple[dict[str, float], bool]:
+    def _task_step(self, com_x_before: float) -> tuple[tuple[float, ...], bool]:
         dt = self.dt
         self.elapsed += dt
         v = (self.com_x - com_x_before) / dt
@@ -208,13 +208,13 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
             attitude += roll * roll + yaw * yaw
             lateral = self._lateral_speed() ** 2
         speed_error = (v - self.target_speed) / self._speed_tolerance
-        terms = {
-            "forward": self._forward_reward_weight * math.exp(-speed_error * speed_error),
-            "healthy": 0.0 if fallen else self._healthy_reward,
-            "ctrl": -self._ctrl_cost_weight * self._ctrl_cost(),
-            "attitude": -self._attitude_cost_weight * attitude,
-            "lateral": -self._lateral_cost_weight * lateral,
-        }
+        terms = (  # forward, healthy, ctrl, attitude, lateral
+            self._forward_reward_weight * math.exp(-speed_error * speed_error),
+            0.0 if fallen else self._healthy_reward,
+            -self._ctrl_cost_weight * self._ctrl_cost(),
+            -self._attitude_cost_weight * attitude,
+            -self._lateral_cost_weight * lateral,
+        )
         return terms, fallen
 
     def _task_success(self) -> bool:

@@ -120,7 +120,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         self._airborne_time = 0.0
         self._rest_elapsed = 0.0
 
-    def _task_step(self, com_x_before: float) -> tuple[dict[str, float], bool]:
+    def _task_step(self, com_x_before: float) -> tuple[tuple[float, ...], bool]:
         dt = self.dt
         apex_before = self.apex_height
         if self.ncon == 0:
@@ -147,12 +147,12 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
             self._rest_elapsed = self._rest_elapsed + dt if still else 0.0
         else:
             self._rest_elapsed = 0.0
-        terms = {
-            "jump": self._jump_reward_weight * (self.apex_height - apex_before),
-            "rest": rest,
-            "healthy": 0.0 if fallen else self._healthy_reward,
-            "ctrl": -self._ctrl_cost_weight * self._ctrl_cost(),
-        }
+        terms = (  # jump, rest, healthy, ctrl
+            self._jump_reward_weight * (self.apex_height - apex_before),
+            rest,
+            0.0 if fallen else self._healthy_reward,
+            -self._ctrl_cost_weight * self._ctrl_cost(),
+        )
         return terms, fallen
 
     def _task_success(self) -> bool:

@@ -128,7 +128,7 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
         self.three_point = False
         self.fallen = False
 
-    def _task_step(self, com_x_before: float) -> tuple[dict[str, float], bool]:
+    def _task_step(self, com_x_before: float) -> tuple[tuple[float, ...], bool]:
         weight = self.body_weight
         peak = self.step_contact_peak
         if peak > self.peak_contact_force:
@@ -147,14 +147,14 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
         else:
             self.hold_elapsed = 0.0
         excess = max(0.0, peak / weight - 1.0)
-        terms = {
-            "support": self._support_reward_weight * 0.5 * feet * min(fraction / self._tail_load_target, 1.0),
-            "still": (self._still_reward_weight * math.exp(-(speed / self._still_speed_scale) ** 2)
+        terms = (  # support, still, impact, healthy, ctrl
+            self._support_reward_weight * 0.5 * feet * min(fraction / self._tail_load_target, 1.0),
+            (self._still_reward_weight * math.exp(-(speed / self._still_speed_scale) ** 2)
                       if three_point else 0.0),
-            "impact": -self._impact_cost_weight * excess * excess,
-            "healthy": 0.0 if fallen else self._healthy_reward,
-            "ctrl": -self._ctrl_cost_weight * self._ctrl_cost(),
-        }
+            -self._impact_cost_weight * excess * excess,
+            0.0 if fallen else self._healthy_reward,
+            -self._ctrl_cost_weight * self._ctrl_cost(),
+        )
         return terms, fallen
 
     def _task_success(self) -> bool:
