@@ -1,0 +1,322 @@
+"""Train a stable-baselines3 agent on a kangaroo_gym task; resumable.
+
+    python -m training.train --algo ppo --env kangaroo_gym/KangarooHop-v0
+    python -m training.train --algo sac --env kangaroo_gym/KangarooJump-v0 --seed 2 --n-timesteps 2e5
+    python -m training.train --algo ppo --env kangaroo_gym/KangarooHop-v0 --hyperparams learning_rate:3e-4 n_steps:512
+    python -m training.train --resume runs/kangaroo_gym_KangarooHop-v0__ppo__1__1765600000 [--n-timesteps 2e6]
+
+Hyperparameters: the entry of ``--env`` in ``training/hyperparams/{algo}.yml`` (rl-baselines3-zoo format), then
+``--hyperparams key:value ...``, then ``--n-envs`` / ``--n-timesteps``. Run directory
+``{runs-dir}/{env with / as _}__{algo}__{seed}__{unix time}``:
+
+    config.yml         everything needed to rebuild the run (algo, env, seed, the hyperparameters actually used in
+                       zoo format, env_kwargs, vec env, eval/checkpoint settings, command, versions)
+    hyperparams.yml    the same hyperparameters as a one-entry zoo conf file (``rl_zoo3.train --conf-file``)
+    tb/                TensorBoard events, every session of the run in this one directory
+    monitor/           per-env episode CSVs (return, length, time and the task metrics of ``monitor_kwargs``)
+    checkpoints/       rl_model_{steps}_steps.zip + rl_model_vecnormalize_{steps}_steps.pkl
+                       (+ rl_model_replay_buffer_{steps}_steps.pkl, newest only) every --save-freq steps and on stop
+    eval/              evaluations.npz, best_model.zip, best_vecnormalize.pkl
+    final_model.zip, vecnormalize.pkl    when the budget is reached
+    sessions.csv       one row per session: UTC start/end, steps at start/end, wall time, how it ended
+
+SIGINT (Ctrl-C) or SIGTERM stops at the next env step and saves a checkpoint (exit code 128 + signal);
+``--resume RUN_DIR`` loads the newest complete checkpoint and continues the same step counter, learning-rate
+schedule, TensorBoard directory and monitor files. A resumed run differs from an uninterrupted one only in its
+random streams (the envs are reseeded with seed + steps) and the partial episodes/rollout at the interruption.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime as dt
+import platform
+import shlex
+import signal
+import subprocess
+import sys
+import time
+import traceback
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import yaml
+from stable_baselines3 import PPO, SAC
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.logger import configure
+from stable_baselines3.common.utils import set_random_seed
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
+
+from training import callbacks as cb
+from training.config import Experiment, default_conf_file, load_hyperparams, parse_overrides, preprocess
+
+ALGOS = {"ppo": PPO, "sac": SAC}
+EVAL_SEED_OFFSET = 10_000  # evaluation episodes start from seeds seed + 10000, ... (disjoint from training's)
+#: options a resumed run may change; everything else comes from its config.yml
+RESUMABLE_OPTIONS = ("n_timesteps", "save_freq", "eval_freq", "n_eval_episodes", "device", "progress_bar",
+                     "verbose")
+
+
+def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--algo", choices=sorted(ALGOS), default="ppo")
+    p.add_argument("--env", default="kangaroo_gym/KangarooHop-v0", help="registered env id")
+    p.add_argument("--conf-file", default=None, help="zoo-format YAML (default training/hyperparams/{algo}.yml)")
+    p.add_argument("--hyperparams", "-params", nargs="+", default=None, metavar="KEY:VALUE",
+                   help="override hyperparameters, e.g. learning_rate:3e-4 n_steps:512 'policy_kwargs:dict(net_arch=[64])'")
+    p.add_argument("--n-timesteps", "-n", type=float, default=None, help="total env steps (overrides n_timesteps)")
+    p.add_argument("--n-envs", type=int, default=None, help="parallel envs (overrides n_envs)")
+    p.add_argument("--vec-env", choices=("auto", "dummy", "subproc"), default="auto",
+                   help="auto: SubprocVecEnv for n_envs > 1, DummyVecEnv for 1")
+    p.add_argument("--env-kwargs", nargs="+", default=None, metavar="KEY:VALUE", help="keyword arguments of gym.make")
+    p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--runs-dir", default="runs")
+    p.add_argument("--save-freq", type=int, default=None,
+                   help="env steps between checkpoints (default 20000; 0: only at the end or on a signal)")
+    p.add_argument("--eval-freq", type=int, default=None, help="env steps between evaluations (default 20000; 0: none)")
+    p.add_argument("--n-eval-episodes", type=int, default=None, help="episodes per evaluation (default 5)")
+    p.add_argument("--device", default=None, help="torch device (default auto)")
+    p.add_argument("--no-progress-bar", dest="progress_bar", action="store_false", default=None)
+    p.add_argument("--verbose", type=int, default=None, help="0: quiet, 1: SB3 tables (default 1)")
+    p.add_argument("--resume", default=None, metavar="RUN_DIR", help="continue this run from its newest checkpoint")
+    return p.parse_args(argv)
+
+
+DEFAULTS = {"save_freq": 20_000, "eval_freq": 20_000, "n_eval_episodes": 5, "device": "auto", "progress_bar": True,
+            "verbose": 1}
+
+
+# -- configuration ---------------------------------------------------------------------------------------------------
+
+def _versions() -> dict[str, str]:
+    import mujoco
+    import stable_baselines3
+    import torch
+
+    import kangaroo_gym
+
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
+                                cwd=Path(__file__).resolve().parent).stdout.strip()
+    except OSError:
+        commit = ""
+    versions = {"python": platform.python_version(), "stable_baselines3": stable_baselines3.__version__,
+                "torch": torch.__version__, "gymnasium": gym.__version__, "mujoco": mujoco.__version__,
+                "kangaroo_gym": kangaroo_gym.__version__, "git_commit": commit}
+    return {k: str(v) for k, v in versions.items()}  # torch's version is a str subclass YAML cannot write
+
+
+def new_config(args: argparse.Namespace) -> dict[str, Any]:
+    """The config of a new run from the command line."""
+    conf_file = Path(args.conf_file) if args.conf_file else default_conf_file(args.algo)
+    hyperparams = load_hyperparams(conf_file, args.env)
+    hyperparams.update(parse_overrides(args.hyperparams))
+    if args.n_timesteps is not None:
+        hyperparams["n_timesteps"] = float(args.n_timesteps)
+    if args.n_envs is not None:
+        hyperparams["n_envs"] = args.n_envs
+    n_envs = int(hyperparams.get("n_envs", 1))
+    vec_env = args.vec_env if args.vec_env != "auto" else ("subproc" if n_envs > 1 else "dummy")
+    if conf_file.resolve().is_relative_to(Path.cwd()):
+        conf_file = conf_file.resolve().relative_to(Path.cwd())
+    config = {"algo": args.algo, "env": args.env, "seed": args.seed, "conf_file": str(conf_file),
+              "hyperparams": dict(sorted(hyperparams.items())), "env_kwargs": parse_overrides(args.env_kwargs),
+              "vec_env": vec_env}
+    for key, default in DEFAULTS.items():
+        value = getattr(args, key)
+        config[key] = default if value is None else value
+    return config
+
+
+def resumed_config(args: argparse.Namespace, run_dir: Path) -> dict[str, Any]:
+    """The saved config of ``run_dir`` with the options a resumed session may change."""
+    config = yaml.safe_load((run_dir / "config.yml").read_text())
+    if args.n_timesteps is not None:
+        config["hyperparams"]["n_timesteps"] = float(args.n_timesteps)
+    for key in RESUMABLE_OPTIONS[1:]:
+        if getattr(args, key) is not None:
+            config[key] = getattr(args, key)
+    return config
+
+
+def run_name(config: dict[str, Any]) -> str:
+    return f"{config['env'].replace('/', '_')}__{config['algo']}__{config['seed']}__{int(time.time())}"
+
+
+def write_config(run_dir: Path, config: dict[str, Any]) -> None:
+    (run_dir / "config.yml").write_text(yaml.safe_dump(config, sort_keys=False))
+    (run_dir / "hyperparams.yml").write_text(yaml.safe_dump({config["env"]: config["hyperparams"]}))
+
+
+# -- environments ----------------------------------------------------------------------------------------------------
+
+def _env_factory(env_id: str, in_subprocess: bool):
+    """``make_vec_env``'s env callable. In SubprocVecEnv workers it ignores SIGINT and SIGTERM: Ctrl-C reaches the
+    whole process group, and the main process must find its workers alive to stop cleanly and save."""
+
+    def make(**kwargs) -> gym.Env:
+        if in_subprocess:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            signal.signal(signal.SIGTERM, signal.SIG_IGN)
+        import kangaroo_gym  # noqa: F401  (registers the ids in a fresh worker process)
+
+        return gym.make(env_id, **kwargs)
+
+    return make
+
+
+def make_envs(config: dict[str, Any], exp: Experiment, run_dir: Path, seed: int, eval_env: bool = False,
+              resuming: bool = False) -> VecEnv:
+    """The (Monitor-wrapped, env_wrapper-wrapped) vector env of the run; VecNormalize is added by the caller."""
+    subproc = config["vec_env"] == "subproc" and not eval_env
+    monitor_kwargs = dict(exp.monitor_kwargs)
+    if resuming and not eval_env:
+        monitor_kwargs["override_existing"] = False  # append to the first session's monitor CSVs
+    return make_vec_env(
+        _env_factory(config["env"], subproc),
+        n_envs=1 if eval_env else exp.n_envs,
+        seed=seed,
+        env_kwargs=config["env_kwargs"],
+        monitor_dir=None if eval_env else str(run_dir / "monitor"),
+        monitor_kwargs=monitor_kwargs,
+        wrapper_class=exp.wrap_env(),
+        vec_env_cls=SubprocVecEnv if subproc else DummyVecEnv,
+    )
+
+
+# -- the run ---------------------------------------------------------------------------------------------------------
+
+def _append_session(run_dir: Path, row: dict[str, Any]) -> None:
+    path = run_dir / "sessions.csv"
+    new = not path.exists()
+    with path.open("a", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(row))
+        if new:
+            writer.writeheader()
+        writer.writerow(row)
+
+
+def _yaml_callbacks(exp: Experiment) -> list[BaseCallback]:
+    """The ``callback:`` entries of the hyperparameters (as the zoo builds them), EpisodeInfoCallback always."""
+    callbacks = [cls(**kwargs) for cls, kwargs in exp.callbacks]
+    if not any(isinstance(c, cb.EpisodeInfoCallback) for c in callbacks):
+        callbacks.append(cb.EpisodeInfoCallback())
+    return callbacks
+
+
+def train(argv: list[str] | None = None) -> Path:
+    """Run (or resume) a training; returns the run directory. Exits with 128 + signal after a SIGINT/SIGTERM."""
+    args = parse_args(argv)
+    resuming = args.resume is not None
+    if resuming:
+        run_dir = Path(args.resume)
+        config = resumed_config(args, run_dir)
+    else:
+        config = new_config(args)
+        run_dir = Path(args.runs_dir) / run_name(config)
+        run_dir.mkdir(parents=True, exist_ok=False)
+        config["command"] = shlex.join([Path(sys.executable).name, "-m", "training.train", *sys.argv[1:]]) \
+            if argv is None else shlex.join(["python", "-m", "training.train", *argv])
+        config["versions"] = _versions()
+    algo_cls = ALGOS[config["algo"]]
+    exp = preprocess(config["hyperparams"])
+    off_policy = config["algo"] == "sac"
+    ckpt_dir = run_dir / "checkpoints"
+    verbose = config["verbose"]
+
+    start_step = 0
+    checkpoint = None
+    if resuming:
+        checkpoint = cb.latest_checkpoint(ckpt_dir, exp.normalize, off_policy)
+        if checkpoint is None:
+            raise SystemExit(f"{ckpt_dir} holds no complete checkpoint to resume from")
+        start_step = checkpoint[0]
+    write_config(run_dir, config)  # a resumed run records its (possibly extended) budget
+    # New seeds for a resumed session, or it would replay the first session's episodes.
+    seed = config["seed"] + start_step
+    set_random_seed(seed)
+
+    env = make_envs(config, exp, run_dir, seed, resuming=resuming)
+    if checkpoint is not None and exp.normalize:
+        env = VecNormalize.load(str(checkpoint[1]["vecnormalize"]), env)
+    elif exp.normalize:
+        env = VecNormalize(env, **exp.normalize_kwargs)
+
+    if checkpoint is not None:
+        model = algo_cls.load(checkpoint[1]["model"], env=env, device=config["device"])
+        model.set_random_seed(seed)
+        if off_policy:
+            model.load_replay_buffer(checkpoint[1]["replay_buffer"])
+        print(f"resuming {run_dir} at {model.num_timesteps} steps from {checkpoint[1]['model'].name}")
+    else:
+        model = algo_cls(exp.policy, env, seed=seed, verbose=verbose, device=config["device"], **exp.model_kwargs)
+    model.set_logger(configure(str(run_dir / "tb"), ["stdout", "tensorboard"] if verbose else ["tensorboard"]))
+
+    n_envs = exp.n_envs
+    stopper = cb.StopOnSignal()
+    callbacks: list[BaseCallback] = [stopper, *_yaml_callbacks(exp)]
+    callbacks.append(cb.CheckpointCallback(ckpt_dir, max(config["save_freq"] // n_envs, 1) if config["save_freq"]
+                                           else 0, verbose=verbose))
+    eval_env = None
+    if config["eval_freq"]:
+        eval_env = make_envs(config, exp, run_dir, config["seed"] + EVAL_SEED_OFFSET, eval_env=True)
+        if exp.normalize:
+            eval_kwargs = {**exp.normalize_kwargs, "training": False, "norm_reward": False}
+            eval_env = VecNormalize(eval_env, **eval_kwargs)
+        callbacks.append(cb.EvalCallback(eval_env, max(config["eval_freq"] // n_envs, 1),
+                                         config["n_eval_episodes"], config["seed"] + EVAL_SEED_OFFSET,
+                                         log_dir=run_dir / "eval", verbose=verbose))
+
+    remaining = exp.n_timesteps - model.num_timesteps
+    started, t0, status = dt.datetime.now(dt.timezone.utc), time.monotonic(), "finished"
+    stopper.install()
+    try:
+        if remaining > 0:
+            model.learn(remaining, callback=callbacks, reset_num_timesteps=not resuming,
+                        progress_bar=config["progress_bar"], tb_log_name=config["algo"])
+        if stopper.received is not None:
+            status = f"interrupted ({signal.Signals(stopper.received).name})"
+    except KeyboardInterrupt:
+        status = "interrupted (KeyboardInterrupt)"
+    except Exception:
+        if stopper.received is None:
+            status = "crashed"
+            raise
+        # A signal that also reached the env workers can break the vector env mid-step: the model is still whole.
+        traceback.print_exc()
+        status = f"interrupted ({signal.Signals(stopper.received).name})"
+    finally:
+        stopper.uninstall()
+        model.logger.dump(model.num_timesteps)  # what the last, interrupted iteration recorded
+        path = cb.save_checkpoint(model, ckpt_dir)
+        print(f"{status} at {model.num_timesteps} steps; checkpoint {path}", flush=True)
+        if status == "finished":
+            model.save(run_dir / "final_model.zip")
+            if exp.normalize:
+                model.get_vec_normalize_env().save(str(run_dir / "vecnormalize.pkl"))
+        _append_session(run_dir, {
+            "started_utc": started.isoformat(timespec="seconds"),
+            "ended_utc": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
+            "start_step": start_step, "end_step": model.num_timesteps,
+            "wall_time_s": round(time.monotonic() - t0, 1), "status": status})
+        for venv in (env, eval_env):
+            try:
+                if venv is not None:
+                    venv.close()
+            except (EOFError, BrokenPipeError, ConnectionResetError):
+                pass
+    if stopper.received is not None:
+        sys.exit(128 + stopper.received)
+    return run_dir
+
+
+def main() -> None:
+    train()
+
+
+if __name__ == "__main__":
+    main()
