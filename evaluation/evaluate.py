@@ -13,7 +13,7 @@ to it (or given with ``--vecnormalize``). Episode ``k`` is reset with seed ``see
 Prints one table, mean ± std per metric over the episodes (metric definitions: ``evaluation/metrics.py``).
 ``--json PATH`` writes ``{"env", "episodes": [per-episode metrics with policy and seed], "summary":
 {policy: {metric: {"mean", "std", "n"}}}}``; ``--plot DIR`` writes, per policy, time plots of its first episode
-(wire tensions, torso height, forward speed, controller phase); ``--video DIR`` an mp4 of that episode
+(module wire tensions, torso height and pitch, forward speed, controller phase and contact forces); ``--video DIR`` an mp4 of that episode
 (rendered offscreen: ``MUJOCO_GL=egl`` is set unless ``MUJOCO_GL`` is already set).
 """
 
@@ -140,7 +140,7 @@ def run_episode(env: gym.Env, policy, seed: int, reset_options: dict | None = No
         recorder.add(reward, info, terminated)
         if record:
             series["t"].append(t)
-            series["wire_tension"].append(np.asarray(info["wire_tension"], float))
+            series["wire_tension"].append(np.asarray(info["wire_tension_measured"], float))
             series["torso_height"].append(info["torso_height"])
             series["forward_speed"].append(info.get("forward_speed", float(info["com_velocity"][0])))
             series["torso_pitch"].append(info["torso_pitch"])
@@ -188,8 +188,6 @@ def evaluate(env_id: str, policies: list[str], episodes: int = 10, seed: int = 0
             per_policy.append(metrics)
             results["episodes"].append(metrics)
             if series is not None and plot_dir is not None:
-                from .plots import plot_episode
-
                 plot_episode(series, Path(plot_dir) / f"{_slug(env_id)}__{label}.png", f"{env_id} — {label}")
             if frames:
                 _write_video(frames, Path(video_dir) / f"{_slug(env_id)}__{label}.mp4", env.unwrapped.dt)
@@ -210,6 +208,45 @@ def _write_video(frames: list, path: Path, dt: float) -> None:
 
     path.parent.mkdir(parents=True, exist_ok=True)
     imageio.mimsave(path, [np.asarray(f) for f in frames], fps=int(round(1.0 / dt)), macro_block_size=1)
+
+
+def plot_episode(series: dict, path: Path, title: str = "") -> Path:
+    """Wire tensions, torso height, forward speed and pitch, controller phase and contacts, against time."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = series["t"]
+    fig, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    tension = np.atleast_2d(series["wire_tension"])
+    for i, name in enumerate(series.get("wire_names", range(tension.shape[1]))):
+        axes[0].plot(t, tension[:, i], lw=0.8, label=str(name))
+    axes[0].set_ylabel("module tension Kt I / r (N)")
+    axes[0].legend(fontsize=6, ncol=5, loc="upper right")
+    axes[1].plot(t, series["torso_height"], label="torso height (m)")
+    axes[1].plot(t, series["torso_pitch"], label="torso pitch (rad)")
+    axes[1].legend(fontsize=8)
+    axes[1].set_ylabel("m, rad")
+    axes[2].plot(t, series["forward_speed"])
+    axes[2].set_ylabel("forward speed (m/s)")
+    axes[3].step(t, series["phase_id"], where="post", label="phase")
+    phases = series.get("phases", ())
+    if phases:
+        axes[3].set_yticks(range(len(phases)), phases)
+    ax = axes[3].twinx()
+    ax.plot(t, series["foot_contact"], "g", lw=0.6, label="feet")
+    ax.plot(t, series["tail_contact"], "r", lw=0.6, label="tail")
+    ax.set_ylabel("contact force (N)")
+    ax.legend(fontsize=8, loc="upper right")
+    axes[3].set_xlabel("time (s)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
 
 
 # -- table ------------------------------------------------------------------------------------------------------------

@@ -8,7 +8,9 @@ An episode is recorded step by step with ``EpisodeRecorder.add(reward, info)`` (
   duration_s              simulated time (s)
   success                 1.0 if ``info["is_success"]`` at the last step, else 0.0
   fell                    1.0 if the episode terminated (a fall), else 0.0 (truncation: time limit or divergence)
-  peak_wire_tension_N     largest tension any wire delivered (``info["wire_tension"]``, actual tension)
+  peak_wire_tension_N     largest module tension of any wire, Kt I / r (``info["wire_tension_measured"]``): the
+                          number the tension caps (145 / 450 / 500 N) bound. The actual tension at the leg
+                          (``info["wire_tension"]``) adds the rotor-inertia transients and can briefly exceed it
   electrical_energy_J     energy drawn from the supply: sum of max(0, electrical power) x dt (no regeneration)
 Hop (when ``info`` has ``hop_count``):
   hop_count               hops counted by the env (a flight of at least min_flight_time ending in a touchdown)
@@ -96,8 +98,9 @@ class EpisodeRecorder:
             return out
         last = infos[-1]
         out["success"] = float(bool(last.get("is_success", False)))
-        if "wire_tension" in last:
-            out["peak_wire_tension_N"] = float(max(np.max(i["wire_tension"]) for i in infos))
+        key = "wire_tension_measured" if "wire_tension_measured" in last else "wire_tension"
+        if key in last:
+            out["peak_wire_tension_N"] = float(max(np.max(i[key]) for i in infos))
         if "electrical_power" in last:
             out["electrical_energy_J"] = float(sum(max(0.0, i["electrical_power"]) for i in infos) * self.dt)
         task = task_of(last)

@@ -156,3 +156,31 @@ class Kinematics:
 
     def leg_velocities(self) -> np.ndarray:
         return self.qvel[self._leg_dof].copy()
+
+    def foot_ik(self, side: int, target: np.ndarray, along: float, foot_pitch: float = 0.0,
+                iterations: int = 6, damping: float = 1e-3) -> np.ndarray:
+        """Leg angles (hip, knee, ankle) that put the sole point ``along`` m ahead of the ankle at ``target``
+        (world x, z) with the foot at ``foot_pitch`` (rad), torso as posed; damped Newton steps, clipped to the
+        joint ranges. The posed state is restored afterwards."""
+        m, d = self.model, self.data
+        cols = self._leg_dof[3 * side:3 * side + 3]
+        adr = self._leg_qpos[3 * side:3 * side + 3]
+        saved = d.qpos.copy()
+        lo = m.jnt_range[[m.dof_jntid[c] for c in cols], 0]
+        hi = m.jnt_range[[m.dof_jntid[c] for c in cols], 1]
+        q = d.qpos[adr].copy()
+        row = np.array([-1.0, 1.0, -1.0])  # d(foot pitch)/d(hip, knee, ankle), see raibert._FOOT_ANGLE_ROW
+        for _ in range(iterations):
+            point = self.foot_point(side, along)
+            J = self.point_jacobian(side, point)
+            A = np.vstack([J[0], J[2], row])
+            err = np.array([target[0] - point[0], target[-1] - point[2], foot_pitch - self.foot_pitch(side)])
+            dq = np.linalg.solve(A.T @ A + damping * np.eye(3), A.T @ err)
+            q = np.clip(q + dq, lo, hi)
+            d.qpos[adr] = q
+            mujoco.mj_kinematics(m, d)
+        d.qpos[:] = saved
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_tendon(m, d)
+        return q

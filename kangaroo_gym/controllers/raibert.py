@@ -5,15 +5,16 @@ sole ``contact_along`` m ahead of the ankle: with the 0.034 m heel arm the ankle
 the toe, so the centre of pressure is kept near the ankle, docs/analysis.md).
 
 - Phases: ``"flight"`` -> ``"stance"`` when the summed foot touch force exceeds ``touchdown_force``;
-  ``"stance"`` -> ``"flight"`` when it drops below it again after ``min_stance_time``, or when the virtual leg is
-  back at ``rest_length`` while extending. ``state["stance_time"]`` = T_s, the duration of the last stance.
+  ``"stance"`` -> ``"flight"`` when it drops below it again after ``min_stance_time`` (not on the leg length alone:
+  a swing command while the feet still touch drags them). ``state["stance_time"]`` = T_s, the duration of the last stance.
 - Stance: ground force per leg ``F = ([k (l0 - l) - b dl/dt + u_E] e + F_pitch e_perp) / 2``, e the unit vector
   p -> c, ``k = m (pi / T_s*)^2``; energy shaping ``u_E = sat(K_E (E* - E))`` during decompression only, with
   ``E = m|dc/dt|^2/2 + m g c_z + k (l0 - l)^2/2`` and ``E* = m g h* + m v*^2/2`` (h* = ``apex_height`` + l0);
   pitch servo ``M = -k_phi (phi - phi*) - d_phi dphi/dt`` as a force perpendicular to the leg, ``F_pitch = M / l``
   (the moment about the COM), plus the tail. Joint torques ``tau = -J_p^T F``.
 - Flight (CG-print): foot target relative to the COM ``x_f = v T_s / 2 + k_v (v - v*)``,
-  ``z_f = -sqrt(l_td^2 - x_f^2)``, tracked by a task-space PD on (x, z, foot angle) through ``J^T``.
+  ``z_f = -sqrt(l_td^2 - x_f^2)``, foot flat; inverse kinematics on the own model gives the joint targets,
+  tracked by a joint PD.
 - Tail: the paper's tail wrench ``J_tail^T f_tail``: a vertical force ``f_tail = M_tail / r`` at the tail's centre,
   ``r`` its horizontal distance from the tail base, realised by the difference of the two tail tensions over the
   tail's moment arms; ``M_tail = -k_tail (phi - phi*) - d_tail dphi/dt``.
@@ -47,25 +48,30 @@ class RaibertHopper(KangarooController):
         apex_height: h* - l0 (m), the COM height above the rest leg length at the flight apex.
         energy_gain: K_E (1/m, N per J), with saturation ``energy_force_max`` (N).
         pitch_target: phi* (rad); pitch_kp (N m/rad), pitch_kd (N m s/rad).
-        speed_gain: k_v (s) of the foot placement; foot_kp (N/m), foot_kd (N s/m), foot_angle_kp (N m/rad),
-            foot_angle_kd of the flight task-space PD.
+        speed_gain: k_v (s) of the foot placement.
+        swing_kp, swing_kd: joint PD gains (hip, knee, ankle; N m/rad, N m s/rad) tracking, in flight, the inverse
+            kinematics of the foot target (contact point at (x_f, z_f) from the COM, foot flat).
+        touchdown_length: l_td (m), virtual leg length at touchdown (shorter than l0: the spring is preloaded).
         tail_kp, tail_kd: pitch gains of the tail wrench (N m/rad, N m s/rad); tail_cocontraction (N): base
             tension of both tail wires.
         contact_along: centre of pressure on the sole (m ahead of the ankle).
         touchdown_force: summed foot touch force (N) of touchdown / lift-off.
-        min_stance_time: shortest stance (s) before a lift-off can be detected.
+        min_stance_time, min_flight_time: shortest stance / flight (s) before the phase can end (the touch signal
+            flickers at lift-off).
+        swing_torque_limit: bound (N m) of the flight joint torques (hip, knee, ankle), within what the wires give.
         max_tension: QP cap (N) of the leg wires.
     """
 
     PHASES = ("flight", "stance")
 
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.2, rest_length: float = 0.50,
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.2, rest_length: float = 0.58,
                  damping: float = 60.0, apex_height: float = 0.06, energy_gain: float = 20.0,
                  energy_force_max: float = 300.0, pitch_target: float | None = None, pitch_kp: float = 150.0,
-                 pitch_kd: float = 15.0, speed_gain: float = 0.05, foot_kp: float = 1500.0, foot_kd: float = 60.0,
-                 foot_angle_kp: float = 3.0, foot_angle_kd: float = 0.1, tail_kp: float = 0.0,
+                 pitch_kd: float = 15.0, speed_gain: float = 0.05,
+                 swing_kp=(80.0, 60.0, 10.0), swing_kd=(3.0, 2.0, 0.3), touchdown_length: float = 0.52, tail_kp: float = 0.0,
                  tail_kd: float = 0.0, tail_cocontraction: float = 30.0, contact_along: float = 0.03,
-                 touchdown_force: float = 20.0, min_stance_time: float = 0.05, max_tension: float = 450.0):
+                 touchdown_force: float = 20.0, min_stance_time: float = 0.05, min_flight_time: float = 0.05,
+                 swing_torque_limit=(30.0, 30.0, 8.0), max_tension: float = 450.0):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -79,13 +85,16 @@ class RaibertHopper(KangarooController):
         self.pitch_target = float(base.standing_pitch if pitch_target is None else pitch_target)
         self.pitch_kp, self.pitch_kd = float(pitch_kp), float(pitch_kd)
         self.speed_gain = float(speed_gain)
-        self.foot_kp, self.foot_kd = float(foot_kp), float(foot_kd)
-        self.foot_angle_kp, self.foot_angle_kd = float(foot_angle_kp), float(foot_angle_kd)
+        self.swing_kp = np.resize(np.asarray(swing_kp, float), 6)
+        self.swing_kd = np.resize(np.asarray(swing_kd, float), 6)
+        self.touchdown_length = float(touchdown_length)
         self.tail_kp, self.tail_kd = float(tail_kp), float(tail_kd)
         self.tail_cocontraction = float(tail_cocontraction)
         self.contact_along = float(contact_along)
         self.touchdown_force = float(touchdown_force)
         self.min_stance_time = float(min_stance_time)
+        self.min_flight_time = float(min_flight_time)
+        self.swing_torque_limit = np.resize(np.asarray(swing_torque_limit, float), 6)
         self._has_target = "target_speed" in self.reader.layout
 
     def initial_state(self) -> dict[str, Any]:
@@ -116,13 +125,11 @@ class RaibertHopper(KangarooController):
 
         # Phase logic.
         if state["phase"] == "flight":
-            if foot_force > self.touchdown_force and state["phase_time"] > 0.02:
+            if foot_force > self.touchdown_force and state["phase_time"] > self.min_flight_time:
                 self._set_phase(state, "stance")
         else:
-            done = state["phase_time"] >= self.min_stance_time and (
-                foot_force < self.touchdown_force
-                or (length >= self.rest_length and length_rate > 0.0 and state["phase_time"] > 0.5 * self.stance_time))
-            if done:
+            # Lift-off only when the feet leave the ground: a swing command while they still touch would drag them.
+            if state["phase_time"] >= self.min_stance_time and foot_force < self.touchdown_force:
                 state["stance_time"] = state["phase_time"]
                 state["hops"] += 1
                 self._set_phase(state, "flight")
@@ -136,7 +143,7 @@ class RaibertHopper(KangarooController):
                              + 0.5 * self.mass * v_target * v_target)
             state["energy"] = energy
             u_energy = 0.0
-            if length_rate > 0.0:  # decompression
+            if length_rate > 0.0 or state["hops"] == 0:  # decompression; the first stance launches from standing
                 u_energy = float(np.clip(self.energy_gain * (energy_target - energy), 0.0, self.energy_force_max))
             axial = self.stiffness * compression - self.damping * length_rate + u_energy
             axial = max(axial, 0.0)  # the ground only pushes
@@ -150,18 +157,14 @@ class RaibertHopper(KangarooController):
             v = float(com_vel[0])
             x_f = v * state["stance_time"] / 2.0 + self.speed_gain * (v - v_target)
             x_f = float(np.clip(x_f, -0.6 * self.rest_length, 0.6 * self.rest_length))
-            z_f = -math.sqrt(self.rest_length ** 2 - x_f ** 2)
-            tau = np.zeros(6)
+            z_f = -math.sqrt(max(self.touchdown_length ** 2 - x_f ** 2, 0.01))
+            state["foot_target"] = (x_f, z_f)
+            target = np.zeros(6)
             for s in range(2):
-                rel = points[s] - com
-                rel_vel = kin.point_velocity(s, points[s]) - com_vel
-                fx = self.foot_kp * (x_f - rel[0]) - self.foot_kd * rel_vel[0]
-                fz = self.foot_kp * (z_f - rel[2]) - self.foot_kd * rel_vel[2]
-                J = kin.point_jacobian(s, points[s])
-                angle = kin.foot_pitch(s)
-                angle_rate = float(_FOOT_ANGLE_ROW @ kin.leg_velocities()[3 * s:3 * s + 3]) - pitch_rate
-                m_foot = -self.foot_angle_kp * angle - self.foot_angle_kd * angle_rate
-                tau[3 * s:3 * s + 3] = J[0] * fx + J[2] * fz + _FOOT_ANGLE_ROW * m_foot
+                target[3 * s:3 * s + 3] = kin.foot_ik(s, com + np.array([x_f, 0.0, z_f]), self.contact_along)
+            tau = self.swing_kp * (target - kin.leg_angles()) - self.swing_kd * kin.leg_velocities()
+            # Bounded so that the QP stays feasible: beyond it the least-squares answer gives up the ankle first.
+            tau = np.clip(tau, -self.swing_torque_limit, self.swing_torque_limit)
 
         tensions = np.zeros(10)
         tensions[:8], state["qp_feasible"] = self.leg_tensions(tau)

@@ -1,0 +1,196 @@
+"""The analytic controllers: phase logic on hand-made observations, batched vs single predict, own model copy,
+and the scripted jump against the model's single-jump replica. Fast: a few seconds."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import kangaroo_gym.envs  # noqa: F401  (registers the ids)
+from kangaroo_gym.controllers import CONTROLLERS, RaibertHopper, ScriptedJump, ScriptedTailSit, make_controller
+from kangaroo_gym.controllers.scripted import PAPER_JUMP_CAP, PAPER_PUSH_TIME, PRETENSION
+from kangaroo_gym.experiments.single_jump import SingleJumpConfig, run_single_jump
+
+ENV_FOR = {"raibert": "kangaroo_gym/KangarooHop-v0", "jump-paper": "kangaroo_gym/KangarooJump-v0",
+           "jump-max": "kangaroo_gym/KangarooJump-v0", "tailsit": "kangaroo_gym/KangarooTailSit-v0",
+           "tailsit-paper": "kangaroo_gym/KangarooTailSit-v0"}
+
+
+@pytest.fixture(scope="module")
+def envs():
+    made = {env_id: gym.make(env_id, reset_noise_scale=0.0) for env_id in set(ENV_FOR.values())}
+    made["kangaroo_gym/KangarooHop3D-v0"] = gym.make("kangaroo_gym/KangarooHop3D-v0", reset_noise_scale=0.0)
+    yield made
+    for env in made.values():
+        env.close()
+
+
+def _obs(env, **parts):
+    """The reset observation with some parts replaced (a hand-made observation)."""
+    obs, _ = env.reset(seed=0)
+    obs = obs.astype(np.float64)
+    for name, value in parts.items():
+        obs[env.unwrapped.obs_index(name)] = value
+    return obs
+
+
+def _tensions(controller, action):
+    return controller.env_min_tension + 0.5 * (np.asarray(action, float) + 1.0) * (
+        controller.env_max_tension - controller.env_min_tension)
+
+
+def test_every_controller_name_builds_and_acts(envs):
+    assert set(CONTROLLERS) == set(ENV_FOR)
+    for name, env_id in ENV_FOR.items():
+        env = envs[env_id]
+        policy = make_controller(name, env)
+        obs, _ = env.reset(seed=0)
+        action, state = policy.predict(obs)
+        assert action.shape == (10,) and action.dtype == np.float32
+        assert np.all(np.abs(action) <= 1.0)
+        assert state["phase"] in policy.PHASES and policy.PHASES[state["phase_id"]] == state["phase"]
+
+
+def test_scripted_jump_schedule(envs):
+    env = envs["kangaroo_gym/KangarooJump-v0"]
+    c = ScriptedJump.paper(env, start_time=0.05)
+    obs = _obs(env)
+    state, phases, tensions = None, [], []
+    for _ in range(int(round((0.05 + PAPER_PUSH_TIME + 0.05) / c.dt))):
+        action, state = c.predict(obs, state)
+        phases.append(state["phase"])
+        tensions.append(_tensions(c, action))
+    tensions = np.array(tensions)
+    n_wait, n_push = int(round(0.05 / c.dt)), int(round(PAPER_PUSH_TIME / c.dt))
+    assert phases[:n_wait] == ["wait"] * n_wait
+    assert phases[n_wait:n_wait + n_push] == ["push"] * n_push
+    assert set(phases[n_wait + n_push:]) == {"release"}
+    np.testing.assert_allclose(tensions[:n_wait], PRETENSION, atol=1e-4)
+    np.testing.assert_allclose(tensions[n_wait + n_push:], PRETENSION, atol=1e-4)
+    push = tensions[n_wait:n_wait + n_push, :8]
+    assert push.max() <= PAPER_CAP_TOL and push.min() >= PRETENSION - 1e-4
+    assert np.all(push.max(axis=0)[[0, 1, 2]] > PRETENSION + 20.0)  # the extensors do the work
+    np.testing.assert_allclose(tensions[:, 8:], PRETENSION, atol=1e-4)  # tail not driven
+
+
+PAPER_CAP_TOL = PAPER_JUMP_CAP + 1e-3
+
+
+def test_scripted_jump_landing_phases(envs):
+    env = envs["kangaroo_gym/KangarooJump-v0"]
+    c = ScriptedJump(env, push_time=0.02, landing=True)
+    air = _obs(env, foot_contact=[0.0, 0.0])
+    ground = _obs(env, foot_contact=[90.0, 90.0])
+    _, state = c.predict(ground)
+    _, state = c.predict(ground, state)
+    assert state["phase"] == "push"
+    for _ in range(3):
+        _, state = c.predict(air, state)
+    assert state["phase"] == "flight"
+    for _ in range(6):
+        _, state = c.predict(ground, state)
+    assert state["phase"] == "landing"
+
+
+def test_scripted_jump_matches_single_jump_replica(envs):
+    """The first push command through the env equals the replica's (hung robot) within 10 N per wire; the robot's
+    posture differs slightly (the replica sinks into its belts), hence not exactly."""
+    replica = run_single_jump(SingleJumpConfig(after_time=0.0, push_duration=0.02))
+    s = replica["series"]
+    first = s["commanded"][np.searchsorted(s["t"], replica["t_push"][0] + 1e-9)][:8]
+    env = envs["kangaroo_gym/KangarooJump-v0"]
+    c = ScriptedJump.paper(env)
+    action, _ = c.predict(_obs(env))
+    np.testing.assert_allclose(_tensions(c, action)[:8], first, atol=10.0)
+
+
+def test_tail_sit_schedule(envs):
+    env = envs["kangaroo_gym/KangarooTailSit-v0"]
+    c = ScriptedTailSit(env, lean_time=0.1, leap_time=0.2, sit_delay=0.5)
+    obs = _obs(env)
+    state, rows = None, []
+    for _ in range(80):
+        action, state = c.predict(obs, state)
+        rows.append((state["phase"], _tensions(c, action)[8:]))
+    phases = [p for p, _ in rows]
+    assert phases[:10] == ["lean"] * 10 and phases[10:30] == ["leap"] * 20
+    assert phases[30:60] == ["sit"] * 30 and set(phases[60:]) == {"settle"}
+    np.testing.assert_allclose(rows[0][1], (40.0, 30.0), atol=1e-4)
+    np.testing.assert_allclose(rows[15][1], (25.0, 25.0), atol=1e-4)
+    np.testing.assert_allclose(rows[70][1], (15.0, 15.0), atol=1e-4)
+
+
+def test_raibert_phase_logic(envs):
+    env = envs["kangaroo_gym/KangarooHop-v0"]
+    c = RaibertHopper(env)
+    ground = _obs(env, foot_contact=[90.0, 90.0])
+    air = _obs(env, foot_contact=[0.0, 0.0])
+    _, state = c.predict(ground)
+    assert state["phase"] == "stance"
+    for _ in range(9):
+        _, state = c.predict(ground, state)
+    _, state = c.predict(air, state)  # lift-off after 0.1 s of stance
+    assert state["phase"] == "flight" and state["hops"] == 1
+    assert state["stance_time"] == pytest.approx(0.10, abs=1e-9)
+    _, state = c.predict(air, state)
+    _, state = c.predict(air, state)
+    _, state = c.predict(ground, state)
+    assert state["phase"] == "stance"
+    # A stance shorter than min_stance_time cannot end.
+    _, state = c.predict(air, state)
+    assert state["phase"] == "stance"
+
+
+def test_raibert_flight_places_the_foot_ahead_when_fast(envs):
+    """CG-print: in flight at a speed above the target the foot is driven further forward than at the target."""
+    env = envs["kangaroo_gym/KangarooHop-v0"]
+    c = RaibertHopper(env, foot_kp=1000.0, foot_kd=0.0)
+    air_slow = _obs(env, foot_contact=[0.0, 0.0], target_speed=1.0, torso_velocity=[1.0, 0.0])
+    air_fast = _obs(env, foot_contact=[0.0, 0.0], target_speed=1.0, torso_velocity=[2.0, 0.0])
+    state = dict(c.initial_state(), phase="flight", phase_id=0, phase_time=0.1)
+    a_slow, _ = c.predict(air_slow, dict(state))
+    a_fast, _ = c.predict(air_fast, dict(state))
+    # Hip flexion swings the foot forward: the flexor wires (rectus femoris, iliopsoas) pull harder when fast.
+    t_slow, t_fast = _tensions(c, a_slow), _tensions(c, a_fast)
+    flexors = [1, 3]
+    assert t_fast[flexors].sum() > t_slow[flexors].sum() + 1.0
+
+
+@pytest.mark.parametrize("name", sorted(ENV_FOR))
+def test_batched_and_single_predict_agree(envs, name):
+    env = envs[ENV_FOR[name]]
+    c = make_controller(name, env)
+    rng = np.random.default_rng(0)
+    base = _obs(env, foot_contact=[80.0, 80.0])
+    batch = base + rng.normal(0.0, 0.01, (3, base.size)) * (np.arange(base.size) < 30)
+    actions, states = c.predict(batch)
+    assert actions.shape == (3, 10) and len(states) == 3
+    for _ in range(3):  # a few steps so the phase timers advance
+        actions, states = c.predict(batch, states, episode_start=np.zeros(3, bool))
+    for i in range(3):
+        state = None
+        for _ in range(4):
+            single, state = c.predict(batch[i], state)
+        np.testing.assert_allclose(single, actions[i], atol=1e-6)
+        assert state["phase"] == states[i]["phase"] and state["t"] == pytest.approx(states[i]["t"])
+    # episode_start resets a state
+    _, fresh = c.predict(batch, states, episode_start=np.ones(3, bool))
+    assert all(s["t"] == pytest.approx(c.dt) for s in fresh)
+
+
+def test_controller_uses_its_own_model(envs):
+    env = envs["kangaroo_gym/KangarooHop3D-v0"]
+    c = RaibertHopper(env)
+    assert c.kin.model is not env.unwrapped.model and c.kin.data is not env.unwrapped.data
+    obs, _ = env.reset(seed=0)
+    before = env.unwrapped.data.qpos.copy()
+    c.predict(obs)
+    np.testing.assert_array_equal(env.unwrapped.data.qpos, before)
+    # The own copy reproduces the env's kinematics from the observation alone (COM height, wire Jacobian).
+    base = env.unwrapped
+    np.testing.assert_allclose(c.kin.com()[2], base.data.subtree_com[base.model.body("torso").id][2], atol=1e-6)
+    from kangaroo_gym.physics import KangarooPhysics
+
+    G_env = KangarooPhysics(base.model, base.data).leg_moment_arm_matrix()[:4, :3]
+    np.testing.assert_allclose(c.kin.leg_moment_arm_matrix(0), G_env, atol=1e-9)

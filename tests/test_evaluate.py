@@ -1,0 +1,101 @@
+"""The evaluation harness: metric definitions on synthetic episodes with known answers, and a short real run."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+# ``evaluation`` is a top-level folder of the repository, not part of the installed package: make it importable
+# whatever pytest's rootdir handling (pyproject has no ``pythonpath`` setting).
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from evaluation import evaluate as ev  # noqa: E402
+from evaluation.metrics import EpisodeRecorder, count_hops, summarize  # noqa: E402
+
+
+def test_count_hops_of_a_synthetic_contact_series():
+    dt = 0.01
+    # stance 0.2 s, then 3 hops of 0.3 s flight with 0.2 s stance, a 0.03 s flicker (too short to count), and a
+    # flight still going at the end (does not count: no touchdown yet).
+    pattern = [False] * 20
+    for _ in range(3):
+        pattern += [True] * 30 + [False] * 20
+    pattern += [True] * 3 + [False] * 5 + [True] * 40
+    assert count_hops(np.array(pattern), dt, min_flight_time=0.05) == 3
+    assert count_hops(np.array(pattern), dt, min_flight_time=0.02) == 4
+    assert count_hops(np.zeros(50, bool), dt) == 0
+
+
+def _hop_info(speed, power, hops, tension=100.0, success=False):
+    return {"forward_speed": speed, "electrical_power": power, "hop_count": hops, "target_speed": 1.5,
+            "cost_of_transport": 0.7, "wire_tension": np.full(10, tension), "is_success": success}
+
+
+def test_hop_metrics_of_a_synthetic_episode():
+    dt = 0.01
+    rec = EpisodeRecorder(dt)
+    for k in range(100):  # 1 s at 1.0 m/s for half, 2.0 m/s for the other half: mean 1.5 = the target
+        rec.add(1.0, _hop_info(1.0 if k < 50 else 2.0, -50.0 if k % 2 else 100.0, k // 25,
+                               tension=100.0 + k, success=k == 99))
+    m = rec.metrics()
+    assert m["return"] == pytest.approx(100.0)
+    assert m["length"] == 100 and m["duration_s"] == pytest.approx(1.0)
+    assert m["success"] == 1.0 and m["fell"] == 0.0
+    assert m["hop_count"] == 3 and m["hop_rate_per_s"] == pytest.approx(3.0)
+    assert m["mean_speed_m_s"] == pytest.approx(1.5) and m["speed_error_m_s"] == pytest.approx(0.0, abs=1e-12)
+    assert m["electrical_energy_J"] == pytest.approx(50 * 100.0 * dt)  # regeneration not credited
+    assert m["peak_wire_tension_N"] == pytest.approx(199.0)
+    assert m["cost_of_transport"] == pytest.approx(0.7)
+
+
+def test_jump_and_tailsit_metrics():
+    dt = 0.01
+    rec = EpisodeRecorder(dt)
+    for apex in (0.0, 0.05, 0.12, 0.12, 0.12):
+        rec.add(0.0, {"apex_height": apex, "flight_time": 0.2, "is_success": False}, terminated=apex > 0.1)
+    m = rec.metrics()
+    assert m["apex_height_m"] == pytest.approx(0.12) and m["fell"] == 1.0
+    rec = EpisodeRecorder(dt, hold=0.5)
+    for k in range(100):  # tail load 0 for 0.5 s, then 0.3: the last 0.5 s average 0.3
+        rec.add(0.0, {"tail_load_fraction": 0.0 if k < 50 else 0.3, "peak_contact_force": 250.0})
+    m = rec.metrics()
+    assert m["tail_load_fraction"] == pytest.approx(0.3) and m["peak_contact_force_N"] == 250.0
+
+
+def test_summarize_skips_non_finite_values():
+    s = summarize([{"a": 1.0, "b": math.inf}, {"a": 3.0, "b": 2.0}])
+    assert s["a"]["mean"] == pytest.approx(2.0) and s["a"]["std"] == pytest.approx(1.0)
+    assert s["b"]["mean"] == pytest.approx(2.0) and s["b"]["n"] == 1
+
+
+def test_short_harness_run(tmp_path, capsys):
+    """Two policies, two episodes of the Jump task through the command line: table, JSON and plot."""
+    out = tmp_path / "r.json"
+    results = ev.main(["--env", "kangaroo_gym/KangarooJump-v0", "--policy", "jump-paper", "pretension",
+                       "--episodes", "2", "--seed", "3", "--json", str(out), "--plot", str(tmp_path),
+                       "--no-progress"])
+    text = capsys.readouterr().out
+    assert "apex_height_m" in text and "jump-paper" in text and "pretension" in text
+    data = json.loads(out.read_text())
+    assert set(data) >= {"episodes", "summary"}
+    assert [e["seed"] for e in data["episodes"]] == [3, 4, 3, 4]
+    assert set(data["summary"]) == {"jump-paper", "pretension"}
+    # The paper's push lifts the torso; doing nothing does not.
+    assert data["summary"]["jump-paper"]["apex_height_m"]["mean"] > 0.03
+    assert data["summary"]["pretension"]["apex_height_m"]["mean"] == 0.0
+    assert data["summary"]["jump-paper"]["peak_wire_tension_N"]["mean"] > 100.0
+    assert (tmp_path / "kangaroo_gym_KangarooJump-v0__jump-paper.png").stat().st_size > 10_000
+    assert results["summary"] == data["summary"]
+
+
+def test_unknown_policy_is_rejected():
+    import gymnasium as gym
+
+    env = gym.make("kangaroo_gym/KangarooJump-v0")
+    with pytest.raises(ValueError, match="unknown policy"):
+        ev.load_policy("no-such-policy", env)
