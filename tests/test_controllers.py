@@ -133,8 +133,12 @@ def test_raibert_phase_logic(envs):
     _, state = c.predict(air, state)  # lift-off after 0.1 s of stance
     assert state["phase"] == "flight" and state["hops"] == 1
     assert state["stance_time"] == pytest.approx(0.10, abs=1e-9)
-    _, state = c.predict(air, state)
-    _, state = c.predict(air, state)
+    for _ in range(3):
+        _, state = c.predict(air, state)
+    _, state = c.predict(ground, state)  # a touch 0.04 s after lift-off is the lift-off flicker, not a touchdown
+    assert state["phase"] == "flight"
+    for _ in range(3):
+        _, state = c.predict(air, state)
     _, state = c.predict(ground, state)
     assert state["phase"] == "stance"
     # A stance shorter than min_stance_time cannot end.
@@ -145,7 +149,7 @@ def test_raibert_phase_logic(envs):
 def test_raibert_flight_places_the_foot_ahead_when_fast(envs):
     """CG-print: in flight at a speed above the target the foot is driven further forward than at the target."""
     env = envs["kangaroo_gym/KangarooHop-v0"]
-    c = RaibertHopper(env, foot_kp=1000.0, foot_kd=0.0)
+    c = RaibertHopper(env, swing_kd=0.0)
     air_slow = _obs(env, foot_contact=[0.0, 0.0], target_speed=1.0, torso_velocity=[1.0, 0.0])
     air_fast = _obs(env, foot_contact=[0.0, 0.0], target_speed=1.0, torso_velocity=[2.0, 0.0])
     state = dict(c.initial_state(), phase="flight", phase_id=0, phase_time=0.1)
