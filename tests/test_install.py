@@ -17,7 +17,7 @@ import gymnasium as gym
 import mujoco
 import kangaroo_gym
 from kangaroo_gym.assets import model_path
-import kangaroo_gym.analysis, kangaroo_gym.experiments, kangaroo_gym.envs  # every subpackage ships
+import kangaroo_gym.analysis, kangaroo_gym.experiments, kangaroo_gym.envs, kangaroo_gym.controllers  # every subpackage ships
 pkg = pathlib.Path(kangaroo_gym.__file__).resolve()
 assert "site-packages" in str(pkg) and not str(pkg).startswith(sys.argv[1]), pkg
 for variant in ("planar", "3d"):
