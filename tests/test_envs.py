@@ -559,6 +559,29 @@ def test_symmetric_3d_motion_matches_the_planar_model():
         assert abs(of[f.obs_index("torso_velocity")][1]) < 1e-6  # no sideways motion
 
 
+def test_3d_heading_frame_and_attitude():
+    """A robot turned 0.3 rad to the left and moving along its heading reads forward speed, no sideways speed, the
+    same pitch, and pays the yaw in the attitude cost."""
+    env = gym.make("kangaroo_gym/KangarooHop3D-v0", reset_noise_scale=0.0)
+    base = env.unwrapped
+    env.reset(seed=0)
+    yaw = 0.3
+    turn = np.array([np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)])
+    quat = np.zeros(4)
+    mujoco.mju_mulQuat(quat, turn, base.data.qpos[3:7].copy())
+    base.data.qpos[3:7] = quat
+    base.data.qvel[0:2] = 0.5 * np.cos(yaw), 0.5 * np.sin(yaw)
+    mujoco.mj_forward(base.model, base.data)
+    obs, reward, terminated, truncated, info = env.step(np.zeros(10, np.float32))
+    assert base.torso_yaw == pytest.approx(yaw, abs=0.01) and abs(base.torso_roll) < 0.01
+    assert obs[base.obs_index("torso_pitch")][0] == pytest.approx(base.standing_pitch, abs=0.02)
+    forward, left, up = obs[base.obs_index("torso_velocity")]
+    assert forward == pytest.approx(0.5, abs=0.1) and abs(left) < 0.05
+    pitch_error = base.torso_pitch - base.standing_pitch
+    expected = -0.5 * (pitch_error ** 2 + base.torso_roll ** 2 + base.torso_yaw ** 2)
+    assert info["reward_attitude"] == pytest.approx(expected)
+
+
 @pytest.mark.parametrize("env_id", PLANAR_IDS)
 def test_docstring_documents_every_observation_part(env_id):
     env = gym.make(env_id)

@@ -253,7 +253,6 @@ class KangarooEnv(gym.Env):
         self._s_command = [L[name] for name in self._command_names]
         if not self.is_planar:
             self._s_quat, self._s_gyro = L["torso_orientation"], L["torso_angular_velocity"]
-        self._rotation = np.zeros(9)
 
         # Views into MjData's fixed-size arrays (they never move for the life of self.data).
         self._qpos, self._qvel, self._ctrl = d.qpos, d.qvel, d.ctrl
@@ -291,7 +290,10 @@ class KangarooEnv(gym.Env):
         self._foot_force = np.zeros(2)  # N
         self.com_x = 0.0  # m, forward position of the centre of mass
         self.torso_height = 0.0
-        self.torso_pitch = 0.0
+        self.torso_pitch = 0.0  # rad, + = nose up
+        self.torso_roll = 0.0  # rad, 3D only (z-y-x Euler angles of the torso)
+        self.torso_yaw = 0.0  # rad, 3D only
+        self._sin_roll = 0.0
         self.tail_force = 0.0
         self.electrical_power = 0.0
         self.fallen = False
@@ -467,25 +469,34 @@ class KangarooEnv(gym.Env):
             self.torso_pitch = float(qpos[2])
         else:
             o[self._i_height] = self.torso_height
-            quat = qpos[3:7]
-            r = self._rotation
-            mujoco.mju_quat2Mat(r, quat)
-            ax, ay, az = r[0], r[3], r[6]  # torso x (forward) axis in the world
-            horizontal = math.hypot(ax, ay)
-            pitch = math.atan2(az, horizontal)
+            # Python floats: scalar arithmetic on numpy scalars costs several times more.
+            w, x, y, z = qpos[3:7].tolist()
+            # Rotation matrix of the torso quaternion (w, x, y, z): columns are the torso axes in the world.
+            r00, r10, r20 = 1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + w * z), 2.0 * (x * z - w * y)
+            r01, r11 = 2.0 * (x * y - w * z), 1.0 - 2.0 * (x * x + z * z)
+            r02, r12 = 2.0 * (x * z + w * y), 2.0 * (y * z - w * x)
+            r21, r22 = 2.0 * (y * z + w * x), 1.0 - 2.0 * (x * x + y * y)
+            horizontal = math.hypot(r00, r10)  # the forward (x) axis (r00, r10, r20), projected on the floor
+            pitch = math.atan2(r20, horizontal)
             self.torso_pitch = pitch
+            self.torso_roll = math.atan2(r21, r22)
+            self.torso_yaw = math.atan2(r10, r00)
+            self._sin_roll = r21  # z of the torso's left axis
             o[self._i_pitch] = pitch
             # Linear velocity in the heading frame (world frame turned by the torso's yaw).
-            c, s = (ax / horizontal, ay / horizontal) if horizontal > 1e-9 else (1.0, 0.0)
-            vx, vy, vz = qvel[0:3]
-            o[self._s_vel] = (c * vx + s * vy, -s * vx + c * vy, vz)
+            c, s = (r00 / horizontal, r10 / horizontal) if horizontal > 1e-9 else (1.0, 0.0)
+            vx, vy, vz = qvel[0:3].tolist()
+            i = self._s_vel.start
+            o[i] = c * vx + s * vy
+            o[i + 1] = -s * vx + c * vy
+            o[i + 2] = vz
             # The free joint's angular velocity qvel[3:6] is in the torso frame: what the IMU gyro reads. The
-            # pitch rate is d/dt asin(a_z) = (w_world x a)_z / cos(pitch), with w_world = R w.
-            wx, wy, wz = qvel[3:6]
-            wwx = r[0] * wx + r[1] * wy + r[2] * wz
-            wwy = r[3] * wx + r[4] * wy + r[5] * wz
-            o[self._i_pitch_rate] = (wwx * ay - wwy * ax) / max(horizontal, 1e-9)
-            o[self._s_quat] = quat
+            # pitch rate is d/dt asin(a_z) = (w_world x a)_z / cos(pitch), a the forward axis, w_world = R w.
+            wx, wy, wz = qvel[3:6].tolist()
+            wwx = r00 * wx + r01 * wy + r02 * wz
+            wwy = r10 * wx + r11 * wy + r12 * wz
+            o[self._i_pitch_rate] = (wwx * r10 - wwy * r00) / max(horizontal, 1e-9)
+            o[self._s_quat] = qpos[3:7]
             o[self._s_gyro] = qvel[3:6]
         if self._wire_tendon is None:
             o[self._s_len] = self._ten_length
@@ -570,9 +581,7 @@ class KangarooEnv(gym.Env):
             return True
         if self.is_planar:
             return False
-        w, x, y, z = self._qpos[3:7]
-        # z component of the torso's y (left) axis: sin(roll) for a level heading.
-        return bool(abs(2.0 * (y * z + w * x)) > math.sin(max_roll))
+        return abs(self._sin_roll) > math.sin(max_roll)  # z of the torso's left axis: sin(roll) at level heading
 
     # -- task interface -------------------------------------------------------------------------------------------
 

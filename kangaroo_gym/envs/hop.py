@@ -204,9 +204,11 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
         attitude = pitch_error * pitch_error
         lateral = 0.0
         if not self.is_planar:
-            roll, yaw = self._roll_yaw()
+            roll, yaw = self.torso_roll, self.torso_yaw
             attitude += roll * roll + yaw * yaw
-            lateral = self._lateral_speed() ** 2
+            vx, vy = self._com_velocity[:2].tolist()
+            sideways = -math.sin(yaw) * vx + math.cos(yaw) * vy  # centre of mass, heading frame
+            lateral = sideways * sideways
         speed_error = (v - self.target_speed) / self._speed_tolerance
         terms = (  # forward, healthy, ctrl, attitude, lateral
             self._forward_reward_weight * math.exp(-speed_error * speed_error),
@@ -232,22 +234,6 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
         # inf, not NaN, while undefined: NaN != NaN would make equal episodes compare unequal.
         info["cost_of_transport"] = (self.energy / (self.body_weight * distance) if distance >= 0.01
                                      else math.inf)
-
-    # 3D helpers --------------------------------------------------------------------------------------------------
-
-    def _roll_yaw(self) -> tuple[float, float]:
-        """Roll and yaw (rad) of the torso (z-y-x Euler angles from its quaternion)."""
-        w, x, y, z = self._qpos[3:7]
-        roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-        return roll, yaw
-
-    def _lateral_speed(self) -> float:
-        """Sideways speed (m/s) of the centre of mass in the heading frame."""
-        w, x, y, z = self._qpos[3:7]
-        yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-        vx, vy = self._com_velocity[0], self._com_velocity[1]
-        return float(-math.sin(yaw) * vx + math.cos(yaw) * vy)
 
 
 def _check_target_speed(value) -> float:
