@@ -13,8 +13,7 @@ from kangaroo_gym.controllers.scripted import PAPER_JUMP_CAP, PAPER_PUSH_TIME, P
 from kangaroo_gym.experiments.single_jump import SingleJumpConfig, run_single_jump
 
 ENV_FOR = {"raibert": "kangaroo_gym/KangarooHop-v0", "jump-paper": "kangaroo_gym/KangarooJump-v0",
-           "jump-max": "kangaroo_gym/KangarooJump-v0", "tailsit": "kangaroo_gym/KangarooTailSit-v0",
-           "tailsit-paper": "kangaroo_gym/KangarooTailSit-v0"}
+           "jump-max": "kangaroo_gym/KangarooJump-v0", "tailsit": "kangaroo_gym/KangarooTailSit-v0"}
 
 
 @pytest.fixture(scope="module")
@@ -123,9 +122,16 @@ def test_tail_sit_schedule(envs):
 
 def test_raibert_phase_logic(envs):
     env = envs["kangaroo_gym/KangarooHop-v0"]
-    c = RaibertHopper(env)
     ground = _obs(env, foot_contact=[90.0, 90.0])
     air = _obs(env, foot_contact=[0.0, 0.0])
+    # Default: a launch push of launch_time from standing, then flight whatever the contact.
+    c = RaibertHopper(env, launch_time=0.05)
+    _, state = c.predict(ground)
+    assert state["phase"] == "launch"
+    for _ in range(5):
+        _, state = c.predict(ground, state)
+    assert state["phase"] == "flight"
+    c = RaibertHopper(env, launch_time=0.0)  # no launch: the episode starts in stance
     _, state = c.predict(ground)
     assert state["phase"] == "stance"
     for _ in range(9):

@@ -18,7 +18,6 @@ CONTROLLERS = {
     "jump-paper": ScriptedJump.paper,
     "jump-max": ScriptedJump.max,
     "tailsit": ScriptedTailSit,
-    "tailsit-paper": ScriptedTailSit,
 }
 
 

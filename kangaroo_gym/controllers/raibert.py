@@ -52,6 +52,12 @@ class RaibertHopper(KangarooController):
         swing_kp, swing_kd: joint PD gains (hip, knee, ankle; N m/rad, N m s/rad) tracking, in flight, the inverse
             kinematics of the foot target (contact point at (x_f, z_f) from the COM, foot flat).
         touchdown_length: l_td (m), virtual leg length at touchdown (shorter than l0: the spring is preloaded).
+        touchdown_foot_pitch: foot angle (rad, + = toe up) held in flight. Toe-down by default: the shank's capsule
+            ends 10 mm above the sole, so a flat-footed impact that sinks 1 cm into the floor touches it with the
+            shank, which the envs count as a fall.
+        launch_torques, launch_time: the first stance from standing is a push of constant joint torques (N m, hip,
+            knee, ankle) for launch_time (s): the virtual spring alone, starting near rest length, cannot lift the
+            robot off (0 disables the launch).
         tail_kp, tail_kd: pitch gains of the tail wrench (N m/rad, N m s/rad); tail_cocontraction (N): base
             tension of both tail wires.
         contact_along: centre of pressure on the sole (m ahead of the ankle).
@@ -62,7 +68,7 @@ class RaibertHopper(KangarooController):
         max_tension: QP cap (N) of the leg wires.
     """
 
-    PHASES = ("flight", "stance")
+    PHASES = ("flight", "stance", "launch")
 
     def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.2, rest_length: float = 0.58,
                  damping: float = 60.0, apex_height: float = 0.06, energy_gain: float = 20.0,
@@ -71,7 +77,8 @@ class RaibertHopper(KangarooController):
                  swing_kp=(80.0, 60.0, 10.0), swing_kd=(3.0, 2.0, 0.3), touchdown_length: float = 0.52, tail_kp: float = 0.0,
                  tail_kd: float = 0.0, tail_cocontraction: float = 30.0, contact_along: float = 0.03,
                  touchdown_force: float = 20.0, min_stance_time: float = 0.05, min_flight_time: float = 0.05,
-                 swing_torque_limit=(30.0, 30.0, 8.0), max_tension: float = 450.0):
+                 swing_torque_limit=(30.0, 30.0, 8.0), launch_torques=(24.0, 48.0, 3.5), launch_time: float = 0.2,
+                 touchdown_foot_pitch: float = -0.15, max_tension: float = 450.0):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -95,12 +102,19 @@ class RaibertHopper(KangarooController):
         self.min_stance_time = float(min_stance_time)
         self.min_flight_time = float(min_flight_time)
         self.swing_torque_limit = np.resize(np.asarray(swing_torque_limit, float), 6)
+        self.launch_torques = np.resize(np.asarray(launch_torques, float), 6)
+        self.launch_time = float(launch_time)
+        self.touchdown_foot_pitch = float(touchdown_foot_pitch)
         self._has_target = "target_speed" in self.reader.layout
 
     def initial_state(self) -> dict[str, Any]:
         state = super().initial_state()
         # The episode starts standing on the ground: a stance whose "last stance" is the desired one.
-        state.update(phase="stance", phase_id=1, stance_time=self.stance_time, hops=0, energy=0.0)
+        if self.launch_time > 0.0:
+            state.update(phase="launch", phase_id=2)
+        else:
+            state.update(phase="stance", phase_id=1)
+        state.update(stance_time=self.stance_time, hops=0, energy=0.0)
         return state
 
     # -- control law ---------------------------------------------------------------------------------------------------
@@ -124,6 +138,8 @@ class RaibertHopper(KangarooController):
         length_rate = float(e @ (com_vel - p_vel))
 
         # Phase logic.
+        if state["phase"] == "launch" and state["phase_time"] >= self.launch_time - 1e-9:
+            self._set_phase(state, "flight")
         if state["phase"] == "flight":
             if foot_force > self.touchdown_force and state["phase_time"] > self.min_flight_time:
                 self._set_phase(state, "stance")
@@ -135,7 +151,9 @@ class RaibertHopper(KangarooController):
                 self._set_phase(state, "flight")
 
         pitch_moment = -self.pitch_kp * (pitch - self.pitch_target) - self.pitch_kd * pitch_rate
-        if state["phase"] == "stance":
+        if state["phase"] == "launch":
+            tau = self.launch_torques.copy()
+        elif state["phase"] == "stance":
             compression = self.rest_length - length
             energy = (0.5 * self.mass * float(com_vel @ com_vel) + self.mass * self.gravity * com[2]
                       + 0.5 * self.stiffness * compression * compression)
@@ -161,7 +179,8 @@ class RaibertHopper(KangarooController):
             state["foot_target"] = (x_f, z_f)
             target = np.zeros(6)
             for s in range(2):
-                target[3 * s:3 * s + 3] = kin.foot_ik(s, com + np.array([x_f, 0.0, z_f]), self.contact_along)
+                target[3 * s:3 * s + 3] = kin.foot_ik(s, com + np.array([x_f, 0.0, z_f]), self.contact_along,
+                                                          self.touchdown_foot_pitch)
             tau = self.swing_kp * (target - kin.leg_angles()) - self.swing_kd * kin.leg_velocities()
             # Bounded so that the QP stays feasible: beyond it the least-squares answer gives up the ankle first.
             tau = np.clip(tau, -self.swing_torque_limit, self.swing_torque_limit)

@@ -27,9 +27,11 @@ PAPER_SIT_TAIL_LEAN = (40.0, 30.0)  # N upper, lower, [P] §VI-C "leaning on it"
 PAPER_SIT_TAIL_LEAP = (25.0, 25.0)  # N, [P] §VI-C
 PAPER_SIT_TAIL_SIT = (15.0, 15.0)  # N, [P] §VI-C, 1 s after the leap
 
-#: Tuned "max" jump (see docs/baseline.md for the sweep that chose it): the paper's torque direction scaled up,
-#: at the wire module's 500 N limit.
-MAX_JUMP_SCALE = 2.5
+#: Tuned "max" jump (sweep in docs/baseline.md): the paper's torque direction scaled up until the apex stops
+#: growing, at the wire module's 500 N limit. From a scale of 4 the torques are beyond what the wires give in every
+#: posture of the push, so the QP answers with its bounded least squares (tensions within 10..500 N, the torque
+#: direction only approximated); the apex saturates at about 0.39 m from a scale of 6.
+MAX_JUMP_SCALE = 6.0
 MAX_JUMP_CAP = 500.0
 MAX_JUMP_PUSH_TIME = 0.2
 
