@@ -70,15 +70,15 @@ class RaibertHopper(KangarooController):
 
     PHASES = ("flight", "stance", "launch")
 
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.2, rest_length: float = 0.58,
-                 damping: float = 60.0, apex_height: float = 0.06, energy_gain: float = 20.0,
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.25, rest_length: float = 0.56,
+                 damping: float = 30.0, apex_height: float = 0.06, energy_gain: float = 20.0,
                  energy_force_max: float = 300.0, pitch_target: float | None = None, pitch_kp: float = 150.0,
                  pitch_kd: float = 15.0, speed_gain: float = 0.05,
-                 swing_kp=(80.0, 60.0, 10.0), swing_kd=(3.0, 2.0, 0.3), touchdown_length: float = 0.52, tail_kp: float = 0.0,
+                 swing_kp=(80.0, 60.0, 10.0), swing_kd=(3.0, 2.0, 0.3), touchdown_length: float = 0.55, tail_kp: float = 15.0,
                  tail_kd: float = 0.0, tail_cocontraction: float = 30.0, contact_along: float = 0.03,
                  touchdown_force: float = 20.0, min_stance_time: float = 0.05, min_flight_time: float = 0.05,
                  swing_torque_limit=(30.0, 30.0, 8.0), launch_torques=(24.0, 48.0, 3.5), launch_time: float = 0.2,
-                 touchdown_foot_pitch: float = -0.15, max_tension: float = 450.0):
+                 touchdown_foot_pitch: float = -0.15, launch_pitch_gain: float = 0.3, max_tension: float = 450.0):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -105,6 +105,7 @@ class RaibertHopper(KangarooController):
         self.launch_torques = np.resize(np.asarray(launch_torques, float), 6)
         self.launch_time = float(launch_time)
         self.touchdown_foot_pitch = float(touchdown_foot_pitch)
+        self.launch_pitch_gain = float(launch_pitch_gain)
         self._has_target = "target_speed" in self.reader.layout
 
     def initial_state(self) -> dict[str, Any]:
@@ -152,7 +153,9 @@ class RaibertHopper(KangarooController):
 
         pitch_moment = -self.pitch_kp * (pitch - self.pitch_target) - self.pitch_kd * pitch_rate
         if state["phase"] == "launch":
+            # Hip servo on top of the push: the push's ground force passes behind the COM and pitches the nose down.
             tau = self.launch_torques.copy()
+            tau[[0, 3]] += self.launch_pitch_gain * pitch_moment
         elif state["phase"] == "stance":
             compression = self.rest_length - length
             energy = (0.5 * self.mass * float(com_vel @ com_vel) + self.mass * self.gravity * com[2]
