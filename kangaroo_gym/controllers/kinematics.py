@@ -63,6 +63,7 @@ class Kinematics:
         self.gravity = float(np.linalg.norm(m.opt.gravity))
         self._G = np.zeros((m.ntendon, m.nv))
         self._jacp = np.zeros((3, m.nv))
+        self._M = None
         self._jacr = np.zeros((3, m.nv))
         self.qvel = np.zeros(m.nv)
         self._home = mujoco.MjData(m)
@@ -184,3 +185,16 @@ class Kinematics:
         mujoco.mj_comPos(m, d)
         mujoco.mj_tendon(m, d)
         return q
+
+    def leg_mass_matrix(self, side: int) -> np.ndarray:
+        """(3 x 3) joint-space inertia of one leg's hip, knee, ankle (kg m^2), including the wire modules' rotor
+        inertia reflected through the wires (the actuator armature, ``m_r G^T G``): it couples the joints
+        strongly (the hip-ankle term is larger than the ankle's own), so a joint PD without it cannot hold the
+        ankle while the hip swings."""
+        m, d = self.model, self.data
+        mujoco.mj_makeM(m, d)
+        if self._M is None:
+            self._M = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, self._M)
+        cols = self._leg_dof[3 * side:3 * side + 3]
+        return self._M[np.ix_(cols, cols)].copy()
