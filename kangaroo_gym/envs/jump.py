@@ -66,7 +66,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
     |----------------------|-------|-------------|----------------------------------------------------------|
     | `variant`            | str   | "planar"    | "planar" or "3d"                                         |
     | `jump_reward_weight` | float | 50.0        | reward per metre of apex height                          |
-    | `rest_reward_weight` | float | 0.1         | weight of `rest`                                         |
+    | `rest_reward_weight` | float | 0.02        | weight of `rest` (at most 5 over an episode: less than a 10 cm jump earns, so that height is worth more than an early landing) |
     | `rest_speed_scale`   | float | 0.2         | speed scale of `rest` (m/s)                              |
     | `healthy_reward`     | float | 0.05        | reward per step without a fall                           |
     | `ctrl_cost_weight`   | float | 0.01        | weight of the tension cost                               |
@@ -85,7 +85,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
 
     _reward_names = ("jump", "rest", "healthy", "ctrl")
 
-    def __init__(self, *, jump_reward_weight: float = 50.0, rest_reward_weight: float = 0.1,
+    def __init__(self, *, jump_reward_weight: float = 50.0, rest_reward_weight: float = 0.02,
                  rest_speed_scale: float = 0.2, healthy_reward: float = 0.05, ctrl_cost_weight: float = 0.01,
                  min_flight_time: float = 0.1, rest_speed: float = 0.05, rest_pitch_rate: float = 0.2,
                  rest_time: float = 0.2, min_torso_height: float = 0.30,

@@ -32,8 +32,9 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
     - `support = support_reward_weight * (feet on the floor / 2) * min(tail_load_fraction / tail_load_target, 1)`:
       grows with the weight the tail carries while the feet stay down;
     - `still = still_reward_weight * exp(-(|v_com| / still_speed_scale)^2)` while in three-point support, else 0;
-    - `impact = -impact_cost_weight * max(0, F_peak / (m g) - 1)^2`, F_peak the largest total ground contact force
-      (feet + tail touch sensors) over the physics steps of this control step: a soft settle costs nothing;
+    - `impact = -impact_cost_weight * (max(0, F_peak - soft_contact_force) / (m g))^2`, F_peak the largest total
+      ground contact force (feet + tail touch sensors) over the physics steps of this control step: standing and a
+      soft settle (up to 1.5 body weights by default) cost nothing, a hard landing a lot (3.7 body weights: 1.2);
     - `healthy = healthy_reward` on every step that does not end in a fall (0 on the falling step);
     - `ctrl = -ctrl_cost_weight * sum_i (commanded tension_i / 500 N)^2`.
 
@@ -70,8 +71,9 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
     | `tail_load_target`       | float | 0.3         | tail load fraction at which `support` saturates      |
     | `still_reward_weight`    | float | 1.0         | weight of `still`                                    |
     | `still_speed_scale`      | float | 0.1         | speed scale of `still` (m/s)                         |
-    | `impact_cost_weight`     | float | 1.0         | weight of `impact`                                   |
-    | `healthy_reward`         | float | 0.1         | reward per step without a fall                       |
+    | `impact_cost_weight`     | float | 0.25        | weight of `impact`                                   |
+    | `soft_contact_force`     | float | 270.0       | total contact force (N) below which `impact` is 0 (1.5 body weights) |
+    | `healthy_reward`         | float | 0.5         | reward per step without a fall (larger than the costs random tensions incur, so that falling early never pays) |
     | `ctrl_cost_weight`       | float | 0.01        | weight of the tension cost                           |
     | `min_tail_load_fraction` | float | 0.2         | tail share of the body weight for three-point support |
     | `still_speed`            | float | 0.05        | largest centre-of-mass speed that counts as still (m/s) |
@@ -90,14 +92,16 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
     _track_substep_contact_peak = True
 
     def __init__(self, *, support_reward_weight: float = 1.0, tail_load_target: float = 0.3,
-                 still_reward_weight: float = 1.0, still_speed_scale: float = 0.1, impact_cost_weight: float = 1.0,
-                 healthy_reward: float = 0.1, ctrl_cost_weight: float = 0.01, min_tail_load_fraction: float = 0.2,
-                 still_speed: float = 0.05, hold_time: float = 1.0, max_contact_force: float = 400.0,
+                 still_reward_weight: float = 1.0, still_speed_scale: float = 0.1, impact_cost_weight: float = 0.25,
+                 soft_contact_force: float = 270.0, healthy_reward: float = 0.5, ctrl_cost_weight: float = 0.01,
+                 min_tail_load_fraction: float = 0.2, still_speed: float = 0.05, hold_time: float = 1.0,
+                 max_contact_force: float = 400.0,
                  min_torso_height: float = 0.15, pitch_range: tuple[float, float] = (-0.4, 1.4),
                  max_roll: float = 0.6, **kwargs):
         utils.EzPickle.__init__(self, support_reward_weight=support_reward_weight, tail_load_target=tail_load_target,
                                 still_reward_weight=still_reward_weight, still_speed_scale=still_speed_scale,
-                                impact_cost_weight=impact_cost_weight, healthy_reward=healthy_reward,
+                                impact_cost_weight=impact_cost_weight, soft_contact_force=soft_contact_force,
+                                healthy_reward=healthy_reward,
                                 ctrl_cost_weight=ctrl_cost_weight, min_tail_load_fraction=min_tail_load_fraction,
                                 still_speed=still_speed, hold_time=hold_time, max_contact_force=max_contact_force,
                                 min_torso_height=min_torso_height, pitch_range=pitch_range, max_roll=max_roll,
@@ -110,6 +114,7 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
         self._still_reward_weight = float(still_reward_weight)
         self._still_speed_scale = float(still_speed_scale)
         self._impact_cost_weight = float(impact_cost_weight)
+        self._soft_contact_force = float(soft_contact_force)
         self._healthy_reward = float(healthy_reward)
         self._ctrl_cost_weight = float(ctrl_cost_weight)
         self._min_tail_load_fraction = float(min_tail_load_fraction)
@@ -146,7 +151,7 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
             self.hold_elapsed += self.dt
         else:
             self.hold_elapsed = 0.0
-        excess = max(0.0, peak / weight - 1.0)
+        excess = max(0.0, peak - self._soft_contact_force) / weight
         terms = (  # support, still, impact, healthy, ctrl
             self._support_reward_weight * 0.5 * feet * min(fraction / self._tail_load_target, 1.0),
             (self._still_reward_weight * math.exp(-(speed / self._still_speed_scale) ** 2)
