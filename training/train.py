@@ -42,6 +42,7 @@ from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
+import torch
 import yaml
 from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.callbacks import BaseCallback
@@ -56,8 +57,8 @@ from training.config import Experiment, default_conf_file, load_hyperparams, par
 ALGOS = {"ppo": PPO, "sac": SAC}
 EVAL_SEED_OFFSET = 10_000  # evaluation episodes start from seeds seed + 10000, ... (disjoint from training's)
 #: options a resumed run may change; everything else comes from its config.yml
-RESUMABLE_OPTIONS = ("n_timesteps", "save_freq", "eval_freq", "n_eval_episodes", "device", "progress_bar",
-                     "verbose")
+RESUMABLE_OPTIONS = ("n_timesteps", "save_freq", "eval_freq", "n_eval_episodes", "device", "num_threads",
+                     "progress_bar", "verbose")
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -80,14 +81,17 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--eval-freq", type=int, default=None, help="env steps between evaluations (default 20000; 0: none)")
     p.add_argument("--n-eval-episodes", type=int, default=None, help="episodes per evaluation (default 5)")
     p.add_argument("--device", default=None, help="torch device (default auto)")
+    p.add_argument("--num-threads", type=int, default=None,
+                   help="torch CPU threads (default 1: these small networks gain nothing from more, and on a busy "
+                        "2-core machine a second thread makes updates 2-3x slower; 0: torch's default)")
     p.add_argument("--no-progress-bar", dest="progress_bar", action="store_false", default=None)
     p.add_argument("--verbose", type=int, default=None, help="0: quiet, 1: SB3 tables (default 1)")
     p.add_argument("--resume", default=None, metavar="RUN_DIR", help="continue this run from its newest checkpoint")
     return p.parse_args(argv)
 
 
-DEFAULTS = {"save_freq": 20_000, "eval_freq": 20_000, "n_eval_episodes": 5, "device": "auto", "progress_bar": True,
-            "verbose": 1}
+DEFAULTS = {"save_freq": 20_000, "eval_freq": 20_000, "n_eval_episodes": 5, "device": "auto", "num_threads": 1,
+            "progress_bar": True, "verbose": 1}
 
 
 # -- configuration ---------------------------------------------------------------------------------------------------
@@ -236,6 +240,8 @@ def train(argv: list[str] | None = None) -> Path:
             raise SystemExit(f"{ckpt_dir} holds no complete checkpoint to resume from")
         start_step = checkpoint[0]
     write_config(run_dir, config)  # a resumed run records its (possibly extended) budget
+    if config.get("num_threads", 1) > 0:
+        torch.set_num_threads(config["num_threads"])
     # New seeds for a resumed session, or it would replay the first session's episodes.
     seed = config["seed"] + start_step
     set_random_seed(seed)

@@ -1,0 +1,264 @@
+"""Tests of training/ (issue 6): hyperparameter files, a smoke training per algorithm that saves, loads and
+evaluates, resuming after SIGINT/SIGTERM, and the rl-baselines3-zoo on the same files.
+
+Tiny networks and a few hundred steps through command-line overrides; about a minute on 2 cores.
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+import pickle
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("stable_baselines3")
+yaml = pytest.importorskip("yaml")
+
+ROOT = Path(__file__).resolve().parents[1]
+# training/ and evaluation/ are top-level folders of the repository, importable from it whatever pytest's rootdir
+# handling (pyproject has no ``pythonpath`` setting).
+sys.path.insert(0, str(ROOT))
+
+from stable_baselines3 import PPO, SAC  # noqa: E402
+from tensorboard.backend.event_processing.event_accumulator import EventAccumulator  # noqa: E402
+
+from training.callbacks import latest_checkpoint  # noqa: E402
+from training.config import default_conf_file, load_hyperparams, parse_overrides, preprocess  # noqa: E402
+from training.train import train  # noqa: E402
+
+PLANAR = ("kangaroo_gym/KangarooJump-v0", "kangaroo_gym/KangarooHop-v0", "kangaroo_gym/KangarooTailSit-v0")
+HOP, JUMP = PLANAR[1], PLANAR[0]
+TINY = {
+    "ppo": ["n_steps:128", "batch_size:64", "n_epochs:2", "policy_kwargs:dict(net_arch=[16])"],
+    "sac": ["learning_starts:100", "batch_size:32", "buffer_size:5000", "policy_kwargs:dict(net_arch=[16])"],
+}
+QUIET = ["--no-progress-bar", "--verbose", "0"]
+
+
+def _env() -> dict[str, str]:
+    # The repository on the path of every subprocess (and of SubprocVecEnv workers).
+    return {**os.environ, "PYTHONPATH": f"{ROOT}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
+
+
+def _only_run(runs_dir: Path) -> Path:
+    (run_dir,) = runs_dir.iterdir()
+    return run_dir
+
+
+def _sessions(run_dir: Path) -> list[dict[str, str]]:
+    with (run_dir / "sessions.csv").open() as f:
+        return list(csv.DictReader(f))
+
+
+def _scalars(tb_dir: Path) -> dict[str, list[tuple[int, float]]]:
+    acc = EventAccumulator(str(tb_dir))
+    acc.Reload()
+    return {tag: [(e.step, e.value) for e in acc.Scalars(tag)] for tag in acc.Tags()["scalars"]}
+
+
+# -- hyperparameter files --------------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("algo", ["ppo", "sac"])
+def test_hyperparameter_files_cover_the_planar_tasks(algo):
+    raw = yaml.safe_load(default_conf_file(algo).read_text())
+    assert "kangaroo-defaults" in raw  # the shared anchor
+    for env_id in PLANAR:
+        hp = load_hyperparams(default_conf_file(algo), env_id)
+        assert isinstance(hp["n_timesteps"], float) and hp["n_timesteps"] > 0  # !!float 1e6 style
+        assert hp["policy"] == "MlpPolicy" and hp["normalize"]
+        assert isinstance(hp["policy_kwargs"], str)  # the zoo's string form
+        exp = preprocess(hp)
+        assert exp.normalize and exp.n_envs >= 1
+        assert "info_keywords" in exp.monitor_kwargs and exp.callbacks
+        cls = {"ppo": PPO, "sac": SAC}[algo]
+        # every remaining key is a constructor argument of the algorithm
+        assert set(exp.model_kwargs) <= set(cls.__init__.__code__.co_varnames)
+
+
+def test_command_line_overrides():
+    assert parse_overrides(["learning_rate:3e-4", "n_steps:512", "normalize:False", "learning_rate:lin_1e-3",
+                            "policy_kwargs:dict(net_arch=[64, 64])", "train_freq:[1, 'episode']"]) == {
+        "learning_rate": "lin_1e-3", "n_steps": 512, "normalize": False,
+        "policy_kwargs": "dict(net_arch=[64, 64])", "train_freq": [1, "episode"]}
+    exp = preprocess({"policy": "MlpPolicy", "n_timesteps": 1e3, "learning_rate": "lin_1e-3", "gamma": 0.9,
+                      "normalize": "dict(norm_obs=True, norm_reward=False)", "policy_kwargs": "dict(net_arch=[8])"})
+    assert exp.model_kwargs["learning_rate"](0.5) == pytest.approx(5e-4)
+    assert exp.normalize_kwargs == {"norm_obs": True, "norm_reward": False, "gamma": 0.9}
+    assert exp.model_kwargs["policy_kwargs"] == {"net_arch": [8]}
+
+
+# -- smoke training: save, load, evaluate ----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("algo,env_id", [("ppo", HOP), ("sac", JUMP)])
+def test_smoke_training_saves_loads_and_evaluates(algo, env_id, tmp_path):
+    from evaluation.evaluate import evaluate
+
+    run_dir = train(["--algo", algo, "--env", env_id, "--seed", "3", "--n-timesteps", "300", "--save-freq", "128",
+                     "--eval-freq", "256", "--n-eval-episodes", "1", "--runs-dir", str(tmp_path),
+                     "--hyperparams", *TINY[algo], *QUIET])
+    assert run_dir.name.startswith(f"{env_id.replace('/', '_')}__{algo}__3__")
+    config = yaml.safe_load((run_dir / "config.yml").read_text())
+    assert config["hyperparams"]["n_timesteps"] == 300 and config["hyperparams"]["policy_kwargs"] == \
+        "dict(net_arch=[16])"
+    assert yaml.safe_load((run_dir / "hyperparams.yml").read_text()) == {env_id: config["hyperparams"]}
+    for name in ("final_model.zip", "vecnormalize.pkl", "eval/best_model.zip", "eval/best_model_vecnormalize.pkl",
+                 "eval/evaluations.npz", "monitor/0.monitor.csv"):
+        assert (run_dir / name).exists(), name
+    step, paths = latest_checkpoint(run_dir / "checkpoints", True, algo == "sac")
+    assert step >= 300
+    assert _sessions(run_dir)[0]["status"] == "finished"
+
+    scalars = _scalars(run_dir / "tb")
+    assert "rollout/ep_rew_mean" in scalars and "rollout/success_rate" in scalars
+    assert "eval/success_rate" in scalars and "eval/return" in scalars
+    assert "rollout/ep_reward_ctrl" in scalars and "rollout/peak_wire_tension_N" in scalars
+    assert ("rollout/apex_height_m" if algo == "sac" else "rollout/hop_count") in scalars
+
+    model = {"ppo": PPO, "sac": SAC}[algo].load(run_dir / "final_model.zip", device="cpu")
+    assert model.num_timesteps >= 300
+    # the evaluation harness finds vecnormalize.pkl next to the model
+    results = evaluate(env_id, [str(run_dir / "final_model.zip")], episodes=1, progress=False)
+    summary = results["summary"]["final_model"]
+    assert summary["length"]["mean"] >= 1 and "success" in summary
+
+
+# -- interruption and resume -----------------------------------------------------------------------------------------
+
+def _start(args: list[str]) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "training.train", *args, *QUIET], cwd=ROOT, env=_env(),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+
+
+def _wait_for_checkpoint(proc: subprocess.Popen, runs_dir: Path, timeout: float = 90.0) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            pytest.fail(f"training ended before its first checkpoint:\n{proc.stdout.read()}")
+        if any(runs_dir.glob("*/checkpoints/rl_model_*_steps.zip")):
+            return
+        time.sleep(0.2)
+    proc.kill()
+    pytest.fail("no checkpoint in time")
+
+
+def test_resume_after_ctrl_c_continues_steps_schedule_and_logs(tmp_path):
+    """PPO with 2 SubprocVecEnv workers; SIGINT to the whole process group, as Ctrl-C in a terminal."""
+    total = 2000
+    proc = _start(["--algo", "ppo", "--env", HOP, "--n-envs", "2", "--n-timesteps", str(total), "--save-freq", "256",
+                   "--eval-freq", "0", "--runs-dir", str(tmp_path),
+                   "--hyperparams", *TINY["ppo"], "learning_rate:lin_1e-3"])
+    _wait_for_checkpoint(proc, tmp_path)
+    os.killpg(proc.pid, signal.SIGINT)
+    out, _ = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + signal.SIGINT, out
+    run_dir = _only_run(tmp_path)
+    (first,) = _sessions(run_dir)
+    stopped = int(first["end_step"])
+    assert first["status"] == "interrupted (SIGINT)" and 0 < stopped < total
+    assert latest_checkpoint(run_dir / "checkpoints", True, False)[0] == stopped
+    monitor_rows = len((run_dir / "monitor" / "0.monitor.csv").read_text().splitlines())
+
+    resumed = subprocess.run([sys.executable, "-m", "training.train", "--resume", str(run_dir), *QUIET], cwd=ROOT,
+                             env=_env(), capture_output=True, text=True, timeout=120)
+    assert resumed.returncode == 0, resumed.stdout + resumed.stderr
+    second = _sessions(run_dir)[1]
+    assert int(second["start_step"]) == stopped and second["status"] == "finished"
+    model = PPO.load(run_dir / "final_model.zip", device="cpu")
+    assert total <= model.num_timesteps < total + 256  # continued to the budget, not restarted
+    assert int(second["end_step"]) == model.num_timesteps
+
+    # TensorBoard: one directory, one event file per session, steps continuing; lr schedule not restarted
+    assert len(list((run_dir / "tb").glob("events.out.tfevents.*"))) == 2
+    scalars = _scalars(run_dir / "tb")
+    steps = [s for s, _ in scalars["time/total_timesteps"]] if "time/total_timesteps" in scalars else \
+        [s for s, _ in scalars["rollout/ep_rew_mean"]]
+    assert min(steps) <= stopped < max(steps) and max(steps) >= total
+    lr = sorted(scalars["train/learning_rate"], key=lambda point: point[0])  # stable: log order within a step
+    after = [v for s, v in lr if s > stopped]
+    assert after and after[0] < 1e-3 * (1 - stopped / total) + 1e-9
+    assert all(a >= b for (_, a), (_, b) in zip(lr, lr[1:]))
+    # the monitor files were appended to, under their single header
+    lines = (run_dir / "monitor" / "0.monitor.csv").read_text().splitlines()
+    assert len(lines) > monitor_rows and sum(line.startswith("r,l,t") for line in lines) == 1
+
+
+def test_resume_after_sigterm_restores_the_replay_buffer(tmp_path):
+    total = 800
+    proc = _start(["--algo", "sac", "--env", JUMP, "--n-timesteps", str(total), "--save-freq", "200",
+                   "--eval-freq", "0", "--runs-dir", str(tmp_path), "--hyperparams", *TINY["sac"]])
+    _wait_for_checkpoint(proc, tmp_path)
+    proc.send_signal(signal.SIGTERM)
+    out, _ = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + signal.SIGTERM, out
+    run_dir = _only_run(tmp_path)
+    stopped = int(_sessions(run_dir)[0]["end_step"])
+    assert 0 < stopped < total
+
+    resumed = subprocess.run([sys.executable, "-m", "training.train", "--resume", str(run_dir), *QUIET], cwd=ROOT,
+                             env=_env(), capture_output=True, text=True, timeout=120)
+    assert resumed.returncode == 0, resumed.stdout + resumed.stderr
+    step, paths = latest_checkpoint(run_dir / "checkpoints", True, True)
+    assert step == total
+    with paths["replay_buffer"].open("rb") as f:
+        buffer = pickle.load(f)
+    # The first session's transitions were kept: all but the step the stop happened on (SB3 leaves a callback's
+    # stop before storing that step's transition).
+    assert buffer.size() == total - 1
+    # only the newest replay buffer is kept on disk
+    assert len(list((run_dir / "checkpoints").glob("*replay_buffer*"))) == 1
+
+
+# -- rl-baselines3-zoo -----------------------------------------------------------------------------------------------
+
+def _vecnormalize_settings(path: Path) -> dict:
+    with path.open("rb") as f:
+        vn = pickle.load(f)
+    return {k: getattr(vn, k) for k in ("norm_obs", "norm_reward", "gamma", "clip_obs", "clip_reward", "epsilon")}
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac"])
+def test_rl_zoo_trains_the_same_thing(algo, tmp_path):
+    pytest.importorskip("rl_zoo3")
+    steps = "256"
+    zoo = subprocess.run(
+        [sys.executable, "-m", "rl_zoo3.train", "--algo", algo, "--env", HOP, "--gym-packages", "kangaroo_gym",
+         "--conf-file", f"training/hyperparams/{algo}.yml", "-n", steps, "--seed", "1", "--num-threads", "1",
+         "--log-folder", str(tmp_path / "zoo"), "-tb", str(tmp_path / "zoo_tb"), "--eval-freq", "-1",
+         "--verbose", "0", "-params", *TINY[algo]],
+        cwd=ROOT, env=_env(), capture_output=True, text=True, timeout=180)
+    assert zoo.returncode == 0, zoo.stdout[-3000:] + zoo.stderr[-3000:]
+    (zoo_dir,) = (tmp_path / "zoo" / algo).iterdir()
+    zoo_model = zoo_dir / "kangaroo_gym-KangarooHop-v0.zip"
+    assert zoo_model.exists()
+
+    run_dir = train(["--algo", algo, "--env", HOP, "--n-timesteps", steps, "--eval-freq", "0", "--seed", "1",
+                     "--runs-dir", str(tmp_path / "runs"), "--hyperparams", *TINY[algo], *QUIET])
+    cls = {"ppo": PPO, "sac": SAC}[algo]
+    ours, theirs = cls.load(run_dir / "final_model.zip", device="cpu"), cls.load(zoo_model, device="cpu")
+    keys = {"ppo": ("n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda", "ent_coef", "vf_coef",
+                    "max_grad_norm", "n_envs"),
+            "sac": ("buffer_size", "batch_size", "learning_starts", "gamma", "tau", "gradient_steps",
+                    "target_update_interval", "n_envs")}[algo]
+    for key in keys:
+        assert getattr(ours, key) == getattr(theirs, key), key
+    if algo == "sac":
+        assert ours.train_freq == theirs.train_freq and ours.ent_coef == theirs.ent_coef
+    else:
+        assert ours.clip_range(0.5) == theirs.clip_range(0.5)
+    for progress in (1.0, 0.5, 0.1):
+        assert ours.lr_schedule(progress) == pytest.approx(theirs.lr_schedule(progress))
+    assert {k: v.shape for k, v in ours.policy.state_dict().items()} == \
+        {k: v.shape for k, v in theirs.policy.state_dict().items()}
+    assert ours.policy_kwargs == theirs.policy_kwargs
+    assert _vecnormalize_settings(run_dir / "vecnormalize.pkl") == \
+        _vecnormalize_settings(zoo_dir / "kangaroo_gym-KangarooHop-v0" / "vecnormalize.pkl")
+    # the zoo logs the reward terms too, through the callback named in the YAML
+    (zoo_tb,) = (tmp_path / "zoo_tb").glob("*/*")
+    if algo == "ppo":  # SAC logs episodes only every 4 episodes: too few in 256 steps to be sure
+        assert "rollout/ep_reward_forward" in _scalars(zoo_tb)
