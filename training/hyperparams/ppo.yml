@@ -1,9 +1,11 @@
 # PPO on the kangaroo_gym tasks, rl-baselines3-zoo format (keys: env ids; values: the zoo's hyperparameter keys).
 #   python -m training.train --algo ppo --env kangaroo_gym/KangarooHop-v0
 #   python -m rl_zoo3.train  --algo ppo --env kangaroo_gym/KangarooHop-v0 --gym-packages kangaroo_gym \
-#       --conf-file training/hyperparams/ppo.yml
+#       --conf-file training/hyperparams/ppo.yml --num-threads 1
 # Starting point: the zoo's/CleanRL's MuJoCo PPO (2048-step rollouts, 10 epochs, minibatch 64, linear lr decay),
 # not yet tuned on these tasks (issue 6). A 1000-step Hop episode is 10 s at 100 Hz; gamma 0.99 looks ~1 s ahead.
+# Budget: ~550 env steps/s with one env on this machine (docs/training.md), so 1e6 steps is about 30 minutes.
+# n_envs 1: two envs (SubprocVecEnv or DummyVecEnv) measured no faster on the shared 2 cores.
 
 kangaroo-defaults: &kangaroo-defaults
   policy: 'MlpPolicy'

@@ -1,11 +1,12 @@
 # SAC on the kangaroo_gym tasks, rl-baselines3-zoo format (keys: env ids; values: the zoo's hyperparameter keys).
 #   python -m training.train --algo sac --env kangaroo_gym/KangarooHop-v0
 #   python -m rl_zoo3.train  --algo sac --env kangaroo_gym/KangarooHop-v0 --gym-packages kangaroo_gym \
-#       --conf-file training/hyperparams/sac.yml
+#       --conf-file training/hyperparams/sac.yml --num-threads 1
 # Starting point: the zoo's MuJoCo SAC (256x256, one gradient step per env step, lr 3e-4, automatic entropy).
-# Budget: gradient updates dominate SAC's cost (Hopper-v5 here: ~70 env steps/s, 91 % updates; see
-# docs/training.md for this suite's figure), so 3e5 steps is more than an hour; a 30-minute run is -n 1.2e5, or
-# fewer updates per step (train_freq / gradient_steps) or a smaller net.
+# Budget: gradient updates dominate SAC's cost. training.benchmark_throughput measured 43 env steps/s with one env
+# on KangarooHop-v0 (256x256, 1 torch thread, shared 2-core machine; docs/training.md), so 3e5 steps is about 2 h:
+# resume it across sessions, or for a 30-minute run take -n 7.5e4, fewer updates per step (train_freq: 2) or a
+# smaller net.
 
 kangaroo-defaults: &kangaroo-defaults
   policy: 'MlpPolicy'
