@@ -149,7 +149,7 @@ def test_sb3_subproc_vec_env():
 
 # -- reproducibility ----------------------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("env_id", ["kangaroo_gym/KangarooHop-v0", "kangaroo_gym/KangarooTailSit3D-v0"])
+@pytest.mark.parametrize("env_id", ENV_IDS)
 def test_pickled_env_reproduces_reset_and_step(env_id):
     env = gym.make(env_id, tension_noise_std=2.0)
     env.reset(seed=5)
