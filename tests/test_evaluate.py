@@ -99,3 +99,29 @@ def test_unknown_policy_is_rejected():
     env = gym.make("kangaroo_gym/KangarooJump-v0")
     with pytest.raises(ValueError, match="unknown policy"):
         ev.load_policy("no-such-policy", env)
+
+
+def test_sb3_zip_with_vecnormalize_statistics(tmp_path):
+    """A stable-baselines3 model and the VecNormalize statistics saved next to it load and run through the harness."""
+    pytest.importorskip("stable_baselines3")
+    import gymnasium as gym
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    venv = VecNormalize(DummyVecEnv([lambda: gym.make("kangaroo_gym/KangarooJump-v0")]))
+    model = PPO("MlpPolicy", venv, n_steps=32, batch_size=32, n_epochs=1, device="cpu", seed=0)
+    model.learn(32)
+    path = tmp_path / "ppo_jump.zip"
+    model.save(path)
+    venv.save(tmp_path / "ppo_jump_vecnormalize.pkl")
+
+    env = gym.make("kangaroo_gym/KangarooJump-v0")
+    policy = ev.load_policy(str(path), env)
+    assert type(policy.model).__name__ == "PPO" and policy.normalizer is not None
+    assert not policy.normalizer.training
+    obs, _ = env.reset(seed=0)
+    expected, _ = model.predict(venv.normalize_obs(obs), deterministic=True)
+    action, _ = policy.predict(obs)
+    np.testing.assert_allclose(action, expected)
+    results = ev.evaluate("kangaroo_gym/KangarooJump-v0", [str(path)], episodes=1, progress=False)
+    assert results["summary"]["ppo_jump"]["length"]["mean"] > 0
