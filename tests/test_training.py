@@ -127,6 +127,11 @@ def test_smoke_training_saves_loads_and_evaluates(algo, env_id, tmp_path):
     summary = results["summary"]["final_model"]
     assert summary["length"]["mean"] >= 1 and "success" in summary
 
+    from training.plot_curves import main as plot_curves
+
+    pngs = plot_curves([str(tmp_path), "--out", str(tmp_path / "curves"), "--tag", "eval/return"])
+    assert [p.name for p in pngs] == [f"{env_id.replace('/', '_')}__eval_return.png"]
+
 
 # -- interruption and resume -----------------------------------------------------------------------------------------
 
@@ -149,7 +154,7 @@ def _wait_for_checkpoint(proc: subprocess.Popen, runs_dir: Path, timeout: float 
 
 def test_resume_after_ctrl_c_continues_steps_schedule_and_logs(tmp_path):
     """PPO with 2 SubprocVecEnv workers; SIGINT to the whole process group, as Ctrl-C in a terminal."""
-    total = 2000
+    total = 3000
     proc = _start(["--algo", "ppo", "--env", HOP, "--n-envs", "2", "--n-timesteps", str(total), "--save-freq", "256",
                    "--eval-freq", "0", "--runs-dir", str(tmp_path),
                    "--hyperparams", *TINY["ppo"], "learning_rate:lin_1e-3"])
@@ -189,7 +194,7 @@ def test_resume_after_ctrl_c_continues_steps_schedule_and_logs(tmp_path):
 
 
 def test_resume_after_sigterm_restores_the_replay_buffer(tmp_path):
-    total = 800
+    total = 1000
     proc = _start(["--algo", "sac", "--env", JUMP, "--n-timesteps", str(total), "--save-freq", "200",
                    "--eval-freq", "0", "--runs-dir", str(tmp_path), "--hyperparams", *TINY["sac"]])
     _wait_for_checkpoint(proc, tmp_path)
