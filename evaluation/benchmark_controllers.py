@@ -72,7 +72,8 @@ def main(argv: list[str] | None = None) -> dict:
         width = max(len(k) for k in results)
         print(f"{'controller @ env'.ljust(width)}  predict (us)  env.step (us)  predict / step")
         for key, r in results.items():
-            print(f"{key.ljust(width)}  {r['predict_us']:12.1f}  {r['env_step_us']:13.1f}  {r['predict_over_step']:14.2f}")
+            print(f"{key.ljust(width)}  {r['predict_us']:12.1f}  {r['env_step_us']:13.1f}  "
+                  f"{r['predict_over_step']:14.2f}")
     return results
 
 

@@ -13,7 +13,8 @@ to it (or given with ``--vecnormalize``). Episode ``k`` is reset with seed ``see
 Prints one table, mean ± std per metric over the episodes (metric definitions: ``evaluation/metrics.py``).
 ``--json PATH`` writes ``{"env", "episodes": [per-episode metrics with policy and seed], "summary":
 {policy: {metric: {"mean", "std", "n"}}}}``; ``--plot DIR`` writes, per policy, time plots of its first episode
-(module wire tensions, torso height and pitch, forward speed, controller phase and contact forces); ``--video DIR`` an mp4 of that episode
+(module wire tensions, torso height and pitch, forward speed, controller phase and contact forces);
+``--video DIR`` an mp4 of that episode
 (rendered offscreen: ``MUJOCO_GL=egl`` is set unless ``MUJOCO_GL`` is already set).
 """
 
@@ -37,7 +38,7 @@ from tqdm import tqdm
 import kangaroo_gym.envs  # noqa: F401  (registers the kangaroo_gym ids)
 from kangaroo_gym.controllers import CONTROLLERS, make_controller
 
-from .metrics import COMMON_METRICS, TASK_METRICS, EpisodeRecorder, summarize, task_of
+from .metrics import COMMON_METRICS, TASK_METRICS, EpisodeRecorder, summarize
 
 
 # -- policies -------------------------------------------------------------------------------------------------------

@@ -112,5 +112,6 @@ class KangarooController:
 
     def tension_to_action(self, tensions: np.ndarray) -> np.ndarray:
         """Commanded tensions (10,) N -> env action in [-1, 1]."""
-        a = 2.0 * (np.asarray(tensions, float) - self.env_min_tension) / (self.env_max_tension - self.env_min_tension) - 1.0
+        span = self.env_max_tension - self.env_min_tension
+        a = 2.0 * (np.asarray(tensions, float) - self.env_min_tension) / span - 1.0
         return np.clip(a, -1.0, 1.0)

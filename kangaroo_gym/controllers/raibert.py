@@ -6,7 +6,8 @@ the toe, so the centre of pressure is kept near the ankle, docs/analysis.md).
 
 - Phases: ``"flight"`` -> ``"stance"`` when the summed foot touch force exceeds ``touchdown_force``;
   ``"stance"`` -> ``"flight"`` when it drops below it again after ``min_stance_time`` (not on the leg length alone:
-  a swing command while the feet still touch drags them). ``state["stance_time"]`` = T_s, the duration of the last stance.
+  a swing command while the feet still touch drags them). ``state["stance_time"]`` = T_s, the duration of the last
+  stance.
 - Stance: ground force per leg ``F = ([k (l0 - l) - b dl/dt + u_E] e + F_pitch e_perp) / 2``, e the unit vector
   p -> c, ``k = m (pi / T_s*)^2``; energy shaping ``u_E = sat(K_E (E* - E))`` during decompression only, with
   ``E = m|dc/dt|^2/2 + m g c_z + k (l0 - l)^2/2`` and ``E* = m g h* + m v*^2/2`` (h* = ``apex_height`` + l0);
@@ -74,7 +75,8 @@ class RaibertHopper(KangarooController):
                  damping: float = 30.0, apex_height: float = 0.06, energy_gain: float = 20.0,
                  energy_force_max: float = 300.0, pitch_target: float | None = None, pitch_kp: float = 150.0,
                  pitch_kd: float = 15.0, speed_gain: float = 0.05,
-                 swing_kp=(80.0, 60.0, 10.0), swing_kd=(3.0, 2.0, 0.3), touchdown_length: float = 0.55, tail_kp: float = 15.0,
+                 swing_kp=(80.0, 60.0, 10.0), swing_kd=(3.0, 2.0, 0.3), touchdown_length: float = 0.55,
+                 tail_kp: float = 15.0,
                  tail_kd: float = 0.0, tail_cocontraction: float = 30.0, contact_along: float = 0.03,
                  touchdown_force: float = 20.0, min_stance_time: float = 0.05, min_flight_time: float = 0.05,
                  swing_torque_limit=(30.0, 30.0, 8.0), launch_torques=(24.0, 48.0, 3.5), launch_time: float = 0.2,
