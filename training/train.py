@@ -31,6 +31,7 @@ from __future__ import annotations
 import argparse
 import csv
 import datetime as dt
+import inspect
 import platform
 import shlex
 import signal
@@ -212,6 +213,13 @@ def _yaml_callbacks(exp: Experiment) -> list[BaseCallback]:
     return callbacks
 
 
+def _check_hyperparams(algo_cls, exp: Experiment) -> None:
+    accepted = set(inspect.signature(algo_cls.__init__).parameters)
+    unknown = sorted(set(exp.model_kwargs) - accepted)
+    if unknown:
+        raise SystemExit(f"{algo_cls.__name__} has no hyperparameter {', '.join(unknown)}")
+
+
 def train(argv: list[str] | None = None) -> Path:
     """Run (or resume) a training; returns the run directory. Exits with 128 + signal after a SIGINT/SIGTERM."""
     args = parse_args(argv)
@@ -221,6 +229,7 @@ def train(argv: list[str] | None = None) -> Path:
         config = resumed_config(args, run_dir)
     else:
         config = new_config(args)
+        _check_hyperparams(ALGOS[config["algo"]], preprocess(config["hyperparams"]))  # before any file is written
         run_dir = Path(args.runs_dir) / run_name(config)
         run_dir.mkdir(parents=True, exist_ok=False)
         config["command"] = shlex.join([Path(sys.executable).name, "-m", "training.train", *sys.argv[1:]]) \
@@ -297,7 +306,8 @@ def train(argv: list[str] | None = None) -> Path:
         status = f"interrupted ({signal.Signals(stopper.received).name})"
     finally:
         stopper.uninstall()
-        model.logger.dump(model.num_timesteps)  # what the last, interrupted iteration recorded
+        if model.logger.name_to_value:
+            model.logger.dump(model.num_timesteps)  # what the last, interrupted iteration recorded
         path = cb.save_checkpoint(model, ckpt_dir)
         print(f"{status} at {model.num_timesteps} steps; checkpoint {path}", flush=True)
         if status == "finished":
