@@ -69,7 +69,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--env", default="kangaroo_gym/KangarooHop-v0", help="registered env id")
     p.add_argument("--conf-file", default=None, help="zoo-format YAML (default training/hyperparams/{algo}.yml)")
     p.add_argument("--hyperparams", "-params", nargs="+", default=None, metavar="KEY:VALUE",
-                   help="override hyperparameters, e.g. learning_rate:3e-4 n_steps:512 'policy_kwargs:dict(net_arch=[64])'")
+                   help="override hyperparameters: learning_rate:3e-4 n_steps:512 'policy_kwargs:dict(net_arch=[64])'")
     p.add_argument("--n-timesteps", "-n", type=float, default=None, help="total env steps (overrides n_timesteps)")
     p.add_argument("--n-envs", type=int, default=None, help="parallel envs (overrides n_envs)")
     p.add_argument("--vec-env", choices=("auto", "dummy", "subproc"), default="auto",
