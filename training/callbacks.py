@@ -47,7 +47,7 @@ def _finite(value: Any) -> float | None:
 
 class _Episodes:
     """One :class:`evaluation.metrics.EpisodeRecorder` per env of a vector env, plus the episode sums of the
-    ``reward_<term>`` entries; ``step`` returns the metrics of the episodes that ended."""
+    ``reward_<term>`` entries; ``add`` returns the metrics of an episode when it ends."""
 
     def __init__(self, n_envs: int, dt: float):
         self.dt = dt
@@ -107,8 +107,8 @@ class EpisodeInfoCallback(BaseCallback):
         self._buffers: dict[str, deque] = defaultdict(lambda: deque(maxlen=self.window))
 
     def _on_step(self) -> bool:
-        # rewards here are the env's own (VecNormalize hands the callbacks the unnormalized infos, and the
-        # recorder's return is not logged: Monitor's rollout/ep_rew_mean is).
+        # The rewards here may be VecNormalize's scaled ones, so the recorder's return is not logged (Monitor's
+        # rollout/ep_rew_mean is the env's own); the infos, and so every other metric, are the env's own.
         rewards, infos, dones = self.locals["rewards"], self.locals["infos"], self.locals["dones"]
         finished = False
         for i, info in enumerate(infos):
