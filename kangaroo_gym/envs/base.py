@@ -282,7 +282,9 @@ class KangarooEnv(gym.Env):
 
         # Per-step state, written by _read_sensors and read by the observation, the task and info. The arrays are
         # new every step (they go into info as they are; allocation costs what an in-place copy would).
-        self._action = np.zeros(m.nu)  # clipped action of the last step
+        # The clipped action of the last step lives in the observation's previous_action slot (a view): clipping
+        # into it is the copy.
+        self._action = self._obs[self._s_prev]
         self._G = np.zeros((m.ntendon, m.nv))  # dense wire-length Jacobian, for the rotor term of the tension
         self._measured = np.zeros(m.nu)  # N
         self._current = np.zeros(m.nu)  # A
@@ -371,6 +373,7 @@ class KangarooEnv(gym.Env):
 
         self._simulate()
         if self._warning_count.any():  # MuJoCo found NaN/inf/huge values and reset the data itself
+            self._obs[:] = self._obs_prev
             return self._diverged_step()
         self._read_sensors()
         self._write_observation()
@@ -448,7 +451,7 @@ class KangarooEnv(gym.Env):
         mujoco.mj_subtreeVel(m, d)
         self._com_velocity = self._linvel_view.copy()
         sensordata = self._sensordata
-        self._foot_force = sensordata[self._foot_touch]
+        self._foot_force = sensordata[self._foot_touch]  # fancy indexing: a new array, safe to hand to info
         self.tail_force = float(sensordata @ self._tail_weight)
         self.torso_height = float(self._qpos[self._z_qpos])
         # Fall: any robot geom other than feet and tail on the floor (the robot has no self-collision, so every
@@ -507,7 +510,6 @@ class KangarooEnv(gym.Env):
         o[self._s_meas] = self._measured
         o[self._s_foot] = self._foot_force
         o[self._i_tail] = self.tail_force
-        o[self._s_prev] = self._action
 
     def _actual_tension(self) -> np.ndarray:
         """(10,) N delivered to the leg or tail: measured, less the force that accelerates the rotor, less the

@@ -41,7 +41,9 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
     ## Observation Space
     `Box(-inf, inf, (77,), float32)` planar, `(85,)` 3D; every part by name through
     `env.unwrapped.obs_index(name)` (a slice) or `env.unwrapped.observation_layout`, per-element labels in
-    `env.unwrapped.observation_labels`. Only what the robot senses: no world position, no privileged force.
+    `env.unwrapped.observation_labels`. Only what the robot senses, or what a state estimator gives it (torso
+    height and velocity, as in Gymnasium's Hopper): no horizontal world position, no delivered (actual) tension, no
+    contact force but the touch sensors'.
 
     | Index planar | Index 3D | Part                     | Content                                               | Unit  |
     |--------------|----------|--------------------------|-------------------------------------------------------|-------|
@@ -93,8 +95,8 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
     ## Success (`info["is_success"]`)
     At the current step: no fall, at least 1 s elapsed, the mean forward speed since reset within
     `success_speed_tolerance` x target (at least 0.1 m/s) of the target, and at least `min_hop_rate` hops per
-    second so far. A hop is a flight phase (no robot-floor contact) of at least `min_flight_time` ending in a
-    touchdown.
+    second so far. A hop is a flight phase (no robot-floor contact, checked at every control step) of at least
+    `min_flight_time` ending in a touchdown.
 
     ## Info
     The common entries (`wire_tension` N actual, `wire_tension_measured` N, `motor_current` A, `electrical_power`
