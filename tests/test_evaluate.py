@@ -4,18 +4,12 @@ from __future__ import annotations
 
 import json
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-# ``evaluation`` is a top-level folder of the repository, not part of the installed package: make it importable
-# whatever pytest's rootdir handling (pyproject has no ``pythonpath`` setting).
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-
-from evaluation import evaluate as ev  # noqa: E402
-from evaluation.metrics import EpisodeRecorder, count_hops, summarize  # noqa: E402
+from evaluation import evaluate as ev  # importable from the repository root (pyproject: pytest pythonpath ".")
+from evaluation.metrics import EpisodeRecorder, count_hops, summarize
 
 
 def test_count_hops_of_a_synthetic_contact_series():
