@@ -268,19 +268,23 @@ def test_observation_layout_by_name(env_id):
 
 
 def test_info_matches_the_named_physics_api():
+    """The env's fast readings equal KangarooPhysics' named accessors, step after step (stance, falls, contacts)."""
     env = make_planar_hop()
     base = env.unwrapped
-    env.reset(seed=0)
-    for a in random_actions(5, seed=7):
-        obs, reward, terminated, truncated, info = env.step(a)
     phys = KangarooPhysics(base.model, base.data)
-    np.testing.assert_allclose(info["wire_tension_measured"], phys.measured_tension())
-    np.testing.assert_allclose(info["motor_current"], phys.motor_current())
-    assert info["electrical_power"] == pytest.approx(phys.electrical_power().sum())
-    np.testing.assert_allclose(info["foot_contact"], phys.foot_contact_force())
-    assert info["tail_contact"] == pytest.approx(phys.tail_contact_force().sum())
-    np.testing.assert_allclose(info["wire_tension"], phys.actual_tension(), atol=1e-9)
-    np.testing.assert_allclose(obs[base.obs_index("wire_length")], phys.wire_lengths(), rtol=1e-6)
+    env.reset(seed=0)
+    for a in random_actions(40, seed=7):
+        obs, reward, terminated, truncated, info = env.step(a)
+        np.testing.assert_allclose(info["wire_tension_measured"], phys.measured_tension())
+        np.testing.assert_allclose(info["motor_current"], phys.motor_current())
+        assert info["electrical_power"] == pytest.approx(phys.electrical_power().sum())
+        np.testing.assert_allclose(info["foot_contact"], phys.foot_contact_force())
+        assert info["tail_contact"] == pytest.approx(phys.tail_contact_force().sum())
+        np.testing.assert_allclose(info["wire_tension"], phys.actual_tension(), atol=1e-9)
+        np.testing.assert_allclose(obs[base.obs_index("wire_length")], phys.wire_lengths(), rtol=1e-6)
+        np.testing.assert_allclose(info["com_velocity"], phys.com_velocity(), atol=1e-12)
+        if terminated:
+            break
 
 
 def test_action_maps_linearly_to_tension_and_clips():

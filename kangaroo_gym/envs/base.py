@@ -108,6 +108,7 @@ class KangarooEnv(gym.Env):
         self.variant = variant
         self.is_planar = variant == "planar"
         self.frame_skip = int(frame_skip)
+        self._dt = float(m.opt.timestep) * self.frame_skip  # cached: model attribute reads cost ~1 us each
         self.min_tension = float(min_tension)
         self.max_tension = float(max_tension)
         self._reset_noise_scale = float(reset_noise_scale)
@@ -259,6 +260,8 @@ class KangarooEnv(gym.Env):
         self._sensordata = d.sensordata
         self._act_force, self._act_velocity = d.actuator_force, d.actuator_velocity
         self._qacc, self._ten_J = d.qacc, d.ten_J
+        self._ten_J_layout = (m.ten_J_rownnz.copy(), m.ten_J_rowadr.copy(), m.ten_J_colind.copy())  # fixed
+        self._n_wires = m.ntendon
         self._com_view = d.subtree_com[self._torso]
         self._linvel_view = d.subtree_linvel[self._torso]
         self._warning_count = d.warning.number  # live view: MuJoCo counts a warning here when it resets bad state
@@ -272,12 +275,14 @@ class KangarooEnv(gym.Env):
         self._ctrl_cost_scale = float((self._gear[0] / wire_module.MAX_TENSION) ** 2)
         self._tail_weight = np.zeros(m.nsensordata)
         self._tail_weight[self._tail_touch] = 1.0
-        # Relay friction: when every wire has frictionloss and no dof has any, MuJoCo's friction rows are exactly
-        # the wires' rows, in tendon order, right after the equality rows (checked here on the home pose).
+        # Relay friction: with no equality constraints, no dof friction and frictionloss on every wire, MuJoCo's
+        # first constraint rows are always the wires' friction rows, in tendon order (checked on the home pose;
+        # frictionloss rows are instantiated at every step, moving or not).
         mujoco.mj_forward(m, d)
         rows = slice(d.ne, d.ne + d.nf)
         self._friction_rows_are_wires = bool(
-            identity and d.nf == m.ntendon and np.all(d.efc_type[rows] == _TENDON_FRICTION)
+            identity and m.neq == 0 and not np.any(m.dof_frictionloss > 0) and np.all(m.tendon_frictionloss > 0)
+            and d.ne == 0 and d.nf == m.ntendon and np.all(d.efc_type[rows] == _TENDON_FRICTION)
             and np.array_equal(d.efc_id[rows], np.arange(m.ntendon)))
 
         # Per-step state, written by _read_sensors and read by the observation, the task and info. The arrays are
@@ -318,7 +323,7 @@ class KangarooEnv(gym.Env):
     @property
     def dt(self) -> float:
         """Control period (s): frame_skip x the physics timestep."""
-        return float(self.model.opt.timestep) * self.frame_skip
+        return self._dt
 
     # -- Gymnasium API ------------------------------------------------------------------------------------------------
 
@@ -514,19 +519,20 @@ class KangarooEnv(gym.Env):
     def _actual_tension(self) -> np.ndarray:
         """(10,) N delivered to the leg or tail: measured, less the force that accelerates the rotor, less the
         relay friction (the definition of ``KangarooPhysics.actual_tension``, without its allocations)."""
-        m, d = self.model, self.data
+        d = self.data
         # Rotor term as in MuJoCo's dynamics (the actuator armature adds m_r G^T G to the mass matrix): the rotor
         # takes m_r (G qacc) along the wire, G and qacc of the last physics step.
         G = self._G
-        mujoco.mju_sparse2dense(G, self._ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
+        mujoco.mju_sparse2dense(G, self._ten_J, *self._ten_J_layout)
         acceleration = G @ self._qacc
         if self._wire_tendon is not None:
             acceleration = acceleration[self._wire_tendon]
         tension = self._measured + self._reflected_mass * acceleration
+        if self._friction_rows_are_wires:  # rows 0..9 of the constraint forces, always (checked at construction)
+            tension -= d.efc_force[:self._n_wires]
+            return tension
         ne, nf = d.ne, d.nf
-        if self._friction_rows_are_wires and nf == self.model.ntendon:
-            tension -= d.efc_force[ne:ne + nf]
-        elif nf:
+        if nf:
             friction = np.zeros(self.model.ntendon)
             rows = slice(ne, ne + nf)
             select = d.efc_type[rows] == _TENDON_FRICTION
