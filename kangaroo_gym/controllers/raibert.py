@@ -40,6 +40,10 @@ _FOOT_ANGLE_ROW = np.array([-1.0, 1.0, -1.0])
 class RaibertHopper(KangarooController):
     """Raibert hopper for KangarooHop (see the module docstring for the control law).
 
+    The defaults come from a cross-entropy search over 24 of these arguments (2 x 30 iterations of 24 candidates,
+    scored on time up and hops over seeds 0-1 at 1.0 m/s, then seeds 2-4 at 1.0 / 1.5 / 2.0 m/s), started from
+    hand-tuned values; docs/baseline.md gives what they achieve (about 0.75 s and 2 hops, not the 10 s target).
+
     Args:
         env: a KangarooHop env (reads ``target_speed`` from the observation; other envs: ``target_speed`` arg).
         target_speed: forward speed (m/s) used when the observation has no ``target_speed`` part.
@@ -48,7 +52,7 @@ class RaibertHopper(KangarooController):
         damping: b (N s/m) of the virtual leg.
         apex_height: h* - l0 (m), the COM height above the rest leg length at the flight apex.
         energy_gain: K_E (1/m, N per J), with saturation ``energy_force_max`` (N).
-        pitch_target: phi* (rad); pitch_kp (N m/rad), pitch_kd (N m s/rad).
+        pitch_target: phi* (rad), None = the env's standing pitch (20 deg); pitch_kp (N m/rad), pitch_kd (N m s/rad).
         speed_gain: k_v (s) of the foot placement.
         swing_kp, swing_kd: joint PD gains (hip, knee, ankle; N m/rad, N m s/rad) tracking, in flight, the inverse
             kinematics of the foot target (contact point at (x_f, z_f) from the COM, foot flat).
@@ -71,16 +75,16 @@ class RaibertHopper(KangarooController):
 
     PHASES = ("flight", "stance", "launch")
 
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.25, rest_length: float = 0.56,
-                 damping: float = 30.0, apex_height: float = 0.06, energy_gain: float = 20.0,
-                 energy_force_max: float = 300.0, pitch_target: float | None = None, pitch_kp: float = 150.0,
-                 pitch_kd: float = 15.0, speed_gain: float = 0.05,
-                 swing_kp=(80.0, 60.0, 10.0), swing_kd=(3.0, 2.0, 0.3), touchdown_length: float = 0.55,
-                 tail_kp: float = 15.0,
-                 tail_kd: float = 0.0, tail_cocontraction: float = 30.0, contact_along: float = 0.03,
-                 touchdown_force: float = 20.0, min_stance_time: float = 0.05, min_flight_time: float = 0.05,
-                 swing_torque_limit=(30.0, 30.0, 8.0), launch_torques=(24.0, 48.0, 3.5), launch_time: float = 0.2,
-                 touchdown_foot_pitch: float = -0.15, launch_pitch_gain: float = 0.3, max_tension: float = 450.0):
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.30, rest_length: float = 0.567,
+                 damping: float = 44.0, apex_height: float = 0.047, energy_gain: float = 24.0,
+                 energy_force_max: float = 300.0, pitch_target: float | None = 0.362, pitch_kp: float = 200.0,
+                 pitch_kd: float = 11.0, speed_gain: float = 0.072,
+                 swing_kp=(91.0, 73.0, 12.5), swing_kd=(5.4, 3.3, 0.1), touchdown_length: float = 0.562,
+                 tail_kp: float = 21.0, tail_kd: float = 0.3, tail_cocontraction: float = 30.0,
+                 contact_along: float = 0.033, touchdown_force: float = 20.0, min_stance_time: float = 0.064,
+                 min_flight_time: float = 0.05, swing_torque_limit=(30.0, 30.0, 8.0),
+                 launch_torques=(31.0, 62.0, 4.5), launch_time: float = 0.14, touchdown_foot_pitch: float = -0.27,
+                 launch_pitch_gain: float = 0.2, max_tension: float = 450.0):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
