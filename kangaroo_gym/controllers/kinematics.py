@@ -170,7 +170,8 @@ class Kinematics:
         lo = m.jnt_range[[m.dof_jntid[c] for c in cols], 0]
         hi = m.jnt_range[[m.dof_jntid[c] for c in cols], 1]
         q = d.qpos[adr].copy()
-        row = np.array([-1.0, 1.0, -1.0])  # d(foot pitch)/d(hip, knee, ankle), see raibert._FOOT_ANGLE_ROW
+        # d(foot pitch)/d(hip, knee, ankle): foot pitch = torso pitch - hip + knee - ankle (joint axes of leg.xml)
+        row = np.array([-1.0, 1.0, -1.0])
         for _ in range(iterations):
             point = self.foot_point(side, along)
             J = self.point_jacobian(side, point)

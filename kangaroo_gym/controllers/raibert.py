@@ -4,21 +4,24 @@ Both legs in phase, one virtual leg from the centre of mass c to the contact poi
 sole ``contact_along`` m ahead of the ankle: with the 0.034 m heel arm the ankle cannot hold the ground force at
 the toe, so the centre of pressure is kept near the ankle, docs/analysis.md).
 
+- Launch (``"launch"``, the episode's first ``launch_time`` s): constant joint torques from standing plus the hip
+  pitch servo; the robot cannot stand in its start posture (docs/baseline.md), so it starts with a jump.
 - Phases: ``"flight"`` -> ``"stance"`` when the summed foot touch force exceeds ``touchdown_force``;
   ``"stance"`` -> ``"flight"`` when it drops below it again after ``min_stance_time`` (not on the leg length alone:
   a swing command while the feet still touch drags them). ``state["stance_time"]`` = T_s, the duration of the last
   stance.
 - Stance: ground force per leg ``F = ([k (l0 - l) - b dl/dt + u_E] e + F_pitch e_perp) / 2``, e the unit vector
-  p -> c, ``k = m (pi / T_s*)^2``; energy shaping ``u_E = sat(K_E (E* - E))`` during decompression only, with
+  p -> c, ``k = m (pi / T_s*)^2``; energy shaping ``u_E = sat(K_E (E* - E))`` during decompression only (in the first stance, hops = 0,
+  throughout), with
   ``E = m|dc/dt|^2/2 + m g c_z + k (l0 - l)^2/2`` and ``E* = m g h* + m v*^2/2`` (h* = ``apex_height`` + l0);
   pitch servo ``M = -k_phi (phi - phi*) - d_phi dphi/dt`` as a force perpendicular to the leg, ``F_pitch = M / l``
   (the moment about the COM), plus the tail. Joint torques ``tau = -J_p^T F``.
 - Flight (CG-print): foot target relative to the COM ``x_f = v T_s / 2 + k_v (v - v*)``,
-  ``z_f = -sqrt(l_td^2 - x_f^2)``, foot flat; inverse kinematics on the own model gives the joint targets,
-  tracked by a joint PD.
-- Tail: the paper's tail wrench ``J_tail^T f_tail``: a vertical force ``f_tail = M_tail / r`` at the tail's centre,
-  ``r`` its horizontal distance from the tail base, realised by the difference of the two tail tensions over the
-  tail's moment arms; ``M_tail = -k_tail (phi - phi*) - d_tail dphi/dt``.
+  ``z_f = -sqrt(l_td^2 - x_f^2)``, foot at ``touchdown_foot_pitch``; inverse kinematics on the own model gives the
+  joint targets, tracked by a joint PD bounded by ``swing_torque_limit``.
+- Tail: the paper's tail wrench ``J_tail^T f_tail`` reduced to its moment on the torso, which is the torque of the
+  tail's base joint, ``0.035 m x (f_lower - f_upper)`` (both wires pass every joint at 0.035 m, tail.xml):
+  ``M_tail = -k_tail (phi - phi*) - d_tail dphi/dt``, on top of a co-contraction of both wires.
 - Tensions: the QP per leg (``max_tension``, 450 N by default, the paper's simulation cap).
 """
 
@@ -31,10 +34,6 @@ import gymnasium as gym
 import numpy as np
 
 from .base import KangarooController
-
-#: Foot-angle row of the foot-point task: d(foot pitch)/d(hip, knee, ankle) in the sagittal plane
-#: (foot pitch = torso pitch - hip + knee - ankle, from the joint axes of envs_assets/parts/leg.xml).
-_FOOT_ANGLE_ROW = np.array([-1.0, 1.0, -1.0])
 
 
 class RaibertHopper(KangarooController):
@@ -203,7 +202,8 @@ class RaibertHopper(KangarooController):
     def _tail_tensions(self, pitch: float, pitch_rate: float) -> np.ndarray:
         """Tail (upper, lower) tensions (N) for the pitch moment of the tail wrench."""
         moment = -self.tail_kp * (pitch - self.pitch_target) - self.tail_kd * pitch_rate  # N m on the torso, nose-up
-        # Pulling the lower wire swings the tail down, which pitches the torso nose-up: 8 joints x 0.035 m arm.
+        # Pulling the lower wire swings the tail down, which pitches the torso nose-up; the torso feels the base
+        # joint's torque, 0.035 m (the relay arm at every tail joint) times the tension difference.
         difference = moment / 0.035
         upper = self.tail_cocontraction + max(-difference, 0.0)
         lower = self.tail_cocontraction + max(difference, 0.0)
