@@ -13,7 +13,8 @@ from kangaroo_gym.controllers.scripted import PAPER_JUMP_CAP, PAPER_PUSH_TIME, P
 from kangaroo_gym.experiments.single_jump import SingleJumpConfig, run_single_jump
 
 ENV_FOR = {"raibert": "kangaroo_gym/KangarooHop-v0", "jump-paper": "kangaroo_gym/KangarooJump-v0",
-           "jump-max": "kangaroo_gym/KangarooJump-v0", "tailsit": "kangaroo_gym/KangarooTailSit-v0"}
+           "jump-max": "kangaroo_gym/KangarooJump-v0", "tailsit": "kangaroo_gym/KangarooTailSit-v0",
+           "tailsit-paper": "kangaroo_gym/KangarooTailSit-v0"}
 
 
 @pytest.fixture(scope="module")
@@ -118,6 +119,24 @@ def test_tail_sit_schedule(envs):
     np.testing.assert_allclose(rows[0][1], (40.0, 30.0), atol=1e-4)
     np.testing.assert_allclose(rows[15][1], (25.0, 25.0), atol=1e-4)
     np.testing.assert_allclose(rows[70][1], (15.0, 15.0), atol=1e-4)
+
+
+def test_adapted_tail_sit_keyframes(envs):
+    """The crouch passes through its keyframes: tail tensions equal the keyframe's at each keyframe time, the phase
+    turns from crouch to hold at the last one."""
+    from kangaroo_gym.controllers.scripted import SIT_KEYFRAME_TIMES, SIT_KEYFRAMES
+
+    env = envs["kangaroo_gym/KangarooTailSit-v0"]
+    c = ScriptedTailSit.adapted(env)
+    obs = _obs(env)
+    state, rows = None, {}
+    for k in range(int(round(1.2 / c.dt))):
+        action, state = c.predict(obs, state)
+        rows[k] = (state["phase"], _tensions(c, action)[8:])
+    for t, frame in zip(SIT_KEYFRAME_TIMES, SIT_KEYFRAMES):
+        np.testing.assert_allclose(rows[int(round(t / c.dt))][1], frame[3:], atol=1e-6)
+    assert rows[int(round(SIT_KEYFRAME_TIMES[-1] / c.dt)) - 1][0] == "crouch"
+    assert rows[int(round(SIT_KEYFRAME_TIMES[-1] / c.dt)) + 1][0] == "hold"
 
 
 def test_raibert_phase_logic(envs):

@@ -17,7 +17,8 @@ CONTROLLERS = {
     "raibert": RaibertHopper,
     "jump-paper": ScriptedJump.paper,
     "jump-max": ScriptedJump.max,
-    "tailsit": ScriptedTailSit,
+    "tailsit": ScriptedTailSit.adapted,
+    "tailsit-paper": ScriptedTailSit,
 }
 
 

@@ -10,6 +10,7 @@ from .kinematics import Kinematics
 #: Sole extent (m from the ankle along the foot, envs_assets/parts/leg.xml: heel -0.05, toe 0.20), kept a little
 #: inside the edges so a centre of pressure placed there does not tip the foot.
 SOLE_RANGE = (-0.035, 0.17)
+STANDING_POSTURE = robot.STANDING_POSTURE  # rad, hip, knee, ankle (robot.py)
 
 
 def support_torques(kin: Kinematics, force: np.ndarray, along: float | np.ndarray) -> np.ndarray:
@@ -43,4 +44,15 @@ def joint_pd(kin: Kinematics, target: np.ndarray, kp: np.ndarray, kd: np.ndarray
     return kp * (target - kin.leg_angles()) - kd * kin.leg_velocities()
 
 
-STANDING_POSTURE = robot.STANDING_POSTURE
+
+def balance_torques(kin: Kinematics, pitch: float, pitch_rate: float, posture=STANDING_POSTURE,
+                    kp=(60.0, 60.0, 10.0), kd=(3.0, 3.0, 0.5), pitch_target: float = float(robot.STANDING_PITCH),
+                    pitch_kp: float = 100.0, pitch_kd: float = 10.0, support: float = 1.0) -> np.ndarray:
+    """Joint torques (6,) N m that hold the robot standing: each foot carries ``support`` x half the weight with its
+    centre of pressure under the COM (clipped to the sole), joint PD towards ``posture``, and a hip servo on the
+    torso pitch (hip extension pitches the torso nose-up while the feet are planted)."""
+    along = [cop_under_com(kin, side) for side in range(2)]
+    tau = support_torques(kin, [0.0, 0.0, 0.5 * support * kin.mass * kin.gravity], along)
+    tau += joint_pd(kin, posture, kp, kd)
+    tau[[0, 3]] += pitch_kp * (pitch_target - pitch) - pitch_kd * pitch_rate
+    return tau

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..allocation import TensionAllocator
 from .base import KangarooController
-from .posture import STANDING_POSTURE, joint_pd, support_torques
+from .posture import STANDING_POSTURE, balance_torques, cop_under_com, joint_pd, support_torques
 
 PAPER_JUMP_TORQUES = (9.6, 19.2, 1.4)  # N m hip, knee, ankle extension, [P] §VI-A
 PAPER_JUMP_CAP = 145.0  # N, [P] §VI-A
@@ -42,8 +42,9 @@ class ScriptedJump(KangarooController):
     Phases (``state["phase"]``): ``"wait"`` (every leg wire at the pretension, for ``start_time``), ``"push"``
     (constant ``torques`` on both legs, QP re-solved each step with the ``max_tension`` cap), then either
     ``"release"`` (``landing=False``: every wire back to the pretension, the paper's protocol, [P] §VI-A) or
-    ``"flight"`` / ``"landing"`` (``landing=True``: joint PD towards ``landing_posture`` in the air, then PD plus
-    weight support on the feet once they touch).
+    ``"flight"`` / ``"landing"`` (``landing=True``: joint PD towards ``landing_posture`` in the air, then
+    ``posture.balance_torques`` once the feet touch: weight support with the centre of pressure under the COM, the
+    PD and a hip pitch servo).
 
     Args:
         env: the Jump env (any kangaroo env).
@@ -56,6 +57,10 @@ class ScriptedJump(KangarooController):
         landing: False = the paper's protocol (release to the pretension); True = a landing controller.
         landing_posture, landing_kp, landing_kd: joint target (rad), gains (N m/rad, N m s/rad) of the landing.
         contact_threshold: foot touch force (N) that counts as touchdown.
+        foot_placement: in flight, place the feet by Raibert's CG-print for a stop (``x_f = v T/2 + k v`` ahead of
+            the COM, ``landing_time`` T s, ``landing_speed_gain`` k s, virtual leg ``landing_leg_length`` m, foot at
+            ``landing_foot_pitch`` rad) instead of the fixed ``landing_posture``: the push leaves the robot moving
+            forward at 0.7-0.9 m/s.
     """
 
     PHASES = ("wait", "push", "release", "flight", "landing")
@@ -63,7 +68,9 @@ class ScriptedJump(KangarooController):
     def __init__(self, env: gym.Env, torques=PAPER_JUMP_TORQUES, max_tension: float = PAPER_JUMP_CAP,
                  push_time: float = PAPER_PUSH_TIME, start_time: float = 0.0, pretension: float = PRETENSION,
                  landing: bool = False, landing_posture=tuple(STANDING_POSTURE), landing_kp=(60.0, 60.0, 8.0),
-                 landing_kd=(3.0, 3.0, 0.3), contact_threshold: float = 20.0):
+                 landing_kd=(3.0, 3.0, 0.3), contact_threshold: float = 20.0, foot_placement: bool = True,
+                 landing_time: float = 0.25, landing_speed_gain: float = 0.1, landing_leg_length: float = 0.55,
+                 landing_foot_pitch: float = -0.2):
         super().__init__(env, max_tension=max_tension, min_tension=pretension)
         self.torques = np.tile(np.asarray(torques, float), 2)
         self.push_time = float(push_time)
@@ -74,6 +81,12 @@ class ScriptedJump(KangarooController):
         self.landing_kp = np.asarray(landing_kp, float)
         self.landing_kd = np.asarray(landing_kd, float)
         self.contact_threshold = float(contact_threshold)
+        self.foot_placement = bool(foot_placement)
+        self.landing_time = float(landing_time)
+        self.landing_speed_gain = float(landing_speed_gain)
+        self.landing_leg_length = float(landing_leg_length)
+        self.landing_foot_pitch = float(landing_foot_pitch)
+        self._swing_limit = np.tile([30.0, 30.0, 8.0], 2)  # N m, within what the wires give (raibert.py)
         # Outside the push the landing controller may use the whole module range.
         self._landing_allocator = TensionAllocator(4, pretension, self.env_max_tension)
 
@@ -108,12 +121,37 @@ class ScriptedJump(KangarooController):
                 self._set_phase(state, "flight")
             if state["phase"] == "flight" and touching and state["phase_time"] > 0.05:
                 self._set_phase(state, "landing")
-            tau = joint_pd(kin, self.landing_posture, self.landing_kp, self.landing_kd)
             if state["phase"] == "landing":
-                tau += support_torques(kin, [0.0, 0.0, 0.5 * self.mass * self.gravity], 0.0)
+                tau = balance_torques(kin, self.reader.scalar(obs, "torso_pitch"),
+                                      self.reader.scalar(obs, "torso_pitch_rate"), self.landing_posture,
+                                      self.landing_kp, self.landing_kd)
+            elif self.foot_placement:
+                # Raibert's CG-print with target speed 0: feet ahead of the COM by v T / 2 + k v, to stop on landing.
+                com, v = kin.com(), kin.com_velocity()[0]
+                x_f = float(np.clip(v * self.landing_time / 2.0 + self.landing_speed_gain * v, -0.3, 0.3))
+                z_f = -float(np.sqrt(max(self.landing_leg_length ** 2 - x_f ** 2, 0.01)))
+                target = np.concatenate([kin.foot_ik(s, com + np.array([x_f, 0.0, z_f]), 0.03,
+                                                     self.landing_foot_pitch) for s in range(2)])
+                tau = np.clip(joint_pd(kin, target, self.landing_kp, self.landing_kd), -self._swing_limit,
+                              self._swing_limit)
+            else:
+                tau = joint_pd(kin, self.landing_posture, self.landing_kp, self.landing_kd)
             tensions[:8], state["qp_feasible"] = self.leg_tensions(tau, self._landing_allocator)
         self._advance(state)
         return self.tension_to_action(tensions)
+
+
+#: The adapted sit ([P] §VI-C's schedule does not work on a robot that is not hung in belts, docs/baseline.md): a
+#: slow crouch onto the tail through three keyframes (time s, hip/knee/ankle rad, tail upper/lower N), found by a
+#: cross-entropy search on KangarooTailSit-v0 (docs/baseline.md). Between keyframes the targets move by a smoothstep.
+SIT_KEYFRAME_TIMES = (0.15, 0.4, 1.0)
+SIT_KEYFRAMES = (
+    (-0.753, -1.594, -0.199, 39.8, 192.4),  # 0.15 s: hip and knee flex, ankle towards flat; tail pulled down hard
+    (-0.533, -1.908, -0.052, 38.0, 52.1),  # 0.40 s: deeper knee, hip back; tail relaxed onto the floor
+    (-0.558, -1.695, 0.112, 52.0, 88.0),  # 1.00 s and after: the sitting posture, tail stiffened by co-contraction
+)
+SIT_PITCH_TARGET = 0.2  # rad
+SIT_PITCH_KP = 110.6  # N m/rad, with 0.1 x that in N m s/rad
 
 
 class ScriptedTailSit(KangarooController):
@@ -128,13 +166,16 @@ class ScriptedTailSit(KangarooController):
     ``sit_posture`` plus weight support, the adaptation for a robot that is not hung in belts).
     """
 
-    PHASES = ("lean", "leap", "sit", "settle")
+    PHASES = ("lean", "leap", "sit", "settle", "crouch", "hold")
 
     def __init__(self, env: gym.Env, leg_torques=PAPER_SIT_TORQUES, max_tension: float = PAPER_JUMP_CAP,
                  tail_lean=PAPER_SIT_TAIL_LEAN, tail_leap=PAPER_SIT_TAIL_LEAP, tail_sit=PAPER_SIT_TAIL_SIT,
                  lean_time: float = 0.0, leap_time: float = PAPER_PUSH_TIME, sit_delay: float = 1.0,
                  pretension: float = PRETENSION, sit_mode: str = "pretension", sit_posture=tuple(STANDING_POSTURE),
-                 sit_kp=(60.0, 60.0, 8.0), sit_kd=(3.0, 3.0, 0.3), sit_support: float = 0.6):
+                 sit_kp=(60.0, 60.0, 8.0), sit_kd=(3.0, 3.0, 0.3), sit_support: float = 0.6,
+                 keyframes=None, keyframe_times=SIT_KEYFRAME_TIMES, crouch_kp=(80.0, 80.0, 15.0),
+                 crouch_kd=(4.0, 4.0, 0.5), crouch_pitch_target: float = SIT_PITCH_TARGET,
+                 crouch_pitch_kp: float = SIT_PITCH_KP, cop_range=(-0.03, 0.06)):
         super().__init__(env, max_tension=max_tension, min_tension=pretension)
         if sit_mode not in ("pretension", "hold"):
             raise ValueError(f"sit_mode must be 'pretension' or 'hold', got {sit_mode!r}")
@@ -149,8 +190,25 @@ class ScriptedTailSit(KangarooController):
         self.sit_kp, self.sit_kd = np.asarray(sit_kp, float), np.asarray(sit_kd, float)
         self.sit_support = float(sit_support)
         self._hold_allocator = TensionAllocator(4, pretension, self.env_max_tension)
+        self.keyframes = None if keyframes is None else np.asarray(keyframes, float).reshape(-1, 5)
+        self.keyframe_times = np.asarray(keyframe_times, float)
+        if self.keyframes is not None and len(self.keyframes) != len(self.keyframe_times):
+            raise ValueError("need one keyframe time per keyframe")
+        self.crouch_kp, self.crouch_kd = np.asarray(crouch_kp, float), np.asarray(crouch_kd, float)
+        self.crouch_pitch_target, self.crouch_pitch_kp = float(crouch_pitch_target), float(crouch_pitch_kp)
+        self.cop_range = (float(cop_range[0]), float(cop_range[1]))
+        self._start = np.r_[STANDING_POSTURE, pretension, pretension]
+
+    @classmethod
+    def adapted(cls, env: gym.Env, **kwargs) -> "ScriptedTailSit":
+        """The crouch onto the tail that meets TailSit's success rule (``SIT_KEYFRAMES``, docs/baseline.md)."""
+        options = dict(keyframes=SIT_KEYFRAMES, max_tension=450.0)
+        options.update(kwargs)
+        return cls(env, **options)
 
     def _act(self, obs: np.ndarray, state: dict[str, Any]) -> np.ndarray:
+        if self.keyframes is not None:
+            return self._crouch(obs, state)
         t = state["t"]
         self.kin.pose(obs)
         tensions = np.full(10, self.pretension)
@@ -170,5 +228,33 @@ class ScriptedTailSit(KangarooController):
                 tau = joint_pd(self.kin, self.sit_posture, self.sit_kp, self.sit_kd)
                 tau += support_torques(self.kin, [0.0, 0.0, 0.5 * self.sit_support * self.mass * self.gravity], 0.0)
                 tensions[:8], state["qp_feasible"] = self.leg_tensions(tau, self._hold_allocator)
+        self._advance(state)
+        return self.tension_to_action(tensions)
+
+    def _crouch(self, obs: np.ndarray, state: dict[str, Any]) -> np.ndarray:
+        """Keyframe crouch: joint PD to the interpolated targets, weight support with the centre of pressure under
+        the COM (within ``cop_range`` of the ankle, what the ankle can hold), hip pitch servo, keyframe tail."""
+        t = state["t"]
+        kin = self.kin
+        kin.pose(obs)
+        times, frames = self.keyframe_times, self.keyframes
+        j = int(np.searchsorted(times, t))
+        if j == 0:
+            a, prev, cur = t / times[0], self._start, frames[0]
+        elif j >= len(times):
+            a, prev, cur = 1.0, frames[-1], frames[-1]
+        else:
+            a, prev, cur = (t - times[j - 1]) / (times[j] - times[j - 1]), frames[j - 1], frames[j]
+        a = a * a * (3.0 - 2.0 * a)
+        x = prev + (cur - prev) * a
+        self._set_phase(state, "crouch" if t < times[-1] else "hold")
+        along = [float(np.clip(cop_under_com(kin, side), *self.cop_range)) for side in range(2)]
+        tau = support_torques(kin, [0.0, 0.0, 0.5 * self.mass * self.gravity], along)
+        tau += joint_pd(kin, x[:3], self.crouch_kp, self.crouch_kd)
+        pitch, rate = self.reader.scalar(obs, "torso_pitch"), self.reader.scalar(obs, "torso_pitch_rate")
+        tau[[0, 3]] += self.crouch_pitch_kp * (self.crouch_pitch_target - pitch) - 0.1 * self.crouch_pitch_kp * rate
+        tensions = np.empty(10)
+        tensions[:8], state["qp_feasible"] = self.leg_tensions(tau)
+        tensions[8:] = x[3:5]
         self._advance(state)
         return self.tension_to_action(tensions)
