@@ -39,9 +39,10 @@ from .base import KangarooController
 class RaibertHopper(KangarooController):
     """Raibert hopper for KangarooHop (see the module docstring for the control law).
 
-    The defaults come from a cross-entropy search over 24 of these arguments (2 x 30 iterations of 24 candidates,
-    scored on time up and hops over seeds 0-1 at 1.0 m/s, then seeds 2-4 at 1.0 / 1.5 / 2.0 m/s), started from
-    hand-tuned values; docs/baseline.md gives what they achieve (about 0.75 s and 2 hops, not the 10 s target).
+    The defaults come from cross-entropy searches over 24 of these arguments (30 iterations of 24 candidates scored
+    on time up and hops over two seeds at 1.0 m/s, last run on the model with the standable home posture of
+    robot.STANDING_POSTURE), started from hand-tuned values; docs/baseline.md gives what they achieve (under 1 s up,
+    not the 10 s target).
 
     Args:
         env: a KangarooHop env (reads ``target_speed`` from the observation; other envs: ``target_speed`` arg).
@@ -74,16 +75,16 @@ class RaibertHopper(KangarooController):
 
     PHASES = ("flight", "stance", "launch")
 
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.30, rest_length: float = 0.567,
-                 damping: float = 44.0, apex_height: float = 0.047, energy_gain: float = 24.0,
-                 energy_force_max: float = 300.0, pitch_target: float | None = 0.362, pitch_kp: float = 200.0,
-                 pitch_kd: float = 11.0, speed_gain: float = 0.072,
-                 swing_kp=(91.0, 73.0, 12.5), swing_kd=(5.4, 3.3, 0.1), touchdown_length: float = 0.562,
-                 tail_kp: float = 21.0, tail_kd: float = 0.3, tail_cocontraction: float = 30.0,
-                 contact_along: float = 0.033, touchdown_force: float = 20.0, min_stance_time: float = 0.064,
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.29, rest_length: float = 0.578,
+                 damping: float = 25.0, apex_height: float = 0.062, energy_gain: float = 45.0,
+                 energy_force_max: float = 300.0, pitch_target: float | None = 0.28, pitch_kp: float = 112.0,
+                 pitch_kd: float = 17.0, speed_gain: float = 0.021,
+                 swing_kp=(43.5, 100.7, 24.5), swing_kd=(3.5, 2.4, 0.25), touchdown_length: float = 0.573,
+                 tail_kp: float = 18.4, tail_kd: float = 0.78, tail_cocontraction: float = 30.0,
+                 contact_along: float = 0.022, touchdown_force: float = 20.0, min_stance_time: float = 0.051,
                  min_flight_time: float = 0.05, swing_torque_limit=(30.0, 30.0, 8.0),
-                 launch_torques=(31.0, 62.0, 4.5), launch_time: float = 0.14, touchdown_foot_pitch: float = -0.27,
-                 launch_pitch_gain: float = 0.2, max_tension: float = 450.0):
+                 launch_torques=(16.1, 32.2, 2.35), launch_time: float = 0.196, touchdown_foot_pitch: float = -0.115,
+                 launch_pitch_gain: float = 0.3, max_tension: float = 450.0):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
