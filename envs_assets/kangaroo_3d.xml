@@ -17,6 +17,6 @@
 
   <!-- Standing on flat feet, torso 20 deg nose-up, tail at rest: envs_assets/tools/make_keyframes.py. -->
   <keyframe>
-    <key name="home" qpos="0 0 0.552165 0.984808 0 -0.173648 0 -0.550934 -1.5 -0.6 -0.550934 -1.5 -0.6 0 0 0 0 0 0 0 0"/>
+    <key name="home" qpos="0 0 0.555987 0.984808 0 -0.173648 0 -0.650934 -1.4 -0.4 -0.650934 -1.4 -0.4 0 0 0 0 0 0 0 0"/>
   </keyframe>
 </mujoco>

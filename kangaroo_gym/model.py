@@ -10,14 +10,44 @@ import mujoco
 import numpy as np
 
 from .assets import model_path
-from .robot import WIRE_NAMES
+from .robot import LEG_JOINT_NAMES, SIDES, STANDING_PITCH, STANDING_POSTURE, WIRE_NAMES
 
 #: Belt anchors on the torso (envs_assets/parts/torso.xml) for the hung experiments ([P] §VI).
 BELT_SITES = ("belt_waist", "belt_chest")
 
 
+def standing_qpos(model: mujoco.MjModel, posture=STANDING_POSTURE, pitch: float = STANDING_PITCH) -> np.ndarray:
+    """qpos standing on flat-ish feet: both legs at ``posture`` (hip, knee, ankle; rad), the torso pitched
+    ``pitch`` nose-up, the tail at rest, the root height such that the lowest sole or toe point touches z = 0."""
+    data = mujoco.MjData(model)
+    if _has_joint(model, "root"):  # 3D: free joint
+        data.joint("root").qpos[3:] = [np.cos(pitch / 2), 0.0, -np.sin(pitch / 2), 0.0]  # nose-up: about -y
+        z_index = 2
+    else:
+        data.joint("root_pitch").qpos = pitch
+        z_index = model.jnt_qposadr[model.joint("root_z").id]
+    for name, angle in zip(LEG_JOINT_NAMES, np.tile(np.asarray(posture, dtype=float), 2)):
+        data.joint(name).qpos = angle
+    mujoco.mj_kinematics(model, data)
+    lowest = np.inf
+    for side in SIDES:
+        toe = model.geom(f"{side}_toe").id
+        lowest = min(lowest, data.geom_xpos[toe][2] - model.geom_size[toe][0])
+        sole = model.geom(f"{side}_sole").id
+        axis_z = data.geom_xmat[sole].reshape(3, 3)[2, 2]  # the capsule's lowest point is at an end cap
+        lowest = min(lowest, data.geom_xpos[sole][2] - abs(axis_z) * model.geom_size[sole][1]
+                     - model.geom_size[sole][0])
+    data.qpos[z_index] -= lowest
+    return data.qpos.copy()
+
+
+def _has_joint(model: mujoco.MjModel, name: str) -> bool:
+    return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name) >= 0
+
+
 def build_spec(variant: str = "planar", *, command_delay: float = 0.0, belts: float | None = None,
-               fixed_torso: bool = False, timestep: float | None = None) -> mujoco.MjSpec:
+               fixed_torso: bool = False, timestep: float | None = None,
+               start_posture=None) -> mujoco.MjSpec:
     """The MjSpec of a model variant with options applied.
 
     Args:
@@ -30,6 +60,8 @@ def build_spec(variant: str = "planar", *, command_delay: float = 0.0, belts: fl
         fixed_torso: remove the root joints, so that the torso is welded to the world in its home pose
             ([P] §VI-B: tail experiments with the torso fixed).
         timestep: physics step (s); None keeps the model's 1 ms.
+        start_posture: (hip, knee, ankle) rad of both legs for the "home" keyframe (and the belt anchors), the
+            torso 20 deg nose-up and the soles on the floor; None keeps the model's keyframe.
     """
     spec = mujoco.MjSpec.from_file(model_path(variant))
     if timestep is not None:
@@ -45,8 +77,11 @@ def build_spec(variant: str = "planar", *, command_delay: float = 0.0, belts: fl
             act = spec.actuator(f"{name}_module")
             act.nsample = nsample
             act.delay = float(command_delay)
+    if start_posture is not None:
+        qpos = standing_qpos(mujoco.MjModel.from_xml_path(model_path(variant)), start_posture)
+        spec.key("home").qpos = qpos
     if belts is not None or fixed_torso:
-        home = _home_site_positions(variant)
+        home = _home_site_positions(variant, None if start_posture is None else qpos)
     if belts is not None:
         if belts < 0.0:
             raise ValueError(f"belt slack must be >= 0 m, got {belts}")
@@ -73,10 +108,12 @@ def build_model(variant: str = "planar", **options) -> mujoco.MjModel:
     return build_spec(variant, **options).compile()
 
 
-def _home_site_positions(variant: str) -> dict[str, np.ndarray]:
+def _home_site_positions(variant: str, qpos: np.ndarray | None = None) -> dict[str, np.ndarray]:
     model = mujoco.MjModel.from_xml_path(model_path(variant))
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    if qpos is not None:
+        data.qpos[:] = qpos
     mujoco.mj_kinematics(model, data)
     out = {site: data.site(site).xpos.copy() for site in BELT_SITES}
     out["torso_pos"] = data.body("torso").xpos.copy()

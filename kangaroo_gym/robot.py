@@ -19,10 +19,12 @@ TAIL_JOINTS = tuple(f"tail_joint{i}" for i in range(1, N_TAIL_JOINTS + 1))
 WIRE_NAMES = tuple(f"{side}_{wire}" for side in SIDES for wire in LEG_WIRES) + TAIL_WIRES
 LEG_JOINT_NAMES = tuple(f"{side}_{joint}" for side in SIDES for joint in LEG_JOINTS)
 
-#: Standing posture (hip, knee, ankle) in rad: thigh 0.9 rad forward of vertical, shank 0.6 rad behind it, foot
-#: flat, with the torso pitched 20 deg nose-up ([P] §VI: "torso about 20 deg from horizontal"). PROPOSED.
+#: Standing posture (hip, knee, ankle) in rad: thigh 1.0 rad forward of vertical, shank 0.4 rad behind it, foot
+#: flat, with the torso pitched 20 deg nose-up ([P] §VI: "torso about 20 deg from horizontal"). PROPOSED, chosen
+#: so that the robot can hold itself: the whole-body COM stands 5 cm ahead of the ankles (inside the feet, 15 cm
+#: behind the toes) and the QP holds the pose with 10-130 N per wire (envs_assets/README.md, step 5).
 STANDING_PITCH = np.deg2rad(20.0)
-STANDING_POSTURE = np.array([STANDING_PITCH - 0.9, -1.5, -0.6])
+STANDING_POSTURE = np.array([STANDING_PITCH - 1.0, -1.4, -0.4])
 
 #: Working range of leg postures (rad) over which every joint torque must be reachable by pulling: the stance
 #: and flight postures of jumping, hopping and sitting. PROPOSED; checked by tests/test_model.py.

@@ -96,7 +96,7 @@ def test_scripted_jump_landing_phases(envs):
 def test_scripted_jump_matches_single_jump_replica(envs):
     """The first push command through the env equals the replica's (hung robot) within 10 N per wire; the robot's
     posture differs slightly (the replica sinks into its belts), hence not exactly."""
-    replica = run_single_jump(SingleJumpConfig(after_time=0.0, push_duration=0.02))
+    replica = run_single_jump(SingleJumpConfig(after_time=0.0, push_duration=0.02, hang_posture=None))
     s = replica["series"]
     first = s["commanded"][np.searchsorted(s["t"], replica["t_push"][0] + 1e-9)][:8]
     env = envs["kangaroo_gym/KangarooJump-v0"]

@@ -468,12 +468,12 @@ def test_hop_count_and_forward_speed():
     base.data.qvel[0] = 0.5  # and a forward speed
     mujoco.mj_forward(base.model, base.data)
     hops = []
-    for _ in range(40):
+    for _ in range(60):
         obs, reward, terminated, truncated, info = env.step(np.zeros(10, np.float32))
         hops.append(info["hop_count"])
-        if terminated:
-            break
-    assert hops[0] == 0 and max(hops) == 1
+        if terminated or (info["hop_count"] == 1 and np.all(info["foot_contact"] > 5.0)):
+            break  # back on the ground after the first flight (a limp robot may bounce again later)
+    assert hops[0] == 0 and hops[-1] == 1 and max(hops) == 1
     assert np.isfinite(info["cost_of_transport"]) and info["cost_of_transport"] > 0.0
 
 

@@ -32,32 +32,32 @@
       <site name="gastrocnemius_spool" class="spool" pos="0.34 0 0.06"/>
       <site name="iliopsoas_tibialis_spool" class="spool" pos="0.38 0 0.06"/>
       <!-- Torso-side relay pulleys around the hip. -->
-      <site name="gluteal_vastus_hip_relay" class="relay" pos="-0.097 0 -0.001"/>
-      <site name="rectus_femoris_hip_relay" class="relay" pos="0.020 0 -0.004"/>
-      <site name="gastrocnemius_hip_relay" class="relay" pos="-0.047 0 -0.019"/>
-      <site name="iliopsoas_tibialis_hip_relay" class="relay" pos="0.061 0 0.082"/>
+      <site name="gluteal_vastus_hip_relay" class="relay" pos="-0.103 0 -0.021"/>
+      <site name="rectus_femoris_hip_relay" class="relay" pos="0.020 0 -0.003"/>
+      <site name="gastrocnemius_hip_relay" class="relay" pos="-0.048 0 -0.016"/>
+      <site name="iliopsoas_tibialis_hip_relay" class="relay" pos="0.049 0 0.044"/>
 
       <body name="thigh">
         <joint name="hip" class="hip"/>
         <geom name="thigh" class="leg_link" fromto="0 0 0 0 0 -0.18" size="0.03" mass="0.30"/>
-        <site name="gluteal_vastus_thigh_proximal" class="relay" pos="-0.069 0 -0.044"/>
-        <site name="gluteal_vastus_thigh_distal" class="relay" pos="0.054 0 -0.239"/>
-        <site name="rectus_femoris_thigh_proximal" class="relay" pos="-0.089 0 -0.170"/>
-        <site name="rectus_femoris_thigh_distal" class="relay" pos="0.044 0 -0.227"/>
-        <site name="gastrocnemius_thigh_proximal" class="relay" pos="-0.054 0 -0.071"/>
-        <site name="gastrocnemius_thigh_distal" class="relay" pos="-0.002 0 -0.205"/>
-        <site name="iliopsoas_tibialis_thigh_proximal" class="relay" pos="0.054 0 -0.035"/>
-        <site name="iliopsoas_tibialis_thigh_distal" class="relay" pos="0.034 0 -0.081"/>
+        <site name="gluteal_vastus_thigh_proximal" class="relay" pos="-0.063 0 -0.047"/>
+        <site name="gluteal_vastus_thigh_distal" class="relay" pos="-0.097 0 -0.224"/>
+        <site name="rectus_femoris_thigh_proximal" class="relay" pos="-0.099 0 -0.170"/>
+        <site name="rectus_femoris_thigh_distal" class="relay" pos="0.040 0 -0.229"/>
+        <site name="gastrocnemius_thigh_proximal" class="relay" pos="-0.056 0 -0.060"/>
+        <site name="gastrocnemius_thigh_distal" class="relay" pos="0.011 0 -0.202"/>
+        <site name="iliopsoas_tibialis_thigh_proximal" class="relay" pos="0.100 0 -0.169"/>
+        <site name="iliopsoas_tibialis_thigh_distal" class="relay" pos="-0.052 0 -0.129"/>
 
         <body name="shank" pos="0 0 -0.18">
           <joint name="knee" class="knee"/>
           <geom name="shank" class="leg_link" fromto="0 0 0 0 0 -0.30" size="0.025" mass="0.45"/>
-          <site name="gluteal_vastus_shank_insertion" class="relay" pos="0.097 0 -0.057"/>
-          <site name="rectus_femoris_shank_insertion" class="relay" pos="0.083 0 -0.055"/>
-          <site name="gastrocnemius_shank_proximal" class="relay" pos="0.026 0 -0.130"/>
-          <site name="gastrocnemius_shank_distal" class="relay" pos="-0.007 0 -0.235"/>
-          <site name="iliopsoas_tibialis_shank_proximal" class="relay" pos="-0.061 0 -0.037"/>
-          <site name="iliopsoas_tibialis_shank_distal" class="relay" pos="0.009 0 -0.219"/>
+          <site name="gluteal_vastus_shank_insertion" class="relay" pos="-0.061 0 -0.052"/>
+          <site name="rectus_femoris_shank_insertion" class="relay" pos="0.074 0 -0.058"/>
+          <site name="gastrocnemius_shank_proximal" class="relay" pos="0.036 0 -0.050"/>
+          <site name="gastrocnemius_shank_distal" class="relay" pos="-0.001 0 -0.243"/>
+          <site name="iliopsoas_tibialis_shank_proximal" class="relay" pos="0.010 0 -0.102"/>
+          <site name="iliopsoas_tibialis_shank_distal" class="relay" pos="-0.075 0 -0.020"/>
 
           <body name="foot" pos="0 0 -0.30">
             <joint name="ankle" class="ankle"/>
@@ -67,7 +67,7 @@
             <geom name="sole" class="foot_contact" fromto="-0.05 0 -0.02 0.185 0 -0.02" size="0.015" mass="0.25"/>
             <geom name="toe" class="foot_contact" type="sphere" pos="0.20 0 -0.02" size="0.015" mass="0.05"/>
             <site name="gastrocnemius_heel_insertion" class="relay" pos="-0.050 0 0.010"/>
-            <site name="iliopsoas_tibialis_foot_insertion" class="relay" pos="0.042 0 0.007"/>
+            <site name="iliopsoas_tibialis_foot_insertion" class="relay" pos="0.039 0 0.015"/>
             <site name="toe" class="sensor_zone" pos="0.20 0 -0.02"/>
             <site name="sole_touch" class="touch_zone" fromto="-0.05 0 -0.02 0.20 0 -0.02"/>
           </body>

@@ -33,9 +33,10 @@ class SingleJumpConfig:
     max_tension: float = PAPER_CAP
     push_duration: float = PAPER_DURATION
     pretension: float = PRETENSION
-    # QP lower bound during the push. The pretension, not the paper's 0: the hardware keeps every wire at 10 N so that
-    # it stays on its spool, and with a strictly positive null vector the min-norm QP always leaves one wire at its
-    # lower bound (at 0 that wire would go slack mid-push).
+    # QP lower bound during the push. The pretension rather than the paper's 0 ([P] eq. 4): the hardware keeps every
+    # wire at 10 N so that it stays on its spool, and with a strictly positive null vector the min-norm QP always
+    # leaves one wire at its lower bound (at 0 that wire would go slack mid-push). Hip rise and sole lift differ by
+    # under 2 mm between the two choices.
     qp_min_tension: float = PRETENSION
     settle_time: float = 1.0  # s hanging at pretension before the push (the robot sinks into its belts)
     after_time: float = 1.2  # s recorded after the push
@@ -48,11 +49,17 @@ class SingleJumpConfig:
     record_video: bool = False
     video_fps: int = 50
     relay_friction: float | None = None  # N per leg wire; None keeps the model's value
+    # Leg posture (hip, knee, ankle; rad) in which the robot hangs, soles on the floor, torso 20 deg nose-up.
+    # PROPOSED: not given. [P] §VI-A: "the leap begins with the hip joints almost fully extended", so the hips are
+    # 0.15 rad more extended than standing (robot.STANDING_POSTURE), knee and ankle inside the routing's working
+    # range; this posture gives the hardware's hip rise (envs_assets/README.md step 7). None: standing posture.
+    hang_posture: tuple[float, float, float] | None = (-0.50, -1.15, -0.30)
 
 
 def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
     """Run the experiment; returns a dict of results and time series (``series``) and optional video frames."""
-    model = build_model(cfg.variant, belts=cfg.belt_slack, command_delay=cfg.command_delay)
+    model = build_model(cfg.variant, belts=cfg.belt_slack, command_delay=cfg.command_delay,
+                        start_posture=cfg.hang_posture)
     if cfg.relay_friction is not None:
         model.tendon_frictionloss[[model.tendon(n).id for n in WIRE_NAMES[:8]]] = cfg.relay_friction
     phys = KangarooPhysics(model)
