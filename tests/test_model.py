@@ -207,3 +207,30 @@ def test_standing_moment_arms_are_the_proposed_design(phys):
     target = np.array([[0.075, 0.075, 0.0], [-0.020, 0.060, 0.0], [0.050, 0.025, 0.035], [-0.065, -0.070, -0.040]])
     arms = -phys.leg_moment_arm_matrix()[:4, :3]
     np.testing.assert_allclose(arms, target, atol=0.003)
+
+
+def test_home_posture_can_be_held_by_pulling(phys):
+    """Static balance at home: the COM is over the feet, and the joint torques that hold the pose (gravity, with each
+    foot carrying half the weight under the COM) are reachable within 10..200 N per wire."""
+    from kangaroo_gym.allocation import TensionAllocator
+
+    m, d = phys.model, phys.data
+    phys.reset("home")
+    com, weight = phys.com(), phys.mass() * 9.81
+    support = []
+    ground = np.zeros(m.nv)
+    for side in robot.SIDES:
+        foot = m.body(f"{side}_foot").id
+        heel = d.geom_xpos[m.geom(f"{side}_sole").id][0] - m.geom_size[m.geom(f"{side}_sole").id][1]
+        support.append((heel, d.site_xpos[m.site(f"{side}_toe").id][0]))
+        jac = np.zeros((3, m.nv))
+        mujoco.mj_jac(m, d, jac, None, np.array([com[0], d.xpos[foot][1], 0.0]), foot)
+        ground += jac.T @ np.array([0.0, 0.0, weight / 2])
+    for heel, toe in support:
+        assert heel + 0.03 < com[0] < toe - 0.03  # the COM is over the feet with 3 cm to spare
+    needed = (d.qfrc_bias - ground)[phys._leg_dof]
+    G = phys.leg_moment_arm_matrix()
+    allocator = TensionAllocator(4, 10.0, 200.0)
+    for k in range(2):
+        alloc = allocator.solve(G[4 * k:4 * k + 4, 3 * k:3 * k + 3], needed[3 * k:3 * k + 3])
+        assert alloc.feasible, (needed, alloc)
