@@ -27,6 +27,7 @@ CASES = (
     ("raibert", "kangaroo_gym/KangarooHop3D-v0"),
     ("jump-paper", "kangaroo_gym/KangarooJump-v0"),
     ("jump-max", "kangaroo_gym/KangarooJump-v0"),
+    ("jump-land", "kangaroo_gym/KangarooJump-v0"),
     ("tailsit", "kangaroo_gym/KangarooTailSit-v0"),
 )
 

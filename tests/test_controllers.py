@@ -13,7 +13,8 @@ from kangaroo_gym.controllers.scripted import PAPER_JUMP_CAP, PAPER_PUSH_TIME, P
 from kangaroo_gym.experiments.single_jump import SingleJumpConfig, run_single_jump
 
 ENV_FOR = {"raibert": "kangaroo_gym/KangarooHop-v0", "jump-paper": "kangaroo_gym/KangarooJump-v0",
-           "jump-max": "kangaroo_gym/KangarooJump-v0", "tailsit": "kangaroo_gym/KangarooTailSit-v0",
+           "jump-max": "kangaroo_gym/KangarooJump-v0", "jump-land": "kangaroo_gym/KangarooJump-v0",
+           "tailsit": "kangaroo_gym/KangarooTailSit-v0",
            "tailsit-paper": "kangaroo_gym/KangarooTailSit-v0"}
 
 

@@ -17,6 +17,7 @@ CONTROLLERS = {
     "raibert": RaibertHopper,
     "jump-paper": ScriptedJump.paper,
     "jump-max": ScriptedJump.max,
+    "jump-land": ScriptedJump.land,
     "tailsit": ScriptedTailSit.adapted,
     "tailsit-paper": ScriptedTailSit,
 }

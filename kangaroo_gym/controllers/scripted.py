@@ -57,6 +57,10 @@ class ScriptedJump(KangarooController):
         landing: False = the paper's protocol (release to the pretension); True = a landing controller.
         landing_posture, landing_kp, landing_kd: joint target (rad), gains (N m/rad, N m s/rad) of the landing.
         contact_threshold: foot touch force (N) that counts as touchdown.
+        push_force: None = push with the constant joint ``torques``; a number = push with a ground force of that many
+            body weights (both feet together), directed from each foot's centre of pressure (under the COM, clipped
+            to the sole) to the COM, so that it accelerates the COM without pitching the robot (``torques`` unused).
+        tail_tension: tension (N) of both tail wires throughout; None = the pretension.
         foot_placement: in flight, place the feet by Raibert's CG-print for a stop (``x_f = v T/2 + k v`` ahead of
             the COM, ``landing_time`` T s, ``landing_speed_gain`` k s, virtual leg ``landing_leg_length`` m, foot at
             ``landing_foot_pitch`` rad) instead of the fixed ``landing_posture``: the push leaves the robot moving
@@ -70,7 +74,7 @@ class ScriptedJump(KangarooController):
                  landing: bool = False, landing_posture=tuple(STANDING_POSTURE), landing_kp=(60.0, 60.0, 8.0),
                  landing_kd=(3.0, 3.0, 0.3), contact_threshold: float = 20.0, foot_placement: bool = True,
                  landing_time: float = 0.25, landing_speed_gain: float = 0.1, landing_leg_length: float = 0.55,
-                 landing_foot_pitch: float = -0.2):
+                 landing_foot_pitch: float = -0.2, push_force: float | None = None, tail_tension: float | None = None):
         super().__init__(env, max_tension=max_tension, min_tension=pretension)
         self.torques = np.tile(np.asarray(torques, float), 2)
         self.push_time = float(push_time)
@@ -82,6 +86,8 @@ class ScriptedJump(KangarooController):
         self.landing_kd = np.asarray(landing_kd, float)
         self.contact_threshold = float(contact_threshold)
         self.foot_placement = bool(foot_placement)
+        self.push_force = None if push_force is None else float(push_force)
+        self.tail_tension = self.pretension if tail_tension is None else float(tail_tension)
         self.landing_time = float(landing_time)
         self.landing_speed_gain = float(landing_speed_gain)
         self.landing_leg_length = float(landing_leg_length)
@@ -96,6 +102,15 @@ class ScriptedJump(KangarooController):
         return cls(env, **kwargs)
 
     @classmethod
+    def land(cls, env: gym.Env, **kwargs) -> "ScriptedJump":
+        """A low jump that lands and comes to rest (the Jump task's success): 2 body weights through the COM for
+        0.15 s, then joint PD to the standing posture in the air and standing balance after touchdown."""
+        options = dict(push_force=2.0, push_time=0.15, max_tension=500.0, landing=True, foot_placement=False,
+                       landing_kd=(3.0, 3.0, 0.5), contact_threshold=30.0, tail_tension=20.0)
+        options.update(kwargs)
+        return cls(env, **options)
+
+    @classmethod
     def max(cls, env: gym.Env, **kwargs) -> "ScriptedJump":
         """The tuned high jump: the paper's torque direction scaled by MAX_JUMP_SCALE at 500 N, with a landing."""
         options = dict(torques=tuple(MAX_JUMP_SCALE * np.asarray(PAPER_JUMP_TORQUES)), max_tension=MAX_JUMP_CAP,
@@ -108,11 +123,24 @@ class ScriptedJump(KangarooController):
         kin = self.kin
         kin.pose(obs)
         tensions = np.full(10, self.pretension)
+        tensions[8:] = self.tail_tension
         if t < self.start_time - 1e-9:
             self._set_phase(state, "wait")
         elif t < self.start_time + self.push_time - 1e-9:
             self._set_phase(state, "push")
-            tensions[:8], state["qp_feasible"] = self.leg_tensions(self.torques)
+            if self.push_force is None:
+                torques = self.torques
+            else:
+                com = kin.com()
+                torques = np.zeros(6)
+                for side in range(2):
+                    point = kin.foot_point(side, cop_under_com(kin, side))
+                    e = com - point
+                    e[1] = 0.0
+                    e /= np.linalg.norm(e)
+                    force = 0.5 * self.push_force * self.mass * self.gravity * e
+                    torques[3 * side:3 * side + 3] = -kin.point_jacobian(side, point).T @ force
+            tensions[:8], state["qp_feasible"] = self.leg_tensions(torques)
         elif not self.landing:
             self._set_phase(state, "release")
         else:
