@@ -11,8 +11,8 @@ the toe, so the centre of pressure is kept near the ankle, docs/analysis.md).
   a swing command while the feet still touch drags them). ``state["stance_time"]`` = T_s, the duration of the last
   stance.
 - Stance: ground force per leg ``F = ([k (l0 - l) - b dl/dt + u_E] e + F_pitch e_perp) / 2``, e the unit vector
-  p -> c, ``k = m (pi / T_s*)^2``; energy shaping ``u_E = sat(K_E (E* - E))`` during decompression only (in the first stance, hops = 0,
-  throughout), with
+  p -> c, ``k = m (pi / T_s*)^2``; energy shaping ``u_E = sat(K_E (E* - E))`` during decompression only (in the
+  first stance, hops = 0, throughout), with
   ``E = m|dc/dt|^2/2 + m g c_z + k (l0 - l)^2/2`` and ``E* = m g h* + m v*^2/2`` (h* = ``apex_height`` + l0);
   pitch servo ``M = -k_phi (phi - phi*) - d_phi dphi/dt`` as a force perpendicular to the leg, ``F_pitch = M / l``
   (the moment about the COM), plus the tail. Joint torques ``tau = -J_p^T F``.
