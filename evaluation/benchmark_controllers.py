@@ -25,6 +25,7 @@ from kangaroo_gym.controllers import make_controller
 CASES = (
     ("raibert", "kangaroo_gym/KangarooHop-v0"),
     ("raibert", "kangaroo_gym/KangarooHop3D-v0"),
+    ("hop-cycle", "kangaroo_gym/KangarooHop-v0"),
     ("jump-paper", "kangaroo_gym/KangarooJump-v0"),
     ("jump-max", "kangaroo_gym/KangarooJump-v0"),
     ("jump-land", "kangaroo_gym/KangarooJump-v0"),

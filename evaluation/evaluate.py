@@ -5,7 +5,8 @@
         --json results.json --plot plots/ --video videos/
 
 ``--policy`` (repeatable, or several after one flag) is a built-in controller name
-(``kangaroo_gym.controllers.CONTROLLERS``: raibert, jump-paper, jump-max, jump-land, tailsit, tailsit-paper), ``random``
+(``kangaroo_gym.controllers.CONTROLLERS``: raibert, hop-cycle, jump-paper, jump-max, jump-land, tailsit,
+tailsit-paper), ``random``
 (uniform actions), ``pretension`` (every wire at min_tension), or the path of a stable-baselines3 ``.zip``;
 its VecNormalize statistics are loaded when a file ``vecnormalize.pkl`` or ``<name>_vecnormalize.pkl`` sits next
 to it (or given with ``--vecnormalize``). Episode ``k`` is reset with seed ``seed + k``, the same for every policy.

@@ -8,11 +8,12 @@ import numpy as np
 import pytest
 
 import kangaroo_gym.envs  # noqa: F401  (registers the ids)
-from kangaroo_gym.controllers import CONTROLLERS, RaibertHopper, ScriptedJump, ScriptedTailSit, make_controller
+from kangaroo_gym.controllers import CONTROLLERS, CycleHopper, RaibertHopper, ScriptedJump, ScriptedTailSit, make_controller
 from kangaroo_gym.controllers.scripted import PAPER_JUMP_CAP, PAPER_PUSH_TIME, PRETENSION
 from kangaroo_gym.experiments.single_jump import SingleJumpConfig, run_single_jump
 
-ENV_FOR = {"raibert": "kangaroo_gym/KangarooHop-v0", "jump-paper": "kangaroo_gym/KangarooJump-v0",
+ENV_FOR = {"raibert": "kangaroo_gym/KangarooHop-v0", "hop-cycle": "kangaroo_gym/KangarooHop-v0",
+           "jump-paper": "kangaroo_gym/KangarooJump-v0",
            "jump-max": "kangaroo_gym/KangarooJump-v0", "jump-land": "kangaroo_gym/KangarooJump-v0",
            "tailsit": "kangaroo_gym/KangarooTailSit-v0",
            "tailsit-paper": "kangaroo_gym/KangarooTailSit-v0"}
@@ -170,6 +171,26 @@ def test_raibert_phase_logic(envs):
     # A stance shorter than min_stance_time cannot end.
     _, state = c.predict(air, state)
     assert state["phase"] == "stance"
+
+
+def test_cycle_hopper_phases(envs):
+    env = envs["kangaroo_gym/KangarooHop-v0"]
+    c = CycleHopper(env, balance_time=0.05, push_time=0.1)
+    ground = _obs(env, foot_contact=[90.0, 90.0])
+    air = _obs(env, foot_contact=[0.0, 0.0])
+    phases = []
+    state = None
+    for _ in range(15):  # 0.05 s balance, 0.1 s push: by then in flight whatever the contact
+        _, state = c.predict(ground, state)
+        phases.append(state["phase"])
+    assert phases[:5] == ["balance"] * 5 and phases[5:15] == ["push"] * 10
+    for _ in range(3):
+        _, state = c.predict(air, state)
+    assert state["phase"] == "flight" and state["hops"] == 0
+    for _ in range(3):
+        _, state = c.predict(air, state)
+    _, state = c.predict(ground, state)
+    assert state["phase"] == "balance" and state["hops"] == 1
 
 
 def test_raibert_flight_places_the_foot_ahead_when_fast(envs):

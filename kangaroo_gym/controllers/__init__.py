@@ -1,6 +1,6 @@
 """Analytic baseline controllers of the kangaroo tasks, with stable-baselines3's ``predict`` signature.
 
-    from kangaroo_gym.controllers import RaibertHopper, ScriptedJump, ScriptedTailSit, make_controller
+    from kangaroo_gym.controllers import CycleHopper, RaibertHopper, ScriptedJump, ScriptedTailSit, make_controller
     policy = RaibertHopper(env)                      # or make_controller("raibert", env)
     action, state = policy.predict(obs, state)       # state: the controller's phase, per env
 
@@ -9,12 +9,14 @@ the env's ``MjData``, so it can drive an env in another process, or a robot. See
 """
 
 from .base import KangarooController
+from .cycle_hopper import CycleHopper
 from .raibert import RaibertHopper
 from .scripted import ScriptedJump, ScriptedTailSit
 
 #: Built-in controllers by name (``evaluation.evaluate --policy NAME``): name -> factory(env) -> controller.
 CONTROLLERS = {
     "raibert": RaibertHopper,
+    "hop-cycle": CycleHopper,
     "jump-paper": ScriptedJump.paper,
     "jump-max": ScriptedJump.max,
     "jump-land": ScriptedJump.land,
@@ -32,5 +34,5 @@ def make_controller(name: str, env, **kwargs) -> KangarooController:
     return factory(env, **kwargs)
 
 
-__all__ = ["KangarooController", "RaibertHopper", "ScriptedJump", "ScriptedTailSit", "CONTROLLERS",
+__all__ = ["KangarooController", "CycleHopper", "RaibertHopper", "ScriptedJump", "ScriptedTailSit", "CONTROLLERS",
            "make_controller"]
