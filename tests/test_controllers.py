@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import kangaroo_gym.envs  # noqa: F401  (registers the ids)
-from kangaroo_gym.controllers import CONTROLLERS, CycleHopper, RaibertHopper, ScriptedJump, ScriptedTailSit, make_controller
+from kangaroo_gym.controllers import (CONTROLLERS, CycleHopper, RaibertHopper, ScriptedJump, ScriptedTailSit,
+                                     make_controller)
 from kangaroo_gym.controllers.scripted import PAPER_JUMP_CAP, PAPER_PUSH_TIME, PRETENSION
 from kangaroo_gym.experiments.single_jump import SingleJumpConfig, run_single_jump
 

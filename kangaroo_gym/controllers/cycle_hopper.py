@@ -31,6 +31,9 @@ from .posture import STANDING_POSTURE, balance_torques, cop_under_com, joint_pd
 class CycleHopper(KangarooController):
     """Hop by repeated small jumps (see the module docstring); every parameter an argument.
 
+    The defaults come from a cross-entropy search (12 iterations of 16 candidates, one 5 s episode each at 1.0 m/s,
+    scored on time up and forward speed), started from ``ScriptedJump.land``'s push; docs/baseline.md.
+
     Args:
         env: a kangaroo env; the target speed is read from the observation (Hop) or ``target_speed``.
         push_force: total push (body weights); push_time: its duration (s); push_lean: forward tilt (tan).
@@ -43,10 +46,10 @@ class CycleHopper(KangarooController):
 
     PHASES = ("balance", "push", "flight")
 
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, push_force: float = 2.0, push_time: float = 0.15,
-                 push_lean: float = 0.0, balance_time: float = 0.15, placement_time: float = 0.1,
-                 placement_gain: float = 0.1, placement_offset: float = 0.05, leg_length: float = 0.5,
-                 swing_kp=(60.0, 60.0, 10.0), swing_kd=(3.0, 3.0, 0.5), tail_tension: float = 20.0,
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, push_force: float = 2.17, push_time: float = 0.149,
+                 push_lean: float = 0.018, balance_time: float = 0.198, placement_time: float = 0.080,
+                 placement_gain: float = 0.078, placement_offset: float = 0.049, leg_length: float = 0.52,
+                 swing_kp=(53.0, 35.3, 6.0), swing_kd=(2.65, 1.77, 0.3), tail_tension: float = 28.5,
                  contact_threshold: float = 30.0, min_flight_time: float = 0.05, max_tension: float = 500.0):
         super().__init__(env, max_tension=max_tension)
         self.default_target_speed = float(target_speed)
