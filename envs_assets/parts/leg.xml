@@ -51,7 +51,13 @@
 
         <body name="shank" pos="0 0 -0.18">
           <joint name="knee" class="knee"/>
-          <geom name="shank" class="leg_link" fromto="0 0 0 0 0 -0.30" size="0.025" mass="0.45"/>
+          <!-- The shank's mass and look span knee to ankle; its collision capsule stops 4 cm above the ankle, so
+               that a firm flat-foot landing (the soles sink ~2.5 cm into the soft contact at ~650 N per foot) is not
+               taken for the shank hitting the floor (PROPOSED: the real shank's lower end is the ankle pulley
+               housing, narrower than the sole). -->
+          <geom name="shank" class="leg_link" fromto="0 0 0 0 0 -0.30" size="0.025" mass="0.45" contype="0"
+                conaffinity="0"/>
+          <geom name="shank_collision" class="leg_link" fromto="0 0 0 0 0 -0.26" size="0.025" mass="0" group="3"/>
           <site name="gluteal_vastus_shank_insertion" class="relay" pos="-0.061 0 -0.052"/>
           <site name="rectus_femoris_shank_insertion" class="relay" pos="0.074 0 -0.058"/>
           <site name="gastrocnemius_shank_proximal" class="relay" pos="0.036 0 -0.050"/>
