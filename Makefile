@@ -12,9 +12,12 @@ $(BIN)/python:
 setup: $(BIN)/python
 	$(BIN)/python -m pip install -e ".[dev,train]"
 
-# The main job on defaults: the paper's single jump replayed on the model (table, plot and video in outputs/).
+# The main job on defaults: the paper's single jump replayed on the model (table, plot and video in outputs/), then
+# the analytic baseline hopper on KangarooHop-v0 through the evaluation harness (table, JSON, plot, video).
 demo: setup
 	$(BIN)/python -m kangaroo_gym.experiments single-jump
+	$(BIN)/python -m evaluation.evaluate --env kangaroo_gym/KangarooHop-v0 --policy raibert --episodes 10 --seed 0 \
+		--json outputs/baseline/hop.json --plot outputs/baseline --video outputs/baseline
 
 test: setup
 	$(BIN)/python -m pytest
