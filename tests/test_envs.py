@@ -460,6 +460,25 @@ def test_jump_reward_sums_to_weight_times_apex(variant):
     assert total == pytest.approx(50.0 * info["apex_height"])
 
 
+def test_a_jump_that_ends_in_a_fall_earns_no_jump_reward():
+    """Height is paid at an upright touchdown only: a robot launched high and spun nose-up falls and earns 0."""
+    env = gym.make("kangaroo_gym/KangarooJump-v0", reset_noise_scale=0.0)
+    base = env.unwrapped
+    env.reset(seed=0)
+    launch(env, 2.5)
+    base.data.qvel[2] = 8.0  # nose-up pitch rate (rad/s): past the pitch limit before it comes down
+    mujoco.mj_forward(base.model, base.data)
+    total = 0.0
+    for _ in range(100):
+        obs, reward, terminated, truncated, info = env.step(np.zeros(10, np.float32))
+        total += info["reward_jump"]
+        if terminated:
+            break
+    assert terminated and not info["landed"]
+    assert info["apex_height"] > 0.05  # it did fly
+    assert total == 0.0
+
+
 def test_hop_count_and_forward_speed():
     env = make_planar_hop(reset_noise_scale=0.0)
     base = env.unwrapped

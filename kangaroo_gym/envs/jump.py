@@ -33,9 +33,11 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
 
     ## Rewards
     `reward = jump + rest + healthy + ctrl`, each returned signed in `info` as `reward_<term>`:
-    - `jump = jump_reward_weight * (increase of apex_height this step)`, where `apex_height` is the highest rise
-      of the torso centre above its standing height reached while airborne (no robot-floor contact); over an
-      episode the term sums to `jump_reward_weight * apex_height`, and standing tall on the toes earns nothing;
+    - `jump = jump_reward_weight * (apex_height - apex already paid)`, paid on the touchdown step that ends a clear
+      flight without a fall, where `apex_height` is the highest rise of the torso centre above its standing height
+      reached while airborne (no robot-floor contact); 0 on every other step. A jump that ends in a fall (in the air
+      or at touchdown) earns nothing, so height is only paid when the robot lands upright; over an episode the term
+      sums to `jump_reward_weight * apex_height` when it lands, and standing tall on the toes earns nothing;
     - `rest = rest_reward_weight * exp(-(|v_com| / rest_speed_scale)^2)` on steps after the landing that follows a
       clear flight, with both feet on the floor; 0 before;
     - `healthy = healthy_reward` on every step that does not end in a fall (0 on the falling step);
@@ -119,10 +121,11 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         self.fallen = False
         self._airborne_time = 0.0
         self._rest_elapsed = 0.0
+        self._apex_paid = 0.0
 
     def _task_step(self, com_x_before: float) -> tuple[tuple[float, ...], bool]:
         dt = self.dt
-        apex_before = self.apex_height
+        touchdown = False
         if self.ncon == 0:
             self._airborne_time += dt
             self.flight_time = max(self.flight_time, self._airborne_time)
@@ -131,13 +134,18 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
                 self.apex_height = rise
         else:
             if self._airborne_time >= self._min_flight_time - 1e-9:
-                self.landed = True
+                touchdown = True
                 self._rest_elapsed = 0.0
             self._airborne_time = 0.0
 
         fallen = (self.fallen_contact or self.torso_height < self._min_torso_height
                   or self._upright_fail(self._pitch_range, self._max_roll))
         self.fallen = fallen
+        jump = 0.0
+        if touchdown and not fallen:  # a clear flight ended upright: pay the height gained
+            self.landed = True
+            jump = self._jump_reward_weight * (self.apex_height - self._apex_paid)
+            self._apex_paid = self.apex_height
         both_feet = self._feet_in_contact() == 2
         speed = math.sqrt(float(self._com_velocity @ self._com_velocity))
         rest = 0.0
@@ -148,7 +156,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         else:
             self._rest_elapsed = 0.0
         terms = (  # jump, rest, healthy, ctrl
-            self._jump_reward_weight * (self.apex_height - apex_before),
+            jump,
             rest,
             0.0 if fallen else self._healthy_reward,
             -self._ctrl_cost_weight * self._ctrl_cost(),
