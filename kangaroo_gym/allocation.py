@@ -65,7 +65,9 @@ class TensionAllocator:
             raise ValueError(f"G must be (n_wires={self.n_wires}, n_joints), got shape {G.shape}")
         if tau.shape != (G.shape[1],):
             raise ValueError(f"tau must have shape ({G.shape[1]},) to match G, got {tau.shape}")
-        if not math.isfinite(G.sum() + tau.sum()):  # any NaN or inf makes the sum non-finite
+        tau_sq = float(tau @ tau)  # also the scale of the tolerance below
+        g = G.ravel()
+        if not math.isfinite(tau_sq + float(g @ g)):  # any NaN or inf (or |x| > 1e150) makes this non-finite
             raise ValueError("G and tau must be finite (got NaN or inf)")
         A = -G.T
         f = qpsolvers.solve_qp(self._eye, self._zeros, A=A, b=tau, lb=self.f_min, ub=self.f_max,
@@ -74,7 +76,7 @@ class TensionAllocator:
             np.minimum(np.maximum(f, self.f_min, out=f), self.f_max, out=f)
             r = A @ f - tau
             residual = math.sqrt(r @ r)
-            if residual <= self.tolerance * max(1.0, math.sqrt(tau @ tau)):
+            if residual <= self.tolerance * max(1.0, math.sqrt(tau_sq)):
                 return Allocation(f, True, residual)
         return self._least_squares(A, tau)
 
