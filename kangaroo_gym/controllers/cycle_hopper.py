@@ -25,7 +25,7 @@ import gymnasium as gym
 import numpy as np
 
 from .base import KangarooController
-from .posture import STANDING_POSTURE, balance_torques, cop_under_com, joint_pd
+from .posture import STANDING_POSTURE, balance_torques, joint_pd, push_through_com_torques
 
 
 class CycleHopper(KangarooController):
@@ -83,17 +83,7 @@ class CycleHopper(KangarooController):
             self._set_phase(state, "balance")
 
         if state["phase"] == "push":
-            com = kin.com()
-            tau = np.zeros(6)
-            for side in range(2):
-                point = kin.foot_point(side, cop_under_com(kin, side))
-                e = com - point
-                e[1] = 0.0
-                e /= np.linalg.norm(e)
-                e[0] += self.push_lean
-                e /= np.linalg.norm(e)
-                force = 0.5 * self.push_force * self.mass * self.gravity * e
-                tau[3 * side:3 * side + 3] = -kin.point_jacobian(side, point).T @ force
+            tau = push_through_com_torques(kin, self.push_force * self.mass * self.gravity, self.push_lean)
         elif state["phase"] == "flight":
             v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
             com, v = kin.com(), float(kin.com_velocity()[0])

@@ -36,6 +36,23 @@ def cop_under_com(kin: Kinematics, side: int, offset: float = 0.0) -> float:
     return float(np.clip(along, *SOLE_RANGE))
 
 
+def push_through_com_torques(kin: Kinematics, weight_force: float, lean: float = 0.0) -> np.ndarray:
+    """(6,) leg joint torques (N m) for a ground push of ``weight_force`` (N, both feet together) from each foot's
+    centre of pressure (under the COM) toward the COM, tilted forward by ``lean`` (added to the unit direction's x)."""
+    com = kin.com()
+    tau = np.zeros(6)
+    for side in range(2):
+        point = kin.foot_point(side, cop_under_com(kin, side))
+        e = com - point
+        e[1] = 0.0
+        e /= np.linalg.norm(e)
+        if lean:
+            e[0] += lean
+            e /= np.linalg.norm(e)
+        tau[3 * side:3 * side + 3] = -kin.point_jacobian(side, point).T @ (0.5 * weight_force * e)
+    return tau
+
+
 def joint_pd(kin: Kinematics, target: np.ndarray, kp: np.ndarray, kd: np.ndarray) -> np.ndarray:
     """PD torques (6,) N m towards ``target`` (3,) or (6,) rad with gains per joint (3,) or (6,)."""
     target = np.resize(np.asarray(target, float), 6)

@@ -15,7 +15,8 @@ import numpy as np
 
 from ..allocation import TensionAllocator
 from .base import KangarooController
-from .posture import STANDING_POSTURE, balance_torques, cop_under_com, joint_pd, support_torques
+from .posture import (STANDING_POSTURE, balance_torques, cop_under_com, joint_pd, push_through_com_torques,
+                      support_torques)
 
 PAPER_JUMP_TORQUES = (9.6, 19.2, 1.4)  # N m hip, knee, ankle extension, [P] §VI-A
 PAPER_JUMP_CAP = 145.0  # N, [P] §VI-A
@@ -131,15 +132,7 @@ class ScriptedJump(KangarooController):
             if self.push_force is None:
                 torques = self.torques
             else:
-                com = kin.com()
-                torques = np.zeros(6)
-                for side in range(2):
-                    point = kin.foot_point(side, cop_under_com(kin, side))
-                    e = com - point
-                    e[1] = 0.0
-                    e /= np.linalg.norm(e)
-                    force = 0.5 * self.push_force * self.mass * self.gravity * e
-                    torques[3 * side:3 * side + 3] = -kin.point_jacobian(side, point).T @ force
+                torques = push_through_com_torques(kin, self.push_force * self.mass * self.gravity)
             tensions[:8], state["qp_feasible"] = self.leg_tensions(torques)
         elif not self.landing:
             self._set_phase(state, "release")
