@@ -80,7 +80,7 @@ def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
     next_frame = 0.0
 
     command = np.zeros(len(WIRE_NAMES))
-    series = {k: [] for k in ("t", "hip_z", "sole_z", "commanded", "measured", "actual", "power")}
+    series = {k: [] for k in ("t", "hip_z", "sole_z", "commanded", "measured", "power")}
     t_push0 = cfg.settle_time
     t_push1 = cfg.settle_time + cfg.push_duration
     t_end = t_push1 + cfg.after_time
@@ -105,7 +105,6 @@ def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
             series["sole_z"].append(min(_sole_bottom(model, phys.data, g) for g in sole_geoms))
             series["commanded"].append(phys.commanded_tension())
             series["measured"].append(phys.measured_tension())
-            series["actual"].append(phys.actual_tension())
             series["power"].append(phys.electrical_power().sum())
             if renderer is not None and phys.data.time >= next_frame:
                 renderer.update_scene(phys.data, camera="track")
