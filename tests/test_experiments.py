@@ -32,6 +32,10 @@ def test_single_jump_lands_near_the_paper(single_jump):
         cmd = s["commanded"][push][:, 4 * k:4 * k + 4]
         assert np.all(cmd.max(axis=0)[:3] > 40.0), side
         assert np.all(cmd >= 10.0 - 1e-6)
+    # ... and the summary says so (it once called the flexor's 1e-8 N of solver round-off a contribution).
+    assert res["all_leg_wires_contribute"] is False
+    assert not any(w.endswith("iliopsoas_tibialis") for w in res["wires_above_pretension"])
+    assert len(res["wires_above_pretension"]) == 6
 
 
 def test_single_jump_is_symmetric_and_returns_to_pretension(single_jump):

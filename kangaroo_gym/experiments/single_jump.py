@@ -142,7 +142,10 @@ def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
         "qp_infeasible_solves": int(infeasible_steps),
         "paper_hardware": {"hip_rise_m": 0.10, "sole_lift_m": 0.03},
     }
-    result["all_leg_wires_contribute"] = bool(np.all(peak_cmd > cfg.pretension))
+    # A wire "contributes" when the QP raised it clearly above the pretension at some point of the push (1 N: far
+    # above the solver's round-off, which leaves a wire held at its bound some 1e-8 N above it).
+    result["wires_above_pretension"] = [WIRE_NAMES[i] for i, v in zip(leg_idx, peak_cmd) if v > cfg.pretension + 1.0]
+    result["all_leg_wires_contribute"] = len(result["wires_above_pretension"]) == len(leg_idx)
     return {"result": result, "series": s, "frames": frames, "t_push": (t_push0, t_push1)}
 
 
