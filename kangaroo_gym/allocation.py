@@ -56,6 +56,7 @@ class TensionAllocator:
         self.regularization = float(regularization)
         self._eye = np.eye(self.n_wires)
         self._zeros = np.zeros(self.n_wires)
+        self._problems: dict[int, qpsolvers.Problem] = {}
 
     def solve(self, G: np.ndarray, tau: np.ndarray) -> Allocation:
         """Tensions for joint torques ``tau`` (n_joints,) given ``G = dL/dq`` (n_wires x n_joints)."""
@@ -66,19 +67,33 @@ class TensionAllocator:
         if tau.shape != (G.shape[1],):
             raise ValueError(f"tau must have shape ({G.shape[1]},) to match G, got {tau.shape}")
         tau_sq = float(tau @ tau)  # also the scale of the tolerance below
-        g = G.ravel()
-        if not math.isfinite(tau_sq + float(g @ g)):  # any NaN or inf (or |x| > 1e150) makes this non-finite
-            raise ValueError("G and tau must be finite (got NaN or inf)")
-        A = -G.T
-        f = qpsolvers.solve_qp(self._eye, self._zeros, A=A, b=tau, lb=self.f_min, ub=self.f_max,
-                               solver=self.solver)
-        if f is not None:
+        if not math.isfinite(tau_sq):  # any NaN or inf (or |x| > 1e150) in tau
+            raise ValueError("tau must be finite (got NaN or inf)")
+        # A NaN or inf in G makes the answer's residual NaN or inf, never within the tolerance, so G is checked on
+        # the fallback path only (2 us saved per call on the fast path).
+        # One qpsolvers Problem per joint count, reused: its equality rows are overwritten in place, which saves
+        # building and checking a new Problem per call (about 1.5 us of the ~13 us; the hot path of the baseline).
+        problem = self._problems.get(tau.shape[0])
+        if problem is None:
+            problem = self._problems[tau.shape[0]] = qpsolvers.Problem(
+                self._eye, self._zeros, A=np.zeros((tau.shape[0], self.n_wires)), b=np.zeros(tau.shape[0]),
+                lb=self.f_min, ub=self.f_max)
+        A = problem.A
+        np.negative(G.T, out=A)
+        problem.b[:] = tau
+        solution = qpsolvers.solve_problem(problem, solver=self.solver)
+        if solution.found:
+            f = solution.x  # a fresh array per solve: clipped in place
             np.minimum(np.maximum(f, self.f_min, out=f), self.f_max, out=f)
-            r = A @ f - tau
+            r = A @ f
+            r -= tau
             residual = math.sqrt(r @ r)
             if residual <= self.tolerance * max(1.0, math.sqrt(tau_sq)):
                 return Allocation(f, True, residual)
-        return self._least_squares(A, tau)
+        g = G.ravel()
+        if not math.isfinite(float(g @ g)):
+            raise ValueError("G must be finite (got NaN or inf)")
+        return self._least_squares(A.copy(), tau.copy())
 
     def _least_squares(self, A: np.ndarray, tau: np.ndarray) -> Allocation:
         P = A.T @ A + self.regularization * self._eye

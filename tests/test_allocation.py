@@ -8,6 +8,9 @@ from kangaroo_gym import robot
 from kangaroo_gym.allocation import TensionAllocator
 from kangaroo_gym.physics import KangarooPhysics
 
+# A positively spanning leg G (wires x joints, m): the model's left leg at its home posture, rounded.
+_G_SPANNING = -np.array([[0.077, 0.079, 0.0], [-0.020, 0.063, 0.0], [0.050, 0.024, 0.036], [-0.066, -0.066, -0.040]])
+
 
 @pytest.fixture(scope="module")
 def leg_G():
@@ -101,6 +104,11 @@ def test_both_legs_and_the_tail_at_once():
         (np.zeros((4, 3)), np.zeros(2), "tau must have shape"),
         (np.zeros((4, 3)), np.array([np.nan, 0, 0]), "finite"),
         (np.full((4, 3), np.inf), np.zeros(3), "finite"),
+        # One bad entry of a usable G, with a torque that is otherwise easy (the fast path checks G only through
+        # the answer's residual: this pins that a NaN or inf still reaches the error, not a NaN tension).
+        (np.where(np.eye(4, 3, dtype=bool), np.nan, _G_SPANNING), np.array([1.0, 0.5, 0.2]), "G must be finite"),
+        (np.where(np.eye(4, 3, dtype=bool), np.inf, _G_SPANNING), np.array([1.0, 0.5, 0.2]), "G must be finite"),
+        (np.where(np.eye(4, 3, dtype=bool), -np.inf, _G_SPANNING), np.array([0.0, 0.0, 0.0]), "G must be finite"),
     ],
 )
 def test_bad_input_raises(G, tau, match):
@@ -113,3 +121,17 @@ def test_bad_configuration_raises():
         TensionAllocator(4, 200.0, 100.0)
     with pytest.raises(ValueError, match="QP solver"):
         TensionAllocator(4, solver="no-such-solver")
+
+
+def test_answers_do_not_share_memory_with_the_reused_problem():
+    # The allocator reuses one qpsolvers Problem per joint count and clips the solver's answer in place: each
+    # answer must still be its own array, unchanged by the next solve.
+    allocator = TensionAllocator(4, 0.0, 450.0)
+    first = allocator.solve(_G_SPANNING, np.array([1.0, 2.0, 0.3]))
+    kept = first.tensions.copy()
+    second = allocator.solve(_G_SPANNING, np.array([3.0, 1.0, 0.1]))
+    third = allocator.solve(_G_SPANNING, np.array([300.0, 100.0, 100.0]))  # infeasible: the fallback path
+    assert not third.feasible and second.feasible
+    np.testing.assert_array_equal(first.tensions, kept)
+    assert not np.shares_memory(first.tensions, second.tensions)
+    np.testing.assert_allclose(-_G_SPANNING.T @ second.tensions, [3.0, 1.0, 0.1], atol=1e-6)
