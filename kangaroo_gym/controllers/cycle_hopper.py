@@ -6,15 +6,25 @@ a stance that compresses and rebounds like a spring bounces off the floor (docs/
 instead comes to a short standing balance after each landing and launches again from it, as ``ScriptedJump.land``
 does once:
 
-- ``"balance"`` (``balance_time`` s after touchdown): ``posture.balance_torques`` (weight support with the centre
-  of pressure under the COM, joint PD to the standing posture, hip pitch servo);
+- ``"balance"`` (at least ``balance_time`` s after touchdown, and then until the torso pitch is within
+  ``launch_pitch_window`` of ``pitch_target`` and its rate within ``launch_rate_window``, at most
+  ``max_balance_time`` s): ``posture.balance_torques`` (weight support with the centre of pressure under the COM,
+  joint PD to the standing posture, hip pitch servo ``balance_pitch_kp``, ``balance_pitch_kd``);
 - ``"push"`` (``push_time`` s): a ground force of ``push_force`` body weights from each foot's centre of pressure
-  towards the COM, tilted forward by ``push_lean`` (the tangent of the tilt) to gain speed;
+  (under the COM, at most ``cop_limit`` m ahead of the ankle) towards the COM, tilted forward by
+  ``push_lean + lean_speed_gain (v* - v)`` (the tangent of the tilt, v the COM's forward speed, clipped to
+  ``[0, max_lean]``), plus a force across the leg ``M / l`` that gives the pitch moment
+  ``M = push_pitch_kp (phi* - phi) - push_pitch_kd dphi/dt`` about the COM (as raibert.py's stance);
 - ``"flight"`` until the feet touch again: CG-print foot placement ``x_f = placement_time v +
   placement_gain (v - v*) + placement_offset`` ahead of the COM at leg length ``leg_length``, by inverse kinematics
   and joint PD.
 
-Tensions: the QP per leg with ``max_tension``.
+Tail, in every phase: both wires at ``tail_tension`` plus a pitch servo ``tail_kp``, ``tail_kd`` (raibert.py's
+tail moment). Tensions: the QP per leg with ``max_tension``.
+
+Parameters may depend on the target speed: ``speed_schedule = {name: (speeds, values)}`` replaces the argument
+``name`` by the linear interpolation of ``values`` over ``speeds`` (m/s) at the episode's target speed (the
+observation's ``target_speed``), clamped at the ends.
 """
 
 from __future__ import annotations
@@ -24,78 +34,165 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from .. import robot
 from .base import KangarooController
-from .posture import STANDING_POSTURE, balance_torques, joint_pd, push_through_com_torques
+from .posture import STANDING_POSTURE, balance_torques, cop_under_com, joint_pd
+
+#: Parameters that ``speed_schedule`` may set.
+SCHEDULABLE = ("push_force", "push_time", "push_lean", "lean_speed_gain", "max_lean", "balance_time",
+               "max_balance_time", "placement_time", "placement_gain", "placement_offset", "leg_length",
+               "push_pitch_kp", "push_pitch_kd", "balance_pitch_kp", "balance_pitch_kd", "pitch_target",
+               "launch_pitch_window", "launch_rate_window", "tail_kp", "tail_kd", "cop_limit")
+
+#: Schedule over the target speed found by tools/hop_search/search_cycle.py (see docs/baseline.md).
+DEFAULT_SPEED_SCHEDULE: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {}
 
 
 class CycleHopper(KangarooController):
     """Hop by repeated small jumps (see the module docstring); every parameter an argument.
 
-    The defaults come from a cross-entropy search (12 iterations of 16 candidates, one 5 s episode each at 1.0 m/s,
-    scored on time up and forward speed), started from ``ScriptedJump.land``'s push; docs/baseline.md.
-
     Args:
         env: a kangaroo env; the target speed is read from the observation (Hop) or ``target_speed``.
-        push_force: total push (body weights); push_time: its duration (s); push_lean: forward tilt (tan).
-        balance_time: standing balance after each touchdown (s).
+        push_force: total push (body weights); push_time: its duration (s); push_lean: forward tilt (tan);
+            lean_speed_gain (s/m): extra tilt per m/s below the target; max_lean: bound of the tilt.
+        push_pitch_kp, push_pitch_kd: pitch servo of the push (N m/rad, N m s/rad), as a force across the leg.
+        cop_limit: foremost centre of pressure of the push (m ahead of the ankle; the ankle holds the force only
+            near the ankle).
+        balance_time: shortest standing balance after each touchdown (s); max_balance_time: longest (s), the
+            launch waits within it for |phi - phi*| < launch_pitch_window (rad) and |dphi/dt| <
+            launch_rate_window (rad/s). balance_pitch_kp, balance_pitch_kd: hip pitch servo of the balance.
+        pitch_target: phi* (rad), None = the env's standing pitch.
         placement_time, placement_gain, placement_offset: foot placement terms (s, s, m).
         leg_length: COM-to-contact distance (m) of the flight target; swing_kp, swing_kd: flight joint PD.
-        tail_tension: both tail wires (N). contact_threshold: summed foot force (N) of touchdown.
+        tail_tension: both tail wires (N); tail_kp, tail_kd: tail pitch servo (N m/rad, N m s/rad).
+        contact_threshold: summed foot force (N) of touchdown.
         min_flight_time: shortest flight (s) before a touchdown counts. max_tension: QP cap (N).
+        speed_schedule: per-target-speed values of some of these parameters (module docstring); None = the
+            searched ``DEFAULT_SPEED_SCHEDULE``, {} = none.
     """
 
     PHASES = ("balance", "push", "flight")
 
     def __init__(self, env: gym.Env, target_speed: float = 1.0, push_force: float = 2.17, push_time: float = 0.149,
-                 push_lean: float = 0.018, balance_time: float = 0.198, placement_time: float = 0.080,
-                 placement_gain: float = 0.078, placement_offset: float = 0.049, leg_length: float = 0.52,
-                 swing_kp=(53.0, 35.3, 6.0), swing_kd=(2.65, 1.77, 0.3), tail_tension: float = 28.5,
-                 contact_threshold: float = 30.0, min_flight_time: float = 0.05, max_tension: float = 500.0):
+                 push_lean: float = 0.018, lean_speed_gain: float = 0.0, max_lean: float = 0.5,
+                 push_pitch_kp: float = 0.0, push_pitch_kd: float = 0.0, cop_limit: float = 0.17,
+                 balance_time: float = 0.198, max_balance_time: float | None = None,
+                 launch_pitch_window: float = np.inf, launch_rate_window: float = np.inf,
+                 balance_pitch_kp: float = 100.0, balance_pitch_kd: float = 10.0, pitch_target: float | None = None,
+                 placement_time: float = 0.080, placement_gain: float = 0.078, placement_offset: float = 0.049,
+                 leg_length: float = 0.52, swing_kp=(53.0, 35.3, 6.0), swing_kd=(2.65, 1.77, 0.3),
+                 tail_tension: float = 28.5, tail_kp: float = 0.0, tail_kd: float = 0.0,
+                 contact_threshold: float = 30.0, min_flight_time: float = 0.05, max_tension: float = 500.0,
+                 speed_schedule: dict | None = None):
         super().__init__(env, max_tension=max_tension)
         self.default_target_speed = float(target_speed)
-        self.push_force, self.push_time, self.push_lean = float(push_force), float(push_time), float(push_lean)
-        self.balance_time = float(balance_time)
-        self.placement_time, self.placement_gain = float(placement_time), float(placement_gain)
-        self.placement_offset, self.leg_length = float(placement_offset), float(leg_length)
+        self.params = dict(
+            push_force=push_force, push_time=push_time, push_lean=push_lean, lean_speed_gain=lean_speed_gain,
+            max_lean=max_lean, push_pitch_kp=push_pitch_kp, push_pitch_kd=push_pitch_kd, cop_limit=cop_limit,
+            balance_time=balance_time,
+            max_balance_time=balance_time if max_balance_time is None else max_balance_time,
+            launch_pitch_window=launch_pitch_window, launch_rate_window=launch_rate_window,
+            balance_pitch_kp=balance_pitch_kp, balance_pitch_kd=balance_pitch_kd,
+            pitch_target=float(robot.STANDING_PITCH) if pitch_target is None else pitch_target,
+            placement_time=placement_time, placement_gain=placement_gain, placement_offset=placement_offset,
+            leg_length=leg_length, tail_kp=tail_kp, tail_kd=tail_kd)
+        self.params = {k: float(v) for k, v in self.params.items()}
+        self.speed_schedule = dict(DEFAULT_SPEED_SCHEDULE if speed_schedule is None else speed_schedule)
+        unknown = set(self.speed_schedule) - set(SCHEDULABLE)
+        if unknown:
+            raise ValueError(f"cannot schedule {sorted(unknown)}; schedulable: {SCHEDULABLE}")
         self.swing_kp, self.swing_kd = np.asarray(swing_kp, float), np.asarray(swing_kd, float)
         self.tail_tension = float(tail_tension)
         self.contact_threshold, self.min_flight_time = float(contact_threshold), float(min_flight_time)
         self._has_target = "target_speed" in self.reader.layout
         self._swing_limit = np.tile([30.0, 30.0, 8.0], 2)  # N m, within what the wires give (raibert.py)
+        self._cache: tuple[float, dict[str, float]] | None = None
+
+    def __getattr__(self, name: str):  # push_force, balance_time, ... at the constructor's values
+        params = self.__dict__.get("params")
+        if params is not None and name in params:
+            return params[name]
+        raise AttributeError(name)
+
+    def parameters_at(self, target_speed: float) -> dict[str, float]:
+        """The parameters in effect at a target speed (the constructor's, with ``speed_schedule`` applied)."""
+        if self._cache is not None and self._cache[0] == target_speed:
+            return self._cache[1]
+        p = dict(self.params)
+        for name, (speeds, values) in self.speed_schedule.items():
+            p[name] = float(np.interp(target_speed, np.asarray(speeds, float), np.asarray(values, float)))
+        self._cache = (target_speed, p)
+        return p
 
     def initial_state(self) -> dict[str, Any]:
         state = super().initial_state()
         state["hops"] = 0
         return state
 
+    def _push_torques(self, p: dict[str, float], lean: float, pitch: float, rate: float) -> np.ndarray:
+        kin = self.kin
+        com = kin.com()
+        moment = p["push_pitch_kp"] * (p["pitch_target"] - pitch) - p["push_pitch_kd"] * rate  # N m, nose-up
+        tau = np.zeros(6)
+        for side in range(2):
+            along = min(cop_under_com(kin, side), p["cop_limit"])
+            point = kin.foot_point(side, along)
+            leg = com - point
+            leg[1] = 0.0
+            length = float(np.linalg.norm(leg))
+            e = leg / max(length, 1e-6)
+            if lean:
+                e[0] += lean
+                e /= np.linalg.norm(e)
+            e_perp = np.array([e[2], 0.0, -e[0]])  # a force along it pitches nose-up (raibert.py)
+            force = 0.5 * (p["push_force"] * self.mass * self.gravity * e + moment / max(length, 0.2) * e_perp)
+            tau[3 * side:3 * side + 3] = -kin.point_jacobian(side, point).T @ force
+        return tau
+
     def _act(self, obs: np.ndarray, state: dict[str, Any]) -> np.ndarray:
         kin, r = self.kin, self.reader
         kin.pose(obs)
+        v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
+        p = self.parameters_at(v_target)
         feet = float(np.sum(r(obs, "foot_contact")))
         pitch, rate = r.scalar(obs, "torso_pitch"), r.scalar(obs, "torso_pitch_rate")
         phase, elapsed = state["phase"], state["phase_time"]
-        if phase == "balance" and elapsed >= self.balance_time - 1e-9:
-            self._set_phase(state, "push")
-        elif phase == "push" and elapsed >= self.push_time - 1e-9:
+        if phase == "balance" and elapsed >= p["balance_time"] - 1e-9:
+            settled = (abs(pitch - p["pitch_target"]) < p["launch_pitch_window"]
+                       and abs(rate) < p["launch_rate_window"])
+            if settled or elapsed >= p["max_balance_time"] - 1e-9:
+                self._set_phase(state, "push")
+        elif phase == "push" and elapsed >= p["push_time"] - 1e-9:
             self._set_phase(state, "flight")
         elif phase == "flight" and feet > self.contact_threshold and elapsed > self.min_flight_time:
             state["hops"] += 1
             self._set_phase(state, "balance")
 
+        com_v = kin.com_velocity()
+        v = float(com_v[0])
         if state["phase"] == "push":
-            tau = push_through_com_torques(kin, self.push_force * self.mass * self.gravity, self.push_lean)
+            lean = float(np.clip(p["push_lean"] + p["lean_speed_gain"] * (v_target - v), 0.0, p["max_lean"]))
+            tau = self._push_torques(p, lean, pitch, rate)
         elif state["phase"] == "flight":
-            v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
-            com, v = kin.com(), float(kin.com_velocity()[0])
-            x_f = self.placement_time * v + self.placement_gain * (v - v_target) + self.placement_offset
+            com = kin.com()
+            x_f = p["placement_time"] * v + p["placement_gain"] * (v - v_target) + p["placement_offset"]
             x_f = float(np.clip(x_f, -0.3, 0.3))
-            z_f = -float(np.sqrt(max(self.leg_length ** 2 - x_f ** 2, 0.01)))
+            z_f = -float(np.sqrt(max(p["leg_length"] ** 2 - x_f ** 2, 0.01)))
             target = np.concatenate([kin.foot_ik(s, com + np.array([x_f, 0.0, z_f]), 0.03, 0.0) for s in range(2)])
             tau = np.clip(joint_pd(kin, target, self.swing_kp, self.swing_kd), -self._swing_limit, self._swing_limit)
         else:
-            tau = balance_torques(kin, pitch, rate, STANDING_POSTURE)
+            tau = balance_torques(kin, pitch, rate, STANDING_POSTURE, pitch_target=p["pitch_target"],
+                                  pitch_kp=p["balance_pitch_kp"], pitch_kd=p["balance_pitch_kd"])
         tensions = np.empty(10)
         tensions[:8], state["qp_feasible"] = self.leg_tensions(tau)
-        tensions[8:] = self.tail_tension
+        tensions[8:] = self._tail_tensions(p, pitch, rate)
         self._advance(state)
         return self.tension_to_action(tensions)
+
+    def _tail_tensions(self, p: dict[str, float], pitch: float, rate: float) -> np.ndarray:
+        """Tail (upper, lower) tensions (N): co-contraction plus the pitch moment (raibert.py's tail law)."""
+        moment = p["tail_kp"] * (p["pitch_target"] - pitch) - p["tail_kd"] * rate  # N m on the torso, nose-up
+        difference = moment / 0.035
+        upper = self.tail_tension + max(-difference, 0.0)
+        lower = self.tail_tension + max(difference, 0.0)
+        return np.clip([upper, lower], self.env_min_tension, self.max_tension)
