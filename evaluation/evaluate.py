@@ -172,7 +172,7 @@ def evaluate(env_id: str, policies: list[str], episodes: int = 10, seed: int = 0
     for name in policies:
         env = gym.make(env_id, **env_kwargs)
         policy = load_policy(name, env, seed, vecnormalize)
-        label = Path(name).stem if name.endswith(".zip") else name
+        label = policy_label(name, list(results["summary"]))
         per_policy = []
         for k in range(episodes):
             record = k == 0 and (plot_dir is not None or video_dir is not None)
@@ -190,9 +190,9 @@ def evaluate(env_id: str, policies: list[str], episodes: int = 10, seed: int = 0
             per_policy.append(metrics)
             results["episodes"].append(metrics)
             if series is not None and plot_dir is not None:
-                plot_episode(series, Path(plot_dir) / f"{_slug(env_id)}__{label}.png", f"{env_id} — {label}")
+                plot_episode(series, Path(plot_dir) / f"{_slug(env_id)}__{_slug(label)}.png", f"{env_id} — {label}")
             if frames:
-                _write_video(frames, Path(video_dir) / f"{_slug(env_id)}__{label}.mp4", env.unwrapped.dt)
+                _write_video(frames, Path(video_dir) / f"{_slug(env_id)}__{_slug(label)}.mp4", env.unwrapped.dt)
             bar.update(1)
             bar.set_postfix(policy=label, ret=f"{metrics['return']:.1f}")
         results["summary"][label] = summarize(per_policy)
@@ -201,8 +201,25 @@ def evaluate(env_id: str, policies: list[str], episodes: int = 10, seed: int = 0
     return results
 
 
-def _slug(env_id: str) -> str:
-    return env_id.replace("/", "_")
+def policy_label(name: str, taken: list[str] = ()) -> str:
+    """The name of a policy in tables and file names: a controller's name, or for a model file the last three parts
+    of its path without ``.zip`` and a generic ``final_model`` (``results/ppo/KangarooHop-v0/best/final_model.zip``
+    -> ``ppo/KangarooHop-v0/best``), with ``#2``, ``#3`` ... when the same label is already taken."""
+    label = name
+    if name.endswith(".zip"):
+        parts = Path(name).with_suffix("").parts
+        if parts[-1] == "final_model" and len(parts) > 1:
+            parts = parts[:-1]
+        label = "/".join(parts[-3:])
+    base, k = label, 1
+    while label in taken:
+        k += 1
+        label = f"{base}#{k}"
+    return label
+
+
+def _slug(text: str) -> str:
+    return text.replace("/", "_").replace("#", "-")
 
 
 def _write_video(frames: list, path: Path, dt: float) -> None:

@@ -118,4 +118,15 @@ def test_sb3_zip_with_vecnormalize_statistics(tmp_path):
     action, _ = policy.predict(obs)
     np.testing.assert_allclose(action, expected)
     results = ev.evaluate("kangaroo_gym/KangarooJump-v0", [str(path)], episodes=1, progress=False)
-    assert results["summary"]["ppo_jump"]["length"]["mean"] > 0
+    assert results["summary"][ev.policy_label(str(path))]["length"]["mean"] > 0
+
+
+def test_policy_labels_name_model_files_by_their_place_and_stay_unique():
+    from evaluation.evaluate import policy_label
+
+    assert policy_label("raibert") == "raibert"
+    assert policy_label("results/ppo/KangarooHop-v0/best/final_model.zip") == "ppo/KangarooHop-v0/best"
+    assert policy_label("runs/x/eval/best_model.zip") == "x/eval/best_model"
+    assert policy_label("model.zip") == "model"
+    assert policy_label("raibert", ["raibert"]) == "raibert#2"
+    assert policy_label("a/b.zip", ["a/b", "a/b#2"]) == "a/b#3"

@@ -97,7 +97,9 @@ def test_command_line_overrides():
 
 @pytest.mark.parametrize("algo,env_id", [("ppo", HOP), ("sac", JUMP)])
 def test_smoke_training_saves_loads_and_evaluates(algo, env_id, tmp_path):
-    from evaluation.evaluate import evaluate
+    from evaluation.evaluate import evaluate, policy_label
+    from evaluation.leaderboard import format_markdown, run_task
+    from training.publish import publish
 
     run_dir = train(["--algo", algo, "--env", env_id, "--seed", "3", "--n-timesteps", "300", "--save-freq", "128",
                      "--eval-freq", "256", "--n-eval-episodes", "1", "--runs-dir", str(tmp_path),
@@ -124,8 +126,22 @@ def test_smoke_training_saves_loads_and_evaluates(algo, env_id, tmp_path):
     assert model.num_timesteps >= 300
     # the evaluation harness finds vecnormalize.pkl next to the model
     results = evaluate(env_id, [str(run_dir / "final_model.zip")], episodes=1, progress=False)
-    summary = results["summary"]["final_model"]
+    summary = results["summary"][policy_label(str(run_dir / "final_model.zip"))]
     assert summary["length"]["mean"] >= 1 and "success" in summary
+
+    # published without its checkpoints, then on the leaderboard (pooled over its one seed, named best)
+    dest = publish(run_dir, tmp_path / "results")
+    assert dest == tmp_path / "results" / algo / env_id.split("/")[-1] / "seed3"
+    assert (dest / "final_model.zip").exists() and (dest / "vecnormalize.pkl").exists()
+    assert (dest / "config.yml").exists() and (dest / "tb").is_dir() and not (dest / "checkpoints").exists()
+    with pytest.raises(ValueError, match="exists"):
+        publish(run_dir, tmp_path / "results")
+    task = {HOP: "Hop", JUMP: "Jump"}[env_id]
+    board = run_task(task, tmp_path / "results", episodes=2, seed=5, progress=False, baselines=())
+    entry = board["entries"][algo]
+    assert entry["kind"] == "learned" and entry["n_seeds"] == 1 and entry["n_episodes"] == 2
+    assert entry["best_seed"] == "seed3" and set(entry["per_seed"]) == {"seed3"}
+    assert f"| {task} | {algo} (learned) | 1 × 2 |" in format_markdown({"tasks": {task: board}})
 
     from training.plot_curves import main as plot_curves
 
@@ -267,3 +283,33 @@ def test_rl_zoo_trains_the_same_thing(algo, tmp_path):
     (zoo_tb,) = (tmp_path / "zoo_tb").glob("*/*")
     if algo == "ppo":  # SAC logs episodes only every 4 episodes: too few in 256 steps to be sure
         assert "rollout/ep_reward_forward" in _scalars(zoo_tb)
+
+
+def test_publish_refuses_what_it_cannot_publish(tmp_path):
+    from training.publish import publish
+
+    with pytest.raises(ValueError, match="not a run directory"):
+        publish(tmp_path, tmp_path / "results")
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "config.yml").write_text("algo: ppo\nenv: kangaroo_gym/KangarooHop-v0\nseed: 2\n")
+    (run / "sessions.csv").write_text("started_utc,ended_utc,start_step,end_step,wall_time_s,status\n"
+                                      "a,b,0,4096,10.0,interrupted\n")
+    with pytest.raises(ValueError, match="has not finished"):
+        publish(run, tmp_path / "results")
+    with pytest.raises(ValueError, match="no final_model.zip"):
+        publish(run, tmp_path / "results", allow_unfinished=True)
+
+
+def test_leaderboard_rewrites_only_its_block(tmp_path):
+    from evaluation.leaderboard import MARK_END, MARK_START, write_readme
+
+    readme = tmp_path / "README.md"
+    readme.write_text(f"before\n{MARK_START}\nold table\n{MARK_END}\nafter\n")
+    write_readme(readme, "| new |", "python -m evaluation.leaderboard")
+    text = readme.read_text()
+    assert text.startswith("before\n") and text.endswith("\nafter\n")
+    assert "old table" not in text and "| new |" in text
+    readme.write_text("no markers")
+    with pytest.raises(ValueError, match="leaderboard:start"):
+        write_readme(readme, "| new |", "cmd")

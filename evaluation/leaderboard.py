@@ -1,0 +1,180 @@
+"""The leaderboard: the analytic baselines and every published learned policy, per task, by the harness.
+
+    python -m evaluation.leaderboard                       # all planar tasks, 10 episodes per policy and seed
+    python -m evaluation.leaderboard --tasks Jump --episodes 5 --json results/leaderboard.json --readme README.md
+
+For each task it runs ``evaluation.evaluate`` (the same episodes, seeds ``seed .. seed + episodes - 1``, the env's
+defaults) on the task's baseline controllers and on every published run ``results/{algo}/{env name}/seed*/``
+(``training.publish``). A learned entry pools the episodes of all its seeds: success rate and the task metric are
+mean ± std over seeds x episodes, and the success rate of each seed is listed too. The best seed per task and
+algorithm (highest success rate, then highest mean return) is named in the JSON and, with ``--write-best``, copied
+to ``results/{algo}/{env name}/best/`` (model and normalization statistics), which the README's main job runs.
+
+``--readme FILE`` rewrites the table between the markers ``<!-- leaderboard:start -->`` and
+``<!-- leaderboard:end -->`` of that file, so the README shows what this command printed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import shutil
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from evaluation.evaluate import _json_default, evaluate
+from evaluation.metrics import summarize
+
+#: The planar tasks: env id, the baselines to compare against, and the task metric of the table (key, label,
+#: better direction).
+TASKS: dict[str, dict[str, Any]] = {
+    "Jump": {"env": "kangaroo_gym/KangarooJump-v0", "baselines": ("jump-land", "jump-max"),
+             "metric": ("apex_height_m", "apex height (m)", "higher")},
+    "Hop": {"env": "kangaroo_gym/KangarooHop-v0", "baselines": ("raibert", "hop-cycle"),
+            "metric": ("speed_error_m_s", "speed error (m/s)", "lower")},
+    "TailSit": {"env": "kangaroo_gym/KangarooTailSit-v0", "baselines": ("tailsit",),
+                "metric": ("tail_load_fraction", "tail load fraction", "higher")},
+}
+#: Extra columns of the table: (metric key, label).
+EXTRA = (("duration_s", "time up (s)"),)
+MARK_START, MARK_END = "<!-- leaderboard:start -->", "<!-- leaderboard:end -->"
+
+
+def published_runs(results: Path, env_id: str) -> dict[str, list[Path]]:
+    """``{algo: [seed directories]}`` of the runs published for ``env_id`` (those holding a final_model.zip)."""
+    name = env_id.split("/")[-1]
+    out: dict[str, list[Path]] = {}
+    for algo_dir in sorted(p for p in Path(results).iterdir() if p.is_dir()) if Path(results).exists() else []:
+        seeds = sorted((d for d in (algo_dir / name).glob("seed*") if (d / "final_model.zip").exists()),
+                       key=lambda d: int(re.sub(r"\D", "", d.name) or 0))
+        if seeds:
+            out[algo_dir.name] = seeds
+    return out
+
+
+def _entry(episodes: list[dict[str, float]], seeds: dict[str, list[dict[str, float]]] | None = None) -> dict:
+    entry: dict[str, Any] = {"n_episodes": len(episodes), "summary": summarize(episodes)}
+    if seeds is not None:
+        entry["n_seeds"] = len(seeds)
+        entry["per_seed"] = {name: {"success": float(np.mean([e["success"] for e in eps])),
+                                    "return": float(np.mean([e["return"] for e in eps]))}
+                             for name, eps in seeds.items()}
+        entry["best_seed"] = max(entry["per_seed"], key=lambda s: (entry["per_seed"][s]["success"],
+                                                                  entry["per_seed"][s]["return"]))
+    return entry
+
+
+def run_task(task: str, results: Path, episodes: int, seed: int, progress: bool = True,
+             baselines: tuple[str, ...] | None = None) -> dict[str, Any]:
+    """Evaluate the baselines and the published runs of one task; returns ``{"env", "entries"}``."""
+    spec = TASKS[task]
+    env_id = spec["env"]
+    entries: dict[str, Any] = {}
+    names = spec["baselines"] if baselines is None else baselines
+    if names:
+        res = evaluate(env_id, list(names), episodes, seed, progress=progress)
+        for name in names:
+            entries[name] = {"kind": "baseline", **_entry([e for e in res["episodes"] if e["policy"] == name])}
+    for algo, seed_dirs in published_runs(results, env_id).items():
+        per_seed: dict[str, list[dict[str, float]]] = {}
+        for d in seed_dirs:
+            res = evaluate(env_id, [str(d / "final_model.zip")], episodes, seed, progress=progress)
+            per_seed[d.name] = res["episodes"]
+        pooled = [e for eps in per_seed.values() for e in eps]
+        entries[algo] = {"kind": "learned", "runs": [str(d) for d in seed_dirs], **_entry(pooled, per_seed)}
+    return {"env": env_id, "episodes": episodes, "seed": seed, "entries": entries}
+
+
+def _fmt(s: dict[str, float] | None, digits: int) -> str:
+    if s is None or not math.isfinite(s["mean"]):
+        return "-"
+    return f"{s['mean']:.{digits}f} ± {s['std']:.{digits}f}"
+
+
+def format_markdown(board: dict[str, Any]) -> str:
+    """One markdown table: a row per task and policy."""
+    lines = ["| task | policy | seeds × episodes | success rate | task metric | " + " | ".join(l for _, l in EXTRA)
+             + " | per-seed success |",
+             "|---|---|---|---|---|" + "---|" * len(EXTRA) + "---|"]
+    for task, tb in board["tasks"].items():
+        key, label, better = TASKS[task]["metric"]
+        for name, e in tb["entries"].items():
+            s = e["summary"]
+            seeds = e.get("n_seeds", 1)
+            per_seed = ", ".join(f"{v['success']:.1f}" for v in e.get("per_seed", {}).values()) or "—"
+            lines.append(f"| {task} | {name}{' (learned)' if e['kind'] == 'learned' else ''} | "
+                         f"{seeds} × {tb['episodes']} | {_fmt(s.get('success'), 2)} | "
+                         f"{label}: {_fmt(s.get(key), 3)} ({better} is better) | "
+                         + " | ".join(_fmt(s.get(k), 2) for k, _ in EXTRA) + f" | {per_seed} |")
+    return "\n".join(lines)
+
+
+def write_readme(path: Path, table: str, command: str) -> None:
+    text = Path(path).read_text()
+    if MARK_START not in text or MARK_END not in text:
+        raise ValueError(f"{path} has no {MARK_START} ... {MARK_END} block to rewrite")
+    head, rest = text.split(MARK_START, 1)
+    _, tail = rest.split(MARK_END, 1)
+    block = f"{MARK_START}\n`{command}`:\n\n{table}\n{MARK_END}"
+    Path(path).write_text(head + block + tail)
+
+
+def write_best(board: dict[str, Any], results: Path) -> list[Path]:
+    """Copy each learned entry's best seed to ``results/{algo}/{env name}/best/``; returns the directories."""
+    out = []
+    for task, tb in board["tasks"].items():
+        for algo, e in tb["entries"].items():
+            if e["kind"] != "learned":
+                continue
+            src = Path(results) / algo / tb["env"].split("/")[-1] / e["best_seed"]
+            dst = src.parent / "best"
+            if dst.exists():
+                shutil.rmtree(dst)
+            dst.mkdir()
+            for name in ("final_model.zip", "vecnormalize.pkl"):
+                if (src / name).exists():
+                    shutil.copy2(src / name, dst / name)
+            (dst / "SOURCE").write_text(f"copy of {src.name} (best seed by success rate, then return; "
+                                        f"evaluation.leaderboard)\n")
+            out.append(dst)
+    return out
+
+
+def main(argv: list[str] | None = None) -> dict[str, Any]:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--tasks", nargs="+", default=list(TASKS), choices=list(TASKS))
+    parser.add_argument("--results", default="results", help="published runs (training.publish)")
+    parser.add_argument("--episodes", type=int, default=10, help="per policy and seed")
+    parser.add_argument("--seed", type=int, default=0, help="episode k uses seed + k")
+    parser.add_argument("--json", default=None, help="write the leaderboard here")
+    parser.add_argument("--readme", default=None, help="rewrite the leaderboard block of this markdown file")
+    parser.add_argument("--write-best", action="store_true", help="copy each best seed to .../best/")
+    parser.add_argument("--no-progress", action="store_true")
+    args = parser.parse_args(argv)
+    if args.episodes < 1:
+        parser.error("--episodes must be at least 1")
+    board = {"tasks": {t: run_task(t, Path(args.results), args.episodes, args.seed, not args.no_progress)
+                       for t in args.tasks}}
+    table = format_markdown(board)
+    print(table)
+    command = "python -m evaluation.leaderboard" + (f" --tasks {' '.join(args.tasks)}" if args.tasks != list(TASKS)
+                                                    else "") + f" --episodes {args.episodes} --seed {args.seed}"
+    board["command"] = command
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(board, indent=1, default=_json_default))
+    if args.readme:
+        write_readme(Path(args.readme), table, command)
+    if args.write_best:
+        for d in write_best(board, Path(args.results)):
+            print(f"best: {d}")
+    return board
+
+
+if __name__ == "__main__":
+    main()
