@@ -2,27 +2,28 @@
 #   python -m training.train --algo sac --env kangaroo_gym/KangarooHop-v0
 #   python -m rl_zoo3.train  --algo sac --env kangaroo_gym/KangarooHop-v0 --gym-packages kangaroo_gym \
 #       --conf-file training/hyperparams/sac.yml --num-threads 1
-# Starting point: the zoo's MuJoCo SAC (256x256, one gradient step per env step, lr 3e-4, automatic entropy).
-# Budget: gradient updates dominate SAC's cost. training.benchmark_throughput measured 43 env steps/s with one env
-# on KangarooHop-v0 (256x256, 1 torch thread, shared 2-core machine; docs/training.md), so 3e5 steps is about 2 h:
-# resume it across sessions, or for a 30-minute run take -n 7.5e4, fewer updates per step (train_freq: 2) or a
-# smaller net.
+# Starting point: the zoo's MuJoCo SAC (256x256, lr 3e-4, automatic entropy), with one gradient step per 4 env steps
+# (train_freq 4) to fit the ~30-minute budget of issue 6: gradient updates dominate SAC's cost, and on this 2-core
+# machine (a training and a simulation job sharing it) 256x256 SAC on KangarooHop-v0 measured 37 env steps/s with one
+# update per step, 131 with one per 4 steps and 189 with 128x128 and one per 4 (1 torch thread, 2000 steps after
+# learning_starts, one run). 2.5e5 steps at ~140 steps/s is about 30 minutes, 62,500 updates: few for SAC (MuJoCo
+# benchmarks use 1e6 updates), which is the budget's price; longer runs resume (`--resume`) across sessions.
 
 kangaroo-defaults: &kangaroo-defaults
   policy: 'MlpPolicy'
-  n_timesteps: !!float 3e5
+  n_timesteps: !!float 2.5e5
   n_envs: 1
   # Observations only: SAC's replay buffer stores raw rewards, and normalizing them with drifting statistics
   # would change the targets already stored.
   normalize: "dict(norm_obs=True, norm_reward=False)"
   learning_rate: !!float 3e-4
   # The replay buffer is checkpointed whole (buffer_size x ~0.7 kB on disk), so it is sized to the budget.
-  buffer_size: 300000
+  buffer_size: 250000
   batch_size: 256
   learning_starts: 10000
   gamma: 0.99
   tau: 0.005
-  train_freq: 1
+  train_freq: 4
   gradient_steps: 1
   ent_coef: 'auto'
   policy_kwargs: "dict(net_arch=[256, 256])"
