@@ -479,6 +479,28 @@ def test_a_jump_that_ends_in_a_fall_earns_no_jump_reward():
     assert total == 0.0
 
 
+def test_a_fall_after_the_landing_takes_the_jump_reward_back():
+    """Landing upright pays the height; falling later in the episode takes it all back on the falling step."""
+    env = gym.make("kangaroo_gym/KangarooJump-v0", reset_noise_scale=0.0)
+    base = env.unwrapped
+    env.reset(seed=0)
+    launch(env, 2.5)
+    total, paid, tipped = 0.0, 0.0, False
+    for _ in range(200):
+        obs, reward, terminated, truncated, info = env.step(np.zeros(10, np.float32))
+        total += info["reward_jump"]
+        if info["landed"] and not tipped:
+            paid, tipped = total, True
+            base.data.qvel[2] = -12.0  # nose-down: tip it over after the landing
+            mujoco.mj_forward(base.model, base.data)
+        elif terminated:
+            break
+    assert tipped and paid == pytest.approx(50.0 * info["apex_height"]) and paid > 5.0
+    assert terminated and info["reward_jump"] == pytest.approx(-paid)
+    assert total == pytest.approx(0.0, abs=1e-9)
+    assert reward == pytest.approx(sum(v for k, v in info.items() if k.startswith("reward_")))
+
+
 def test_hop_count_and_forward_speed():
     env = make_planar_hop(reset_noise_scale=0.0)
     base = env.unwrapped

@@ -35,9 +35,13 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
     `reward = jump + rest + healthy + ctrl`, each returned signed in `info` as `reward_<term>`:
     - `jump = jump_reward_weight * (apex_height - apex already paid)`, paid on the touchdown step that ends a clear
       flight without a fall, where `apex_height` is the highest rise of the torso centre above its standing height
-      reached while airborne (no robot-floor contact); 0 on every other step. A jump that ends in a fall (in the air
-      or at touchdown) earns nothing, so height is only paid when the robot lands upright; over an episode the term
-      sums to `jump_reward_weight * apex_height` when it lands, and standing tall on the toes earns nothing;
+      reached while airborne (no robot-floor contact); on the step of a fall after such a landing it takes back all
+      it paid (`-jump_reward_weight * apex paid`); 0 on every other step. So a jump that ends in a fall, in the air,
+      at touchdown or later, earns nothing: over an episode the term sums to `jump_reward_weight * apex_height` when
+      the robot lands and stays up, else 0, and standing tall on the toes earns nothing. (Paying at the touchdown
+      keeps the height's credit close to the push; the take-back makes staying up after a high jump worth its
+      height. Without it PPO learnt to jump 0.40 m and fall 0.4 s after landing, for more return than the
+      scripted landing jump that succeeds: docs/training.md);
     - `rest = rest_reward_weight * exp(-(|v_com| / rest_speed_scale)^2)` on steps after the landing that follows a
       clear flight, with both feet on the floor; 0 before;
     - `healthy = healthy_reward` on every step that does not end in a fall (0 on the falling step);
@@ -82,7 +86,8 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
     | common arguments     |       |             | `frame_skip` (10: 100 Hz), `physics_timestep`, `min_tension`, `max_tension`, `reset_noise_scale`, `command_delay`, `tension_noise_std`, `contact_threshold`, rendering: see `KangarooHopEnv` |
 
     ## Version History
-    - v0: initial release (kangaroo_gym 0.1).
+    - v0: initial release (kangaroo_gym 0.1). Before the release the `jump` term was changed twice: height paid
+      at an upright touchdown instead of while airborne, then taken back by a later fall.
     """
 
     _reward_names = ("jump", "rest", "healthy", "ctrl")
@@ -146,6 +151,9 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
             self.landed = True
             jump = self._jump_reward_weight * (self.apex_height - self._apex_paid)
             self._apex_paid = self.apex_height
+        elif fallen and self._apex_paid > 0.0:  # a fall after the landing takes the height back
+            jump = -self._jump_reward_weight * self._apex_paid
+            self._apex_paid = 0.0
         both_feet = self._feet_in_contact() == 2
         speed = math.sqrt(float(self._com_velocity @ self._com_velocity))
         rest = 0.0
