@@ -13,11 +13,14 @@ setup: $(BIN)/python
 	$(BIN)/python -m pip install -e ".[dev,train]"
 
 # The main job on defaults: the paper's single jump replayed on the model (table, plot and video in outputs/), then
-# the analytic baseline hopper on KangarooHop-v0 through the evaluation harness (table, JSON, plot, video).
+# on KangarooHop-v0 the shipped learned policy (results/ppo/KangarooHop-v0/best, the leaderboard's best PPO seed)
+# against the analytic baseline hoppers through the evaluation harness: one comparison table, JSON, a time plot and
+# a video of each policy.
 demo: setup
 	$(BIN)/python -m kangaroo_gym.experiments single-jump
-	$(BIN)/python -m evaluation.evaluate --env kangaroo_gym/KangarooHop-v0 --policy raibert --episodes 10 --seed 0 \
-		--json outputs/baseline/hop.json --plot outputs/baseline --video outputs/baseline
+	$(BIN)/python -m evaluation.evaluate --env kangaroo_gym/KangarooHop-v0 --episodes 10 --seed 0 \
+		--policy results/ppo/KangarooHop-v0/best/final_model.zip raibert hop-cycle \
+		--json outputs/hop/compare.json --plot outputs/hop --video outputs/hop
 
 test: setup
 	$(BIN)/python -m pytest

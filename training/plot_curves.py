@@ -61,7 +61,9 @@ def run_summary(run_dir: Path) -> dict:
     if (run_dir / "sessions.csv").exists():
         with (run_dir / "sessions.csv").open() as f:
             sessions = list(csv.DictReader(f))
-    return {"run": run_dir.name, "env": config["env"], "algo": config["algo"], "seed": config["seed"],
+    # runs/ directories are named after the run; published ones (results/{algo}/{env}/seed{N}) by their place
+    name = "/".join(run_dir.parts[-3:]) if run_dir.name.startswith("seed") else run_dir.name
+    return {"run": name, "env": config["env"], "algo": config["algo"], "seed": config["seed"],
             "budget": int(float(config["hyperparams"]["n_timesteps"])),
             "steps": int(sessions[-1]["end_step"]) if sessions else 0,
             "wall_time_s": sum(float(s["wall_time_s"]) for s in sessions), "sessions": len(sessions),
