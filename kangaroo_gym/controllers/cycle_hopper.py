@@ -3,8 +3,8 @@
 Not Raibert's spring-mass hopper (``raibert.py``): this robot's legs land like rigid rods (4 kg of rotor inertia
 reflected along every wire) and its ankle holds a ground force only with the centre of pressure near the ankle, so
 a stance that compresses and rebounds like a spring bounces off the floor (docs/baseline.md). This controller
-instead comes to a short standing balance after each landing and launches again from it, as ``ScriptedJump.land``
-does once:
+instead comes to a (short: 11-33 ms with the searched defaults) standing balance after each landing and launches
+again from it with a force-controlled push, as ``ScriptedJump.land`` does once:
 
 - ``"balance"`` (at least ``balance_time`` s after touchdown, and then until the torso pitch is within
   ``launch_pitch_window`` of ``pitch_target`` and its rate within ``launch_rate_window``, at most
@@ -22,13 +22,14 @@ does once:
 Tail, in every phase: both wires at ``tail_tension`` plus a pitch servo ``tail_kp``, ``tail_kd`` (raibert.py's
 tail moment). Tensions: the QP per leg with ``max_tension``.
 
-Parameters may depend on the target speed: ``speed_schedule = {name: (speeds, values)}`` replaces the argument
-``name`` by the linear interpolation of ``values`` over ``speeds`` (m/s) at the episode's target speed (the
-observation's ``target_speed``), clamped at the ends.
+The target speed v* is the observation's ``target_speed``, capped at ``speed_command_limit``. Parameters may
+depend on it: ``speed_schedule = {name: (speeds, values)}`` replaces the argument ``name`` by the linear
+interpolation of ``values`` over ``speeds`` (m/s) at v*, clamped at the ends.
 """
 
 from __future__ import annotations
 
+import inspect
 from typing import Any
 
 import gymnasium as gym
@@ -42,9 +43,10 @@ from .posture import STANDING_POSTURE, balance_torques, cop_under_com, joint_pd
 SCHEDULABLE = ("push_force", "push_time", "push_lean", "lean_speed_gain", "max_lean", "balance_time",
                "max_balance_time", "placement_time", "placement_gain", "placement_offset", "leg_length",
                "push_pitch_kp", "push_pitch_kd", "balance_pitch_kp", "balance_pitch_kd", "pitch_target",
-               "launch_pitch_window", "launch_rate_window", "tail_kp", "tail_kd", "cop_limit")
+               "launch_pitch_window", "launch_rate_window", "tail_tension", "tail_kp", "tail_kd", "cop_limit")
 
-#: Schedule over the target speed found by tools/hop_search/search_cycle.py (see docs/baseline.md).
+#: Schedule over the target speed (``speed_schedule``); empty: the searches found no faster gait that survives
+#: (tools/hop_search/README.md), so the constructor's defaults hold at every target up to ``speed_command_limit``.
 DEFAULT_SPEED_SCHEDULE: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {}
 
 
@@ -68,22 +70,28 @@ class CycleHopper(KangarooController):
         contact_threshold: summed foot force (N) of touchdown.
         min_flight_time: shortest flight (s) before a touchdown counts. max_tension: QP cap (N).
         speed_schedule: per-target-speed values of some of these parameters (module docstring); None = the
-            searched ``DEFAULT_SPEED_SCHEDULE``, {} = none.
+            searched ``DEFAULT_SPEED_SCHEDULE`` for the parameters left at their defaults, {} = none.
+        speed_command_limit: the fastest target speed (m/s) the controller follows; faster targets are run as
+            this one. 1.0 by default: no gait found at 1.5 or 2.0 m/s survived longer than this one's (the search
+            at 2.0 m/s kept the 1.0 m/s gait), which hops for 10 s at about 0.27 m/s (docs/baseline.md).
     """
 
     PHASES = ("balance", "push", "flight")
 
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, push_force: float = 2.17, push_time: float = 0.149,
-                 push_lean: float = 0.018, lean_speed_gain: float = 0.0, max_lean: float = 0.5,
-                 push_pitch_kp: float = 0.0, push_pitch_kd: float = 0.0, cop_limit: float = 0.17,
-                 balance_time: float = 0.198, max_balance_time: float | None = None,
-                 launch_pitch_window: float = np.inf, launch_rate_window: float = np.inf,
-                 balance_pitch_kp: float = 100.0, balance_pitch_kd: float = 10.0, pitch_target: float | None = None,
-                 placement_time: float = 0.080, placement_gain: float = 0.078, placement_offset: float = 0.049,
-                 leg_length: float = 0.52, swing_kp=(53.0, 35.3, 6.0), swing_kd=(2.65, 1.77, 0.3),
-                 tail_tension: float = 28.5, tail_kp: float = 0.0, tail_kd: float = 0.0,
+    # Defaults: a cross-entropy search at the 1.0 m/s target (tools/hop_search/search_cycle.py, run "c" in
+    # tools/hop_search/README.md: 10 iterations x 20 candidates, 4 seeds x 8 s, started from the previous
+    # defaults with balance_time = 0 and a push pitch servo); the printed best, unrounded (the gait is sensitive).
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, push_force: float = 2.2622, push_time: float = 0.1512,
+                 push_lean: float = 0.0433, lean_speed_gain: float = 0.0149, max_lean: float = 0.5,
+                 push_pitch_kp: float = 28.1779, push_pitch_kd: float = 5.4823, cop_limit: float = 0.1583,
+                 balance_time: float = 0.0114, max_balance_time: float | None = 0.0328,
+                 launch_pitch_window: float = 0.3665, launch_rate_window: float = 3.665,
+                 balance_pitch_kp: float = 92.9085, balance_pitch_kd: float = 11.9813, pitch_target: float | None = 0.3581,
+                 placement_time: float = 0.1084, placement_gain: float = 0.0281, placement_offset: float = 0.0385,
+                 leg_length: float = 0.5155, swing_kp=(53.0, 35.3, 6.0), swing_kd=(2.65, 1.77, 0.3),
+                 tail_tension: float = 23.1918, tail_kp: float = -1.8649, tail_kd: float = -0.091,
                  contact_threshold: float = 30.0, min_flight_time: float = 0.05, max_tension: float = 500.0,
-                 speed_schedule: dict | None = None):
+                 speed_schedule: dict | None = None, speed_command_limit: float = 1.0):
         super().__init__(env, max_tension=max_tension)
         self.default_target_speed = float(target_speed)
         self.params = dict(
@@ -95,16 +103,20 @@ class CycleHopper(KangarooController):
             balance_pitch_kp=balance_pitch_kp, balance_pitch_kd=balance_pitch_kd,
             pitch_target=float(robot.STANDING_PITCH) if pitch_target is None else pitch_target,
             placement_time=placement_time, placement_gain=placement_gain, placement_offset=placement_offset,
-            leg_length=leg_length, tail_kp=tail_kp, tail_kd=tail_kd)
+            leg_length=leg_length, tail_tension=tail_tension, tail_kp=tail_kp, tail_kd=tail_kd)
         self.params = {k: float(v) for k, v in self.params.items()}
-        self.speed_schedule = dict(DEFAULT_SPEED_SCHEDULE if speed_schedule is None else speed_schedule)
+        if speed_schedule is None:  # the default schedule, for the parameters left at their defaults
+            defaults = {k: v.default for k, v in inspect.signature(CycleHopper.__init__).parameters.items()}
+            given = locals()
+            speed_schedule = {k: v for k, v in DEFAULT_SPEED_SCHEDULE.items() if given[k] == defaults[k]}
+        self.speed_schedule = dict(speed_schedule)
         unknown = set(self.speed_schedule) - set(SCHEDULABLE)
         if unknown:
             raise ValueError(f"cannot schedule {sorted(unknown)}; schedulable: {SCHEDULABLE}")
         self.swing_kp, self.swing_kd = np.asarray(swing_kp, float), np.asarray(swing_kd, float)
-        self.tail_tension = float(tail_tension)
         self.contact_threshold, self.min_flight_time = float(contact_threshold), float(min_flight_time)
         self._has_target = "target_speed" in self.reader.layout
+        self.speed_command_limit = float(speed_command_limit)
         self._swing_limit = np.tile([30.0, 30.0, 8.0], 2)  # N m, within what the wires give (raibert.py)
         self._cache: tuple[float, dict[str, float]] | None = None
 
@@ -153,6 +165,7 @@ class CycleHopper(KangarooController):
         kin, r = self.kin, self.reader
         kin.pose(obs)
         v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
+        v_target = min(v_target, self.speed_command_limit)
         p = self.parameters_at(v_target)
         feet = float(np.sum(r(obs, "foot_contact")))
         pitch, rate = r.scalar(obs, "torso_pitch"), r.scalar(obs, "torso_pitch_rate")
@@ -193,6 +206,6 @@ class CycleHopper(KangarooController):
         """Tail (upper, lower) tensions (N): co-contraction plus the pitch moment (raibert.py's tail law)."""
         moment = p["tail_kp"] * (p["pitch_target"] - pitch) - p["tail_kd"] * rate  # N m on the torso, nose-up
         difference = moment / 0.035
-        upper = self.tail_tension + max(-difference, 0.0)
-        lower = self.tail_tension + max(difference, 0.0)
+        upper = p["tail_tension"] + max(-difference, 0.0)
+        lower = p["tail_tension"] + max(difference, 0.0)
         return np.clip([upper, lower], self.env_min_tension, self.max_tension)

@@ -63,6 +63,11 @@ class RaibertHopper(KangarooController):
         launch_torques, launch_time: the first stance from standing is a push of constant joint torques (N m, hip,
             knee, ankle) for launch_time (s): the virtual spring alone, starting near rest length, cannot lift the
             robot off (0 disables the launch).
+        launch_force: if given, the launch is instead a ground force of this many body weights from the contact
+            points through the COM, plus the pitch servo across the leg (launch_torques unused).
+        touchdown_descending: count a touchdown only while the COM descends (the touch signal bounces after
+            lift-off). liftoff_extending: end the stance only while the virtual leg extends (the touch signal
+            also drops in the landing bounce).
         tail_kp, tail_kd: pitch gains of the tail wrench (N m/rad, N m s/rad); tail_cocontraction (N): base
             tension of both tail wires.
         contact_along: centre of pressure on the sole (m ahead of the ankle).
@@ -84,7 +89,8 @@ class RaibertHopper(KangarooController):
                  contact_along: float = 0.022, touchdown_force: float = 20.0, min_stance_time: float = 0.051,
                  min_flight_time: float = 0.05, swing_torque_limit=(30.0, 30.0, 8.0),
                  launch_torques=(16.1, 32.2, 2.35), launch_time: float = 0.196, touchdown_foot_pitch: float = -0.115,
-                 launch_pitch_gain: float = 0.3, max_tension: float = 450.0):
+                 launch_pitch_gain: float = 0.3, max_tension: float = 450.0, launch_force: float | None = None,
+                 touchdown_descending: bool = False, liftoff_extending: bool = False):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -112,6 +118,9 @@ class RaibertHopper(KangarooController):
         self.launch_time = float(launch_time)
         self.touchdown_foot_pitch = float(touchdown_foot_pitch)
         self.launch_pitch_gain = float(launch_pitch_gain)
+        self.launch_force = None if launch_force is None else float(launch_force)
+        self.touchdown_descending = bool(touchdown_descending)
+        self.liftoff_extending = bool(liftoff_extending)
         self._has_target = "target_speed" in self.reader.layout
 
     def initial_state(self) -> dict[str, Any]:
@@ -148,17 +157,28 @@ class RaibertHopper(KangarooController):
         if state["phase"] == "launch" and state["phase_time"] >= self.launch_time - 1e-9:
             self._set_phase(state, "flight")
         if state["phase"] == "flight":
-            if foot_force > self.touchdown_force and state["phase_time"] > self.min_flight_time:
+            descending = com_vel[2] < 0.0 or not self.touchdown_descending
+            if foot_force > self.touchdown_force and state["phase_time"] > self.min_flight_time and descending:
                 self._set_phase(state, "stance")
         else:
             # Lift-off only when the feet leave the ground: a swing command while they still touch would drag them.
-            if state["phase_time"] >= self.min_stance_time and foot_force < self.touchdown_force:
+            # With liftoff_extending, only while the leg extends (the touch signal also drops in the landing bounce).
+            extending = (length_rate > 0.0 and state["phase"] == "stance") or not self.liftoff_extending
+            if state["phase_time"] >= self.min_stance_time and foot_force < self.touchdown_force and extending:
                 state["stance_time"] = state["phase_time"]
                 state["hops"] += 1
                 self._set_phase(state, "flight")
 
         pitch_moment = -self.pitch_kp * (pitch - self.pitch_target) - self.pitch_kd * pitch_rate
-        if state["phase"] == "launch":
+        if state["phase"] == "launch" and self.launch_force is not None:
+            # A push of launch_force body weights from the contact points through the COM (no pitching moment but
+            # the pitch servo's, across the leg), as the cycle hopper's and jump-land's push.
+            e_perp = np.array([e[2], 0.0, -e[0]])
+            force = self.launch_force * self.mass * self.gravity * e + (pitch_moment / max(length, 0.2)) * e_perp
+            tau = np.zeros(6)
+            for s in range(2):
+                tau[3 * s:3 * s + 3] = -kin.point_jacobian(s, points[s]).T @ (0.5 * force)
+        elif state["phase"] == "launch":
             # Hip servo on top of the push: the push's ground force passes behind the COM and pitches the nose down.
             tau = self.launch_torques.copy()
             tau[[0, 3]] += self.launch_pitch_gain * pitch_moment
