@@ -533,6 +533,34 @@ def test_tail_sit_peak_contact_covers_every_physics_step():
     assert peaks[-1] > base.body_weight
 
 
+
+def test_a_hard_sit_ends_the_support_reward():
+    """Support and stillness are paid while success is possible: after a contact above max_contact_force, never."""
+    from kangaroo_gym.controllers import make_controller
+
+    env = gym.make("kangaroo_gym/KangarooTailSit-v0", reset_noise_scale=0.0)
+    # the soft scripted sit is paid support (feet down, tail loaded) ...
+    sit = make_controller("tailsit", env)
+    obs, info = env.reset(seed=0)
+    support, state, start = 0.0, None, True
+    for _ in range(300):
+        action, state = sit.predict(obs, state=state, episode_start=start)
+        obs, reward, terminated, truncated, info = env.step(action)
+        support, start = support + info["reward_support"], False
+    assert info["peak_contact_force"] <= 400.0 and support > 10.0
+    # ... a drop onto the feet well above 400 N is not, from then on
+    env.reset(seed=0)
+    launch(env, 1.5)  # a drop onto the feet well above 400 N
+    hard = False
+    for _ in range(40):
+        obs, reward, terminated, truncated, info = env.step(np.zeros(10, np.float32))
+        hard = hard or info["peak_contact_force"] > 400.0
+        if hard:
+            assert info["reward_support"] == 0.0 and info["reward_still"] == 0.0
+        if terminated:
+            break
+    assert hard and not info["is_success"]
+
 # -- the joint-torque wrapper -------------------------------------------------------------------------------------
 
 def test_joint_torque_wrapper_produces_the_requested_torques():

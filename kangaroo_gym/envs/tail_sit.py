@@ -32,6 +32,10 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
     - `support = support_reward_weight * (feet on the floor / 2) * min(tail_load_fraction / tail_load_target, 1)`:
       grows with the weight the tail carries while the feet stay down;
     - `still = still_reward_weight * exp(-(|v_com| / still_speed_scale)^2)` while in three-point support, else 0;
+    - both are paid only while `peak_contact_force` since reset is at most `max_contact_force` (while success is
+      still possible): a hard sit earns no support for the rest of the episode. (Without this PPO learnt to drop
+      onto the tail at 3.6 body weights and hold the sit, for more return than the soft scripted sit that
+      succeeds: docs/training.md.)
     - `impact = -impact_cost_weight * (max(0, F_peak - soft_contact_force) / (m g))^2`, F_peak the largest total
       ground contact force (feet + tail touch sensors) over the physics steps of this control step: standing and a
       soft settle (up to 1.5 body weights by default) cost nothing, a hard landing a lot (3.7 body weights: 1.2);
@@ -85,7 +89,8 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
     | common arguments         |       |             | `frame_skip` (10: 100 Hz), `physics_timestep`, `min_tension`, `max_tension`, `reset_noise_scale`, `command_delay`, `tension_noise_std`, `contact_threshold`, rendering: see `KangarooHopEnv` |
 
     ## Version History
-    - v0: initial release (kangaroo_gym 0.1).
+    - v0: initial release (kangaroo_gym 0.1). Before the release `support` and `still` were made conditional on
+      a soft sit (peak contact force within `max_contact_force`).
     """
 
     _reward_names = ("support", "still", "impact", "healthy", "ctrl")
@@ -152,10 +157,11 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
         else:
             self.hold_elapsed = 0.0
         excess = max(0.0, peak - self._soft_contact_force) / weight
+        soft = self.peak_contact_force <= self._max_contact_force  # success is still possible
         terms = (  # support, still, impact, healthy, ctrl
-            self._support_reward_weight * 0.5 * feet * min(fraction / self._tail_load_target, 1.0),
+            self._support_reward_weight * 0.5 * feet * min(fraction / self._tail_load_target, 1.0) if soft else 0.0,
             (self._still_reward_weight * math.exp(-(speed / self._still_speed_scale) ** 2)
-                      if three_point else 0.0),
+             if three_point and soft else 0.0),
             -self._impact_cost_weight * excess * excess,
             0.0 if fallen else self._healthy_reward,
             -self._ctrl_cost_weight * self._ctrl_cost(),
