@@ -57,7 +57,7 @@ def published_runs(results: Path, env_id: str) -> dict[str, list[Path]]:
 
 
 def _entry(episodes: list[dict[str, float]], seeds: dict[str, list[dict[str, float]]] | None = None) -> dict:
-    entry: dict[str, Any] = {"n_episodes": len(episodes), "summary": summarize(episodes)}
+    entry: dict[str, Any] = {"n_episodes": len(episodes), "summary": summarize(episodes), "episodes": episodes}
     if seeds is not None:
         entry["n_seeds"] = len(seeds)
         entry["per_seed"] = {name: {"success": float(np.mean([e["success"] for e in eps])),
@@ -83,7 +83,7 @@ def run_task(task: str, results: Path, episodes: int, seed: int, progress: bool 
         per_seed: dict[str, list[dict[str, float]]] = {}
         for d in seed_dirs:
             res = evaluate(env_id, [str(d / "final_model.zip")], episodes, seed, progress=progress)
-            per_seed[d.name] = res["episodes"]
+            per_seed[d.name] = [{**e, "run": d.name} for e in res["episodes"]]
         pooled = [e for eps in per_seed.values() for e in eps]
         entries[algo] = {"kind": "learned", "runs": [str(d) for d in seed_dirs], **_entry(pooled, per_seed)}
     return {"env": env_id, "episodes": episodes, "seed": seed, "entries": entries}

@@ -40,7 +40,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
       at touchdown or later, earns nothing: over an episode the term sums to `jump_reward_weight * apex_height` when
       the robot lands and stays up, else 0, and standing tall on the toes earns nothing. (Paying at the touchdown
       keeps the height's credit close to the push; the take-back makes staying up after a high jump worth its
-      height. Without it PPO learnt to jump 0.40 m and fall 0.4 s after landing, for more return than the
+      height. Without it PPO learnt to jump 0.40 m, land and fall soon after, for more return than the
       scripted landing jump that succeeds: docs/training.md);
     - `rest = rest_reward_weight * exp(-(|v_com| / rest_speed_scale)^2)` on steps after the landing that follows a
       clear flight, with both feet on the floor; 0 before;

@@ -1,0 +1,82 @@
+"""The committed training results: every published run is complete and loads into today's envs, the best-seed copies
+are what the leaderboard says, and the leaderboard's numbers reproduce (one episode per task, re-run)."""
+
+from __future__ import annotations
+
+import csv
+import filecmp
+import json
+from pathlib import Path
+
+import gymnasium as gym
+import pytest
+import yaml
+
+import kangaroo_gym  # noqa: F401  (registers the envs)
+
+ROOT = Path(__file__).resolve().parents[1]
+RESULTS = ROOT / "results"
+BOARD = RESULTS / "leaderboard.json"
+RUNS = sorted(p.parent for p in RESULTS.glob("*/*/seed*/final_model.zip"))
+
+pytest.importorskip("stable_baselines3")
+
+
+def test_there_are_published_runs_and_a_leaderboard():
+    assert RUNS, "no published runs under results/"
+    assert BOARD.exists(), "results/leaderboard.json missing: python -m evaluation.leaderboard --json ..."
+
+
+@pytest.mark.parametrize("run", RUNS, ids=lambda p: "/".join(p.parts[-3:]))
+def test_published_run_is_complete_and_fits_the_env(run):
+    from evaluation.evaluate import SB3Policy
+
+    config = yaml.safe_load((run / "config.yml").read_text())
+    algo, env_name = run.parts[-3], run.parts[-2]
+    assert config["algo"] == algo and config["env"].split("/")[-1] == env_name
+    assert run.name == f"seed{config['seed']}" and config["command"].startswith("python -m training.train")
+    with open(run / "sessions.csv", newline="") as f:
+        sessions = list(csv.DictReader(f))
+    assert sessions[-1]["status"] == "finished"
+    assert int(sessions[-1]["end_step"]) >= int(float(config["hyperparams"]["n_timesteps"]))
+    env = gym.make(config["env"])
+    policy = SB3Policy(str(run / "final_model.zip"), env)  # finds vecnormalize.pkl next to it
+    # the policy was trained on the observation and action layout the env has today
+    assert policy.model.observation_space == env.observation_space
+    assert policy.model.action_space == env.action_space
+    assert policy.normalizer is not None  # trained with VecNormalize: evaluating without it would be wrong
+    obs, _ = env.reset(seed=0)
+    action, _ = policy.predict(obs)
+    assert env.action_space.contains(action.astype(env.action_space.dtype))
+
+
+def _board():
+    return json.loads(BOARD.read_text())
+
+
+def test_best_copies_are_the_leaderboards_best_seeds():
+    for task, tb in _board()["tasks"].items():
+        for algo, entry in tb["entries"].items():
+            if entry["kind"] != "learned":
+                continue
+            env_dir = RESULTS / algo / tb["env"].split("/")[-1]
+            for name in ("final_model.zip", "vecnormalize.pkl"):
+                assert filecmp.cmp(env_dir / "best" / name, env_dir / entry["best_seed"] / name, shallow=False), \
+                    (task, algo, name)
+
+
+def test_leaderboard_reproduces_one_episode_per_learned_entry():
+    """Re-run episode 0 of each learned entry's best seed: the same success and a return within the stated spread."""
+    from evaluation.evaluate import evaluate
+
+    for task, tb in _board()["tasks"].items():
+        for algo, entry in tb["entries"].items():
+            if entry["kind"] != "learned":
+                continue
+            best = entry["best_seed"]
+            recorded = next(e for e in entry["episodes"] if e["run"] == best and e["episode"] == 0)
+            path = RESULTS / algo / tb["env"].split("/")[-1] / best / "final_model.zip"
+            again = evaluate(tb["env"], [str(path)], episodes=1, seed=recorded["seed"], progress=False)["episodes"][0]
+            spread = max(entry["summary"]["return"]["std"], 1e-6 * abs(recorded["return"]))
+            assert again["success"] == recorded["success"], (task, algo)
+            assert abs(again["return"] - recorded["return"]) <= spread, (task, algo, again["return"], recorded)
