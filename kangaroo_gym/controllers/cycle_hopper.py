@@ -3,14 +3,14 @@
 Not Raibert's spring-mass hopper (``raibert.py``): this robot's legs land like rigid rods (4 kg of rotor inertia
 reflected along every wire) and its ankle holds a ground force only with the centre of pressure near the ankle, so
 a stance that compresses and rebounds like a spring bounces off the floor (docs/baseline.md). This controller
-instead comes to a (short: 11-33 ms with the searched defaults) standing balance after each landing and launches
+instead comes to a (short: 69-130 ms with the searched defaults) standing balance after each landing and launches
 again from it with a force-controlled push, as ``ScriptedJump.land`` does once:
 
 - ``"balance"`` (at least ``balance_time`` s after touchdown, and then until the torso pitch is within
   ``launch_pitch_window`` of ``pitch_target`` and its rate within ``launch_rate_window``, at most
   ``max_balance_time`` s): ``posture.balance_torques`` (weight support with the centre of pressure under the COM,
   joint PD to the standing posture, hip pitch servo ``balance_pitch_kp``, ``balance_pitch_kd``);
-- ``"push"`` (``push_time`` s): a ground force of ``push_force`` body weights from each foot's centre of pressure
+- ``"push"`` (``push_time`` s, and then while the feet still touch, at most ``push_max_time`` s): a ground force of ``push_force`` body weights from each foot's centre of pressure
   (under the COM, at most ``cop_limit`` m ahead of the ankle) towards the COM, tilted forward by
   ``push_lean + lean_speed_gain (v* - v)`` (the tangent of the tilt, v the COM's forward speed, clipped to
   ``[0, max_lean]``), plus a force across the leg ``M / l`` that gives the pitch moment
@@ -40,7 +40,7 @@ from .base import KangarooController
 from .posture import STANDING_POSTURE, balance_torques, cop_under_com, joint_pd
 
 #: Parameters that ``speed_schedule`` may set.
-SCHEDULABLE = ("push_force", "push_time", "push_lean", "lean_speed_gain", "max_lean", "balance_time",
+SCHEDULABLE = ("push_force", "push_time", "push_max_time", "push_lean", "lean_speed_gain", "max_lean", "balance_time",
                "max_balance_time", "placement_time", "placement_gain", "placement_offset", "leg_length",
                "push_pitch_kp", "push_pitch_kd", "balance_pitch_kp", "balance_pitch_kd", "pitch_target",
                "launch_pitch_window", "launch_rate_window", "tail_tension", "tail_kp", "tail_kd", "cop_limit")
@@ -55,7 +55,8 @@ class CycleHopper(KangarooController):
 
     Args:
         env: a kangaroo env; the target speed is read from the observation (Hop) or ``target_speed``.
-        push_force: total push (body weights); push_time: its duration (s); push_lean: forward tilt (tan);
+        push_force: total push (body weights); push_time: its duration (s), extended while the feet touch up to
+            push_max_time (s; None = push_time); push_lean: forward tilt (tan);
             lean_speed_gain (s/m): extra tilt per m/s below the target; max_lean: bound of the tilt.
         push_pitch_kp, push_pitch_kd: pitch servo of the push (N m/rad, N m s/rad), as a force across the leg.
         cop_limit: foremost centre of pressure of the push (m ahead of the ankle; the ankle holds the force only
@@ -78,24 +79,26 @@ class CycleHopper(KangarooController):
 
     PHASES = ("balance", "push", "flight")
 
-    # Defaults: a cross-entropy search at the 1.0 m/s target (tools/hop_search/search_cycle.py, run "c" in
-    # tools/hop_search/README.md: 10 iterations x 20 candidates, 4 seeds x 8 s, started from the previous
-    # defaults with balance_time = 0 and a push pitch servo); the printed best, unrounded (the gait is sensitive).
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, push_force: float = 2.2622, push_time: float = 0.1512,
-                 push_lean: float = 0.0433, lean_speed_gain: float = 0.0149, max_lean: float = 0.5,
-                 push_pitch_kp: float = 28.1779, push_pitch_kd: float = 5.4823, cop_limit: float = 0.1583,
-                 balance_time: float = 0.0114, max_balance_time: float | None = 0.0328,
-                 launch_pitch_window: float = 0.3665, launch_rate_window: float = 3.665,
-                 balance_pitch_kp: float = 92.9085, balance_pitch_kd: float = 11.9813, pitch_target: float | None = 0.3581,
-                 placement_time: float = 0.1084, placement_gain: float = 0.0281, placement_offset: float = 0.0385,
-                 leg_length: float = 0.5155, swing_kp=(53.0, 35.3, 6.0), swing_kd=(2.65, 1.77, 0.3),
-                 tail_tension: float = 23.1918, tail_kp: float = -1.8649, tail_kd: float = -0.091,
+    # Defaults: cross-entropy searches at the 1.0 m/s target (tools/hop_search/search_cycle.py, runs c, g, h, i of
+    # tools/hop_search/README.md, each started from the previous best; this is run i's best, unrounded: the gait is
+    # sensitive). swing_kp, swing_kd = 1.0554 x the earlier (53, 35.3, 6), (2.65, 1.77, 0.3).
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, push_force: float = 2.1907, push_time: float = 0.1222,
+                 push_lean: float = 0.0672, lean_speed_gain: float = 0.0249, max_lean: float = 0.5,
+                 push_pitch_kp: float = 6.2639, push_pitch_kd: float = 3.492, cop_limit: float = 0.1518,
+                 balance_time: float = 0.0691, max_balance_time: float | None = 0.1305,
+                 launch_pitch_window: float = 0.3607, launch_rate_window: float = 3.607,
+                 balance_pitch_kp: float = 81.1898, balance_pitch_kd: float = 13.9112, pitch_target: float | None = 0.3575,
+                 placement_time: float = 0.061, placement_gain: float = 0.0437, placement_offset: float = 0.0055,
+                 leg_length: float = 0.4781, swing_kp=(55.9362, 37.2556, 6.3324), swing_kd=(2.7968, 1.8681, 0.3166),
+                 tail_tension: float = 20.6369, tail_kp: float = -5.7421, tail_kd: float = 0.041,
                  contact_threshold: float = 30.0, min_flight_time: float = 0.05, max_tension: float = 500.0,
-                 speed_schedule: dict | None = None, speed_command_limit: float = 1.0):
+                 speed_schedule: dict | None = None, speed_command_limit: float = 1.0,
+                 push_max_time: float | None = 0.1309):
         super().__init__(env, max_tension=max_tension)
         self.default_target_speed = float(target_speed)
         self.params = dict(
             push_force=push_force, push_time=push_time, push_lean=push_lean, lean_speed_gain=lean_speed_gain,
+            push_max_time=push_time if push_max_time is None else push_max_time,
             max_lean=max_lean, push_pitch_kp=push_pitch_kp, push_pitch_kd=push_pitch_kd, cop_limit=cop_limit,
             balance_time=balance_time,
             max_balance_time=balance_time if max_balance_time is None else max_balance_time,
@@ -176,7 +179,8 @@ class CycleHopper(KangarooController):
             if settled or elapsed >= p["max_balance_time"] - 1e-9:
                 self._set_phase(state, "push")
         elif phase == "push" and elapsed >= p["push_time"] - 1e-9:
-            self._set_phase(state, "flight")
+            if feet < self.contact_threshold or elapsed >= p["push_max_time"] - 1e-9:
+                self._set_phase(state, "flight")
         elif phase == "flight" and feet > self.contact_threshold and elapsed > self.min_flight_time:
             state["hops"] += 1
             self._set_phase(state, "balance")

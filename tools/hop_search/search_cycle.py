@@ -52,6 +52,8 @@ SPACE = {
     "tail_kp": (-30.0, 30.0),
     "tail_kd": (-4.0, 4.0),
     "tail_tension": (10.0, 60.0),
+    "extra_push_time": (0.0, 0.1),  # push_max_time = push_time + this
+    "swing_scale": (0.5, 2.0),  # swing_kp, swing_kd = this x (53, 35.3, 6), (2.65, 1.77, 0.3)
 }
 
 
@@ -84,6 +86,12 @@ def to_kwargs(x: dict[str, float]) -> dict[str, float]:
     kw = dict(x)
     if "extra_balance_time" in kw:
         kw["max_balance_time"] = kw.get("balance_time", 0.198) + kw.pop("extra_balance_time")
+    if "swing_scale" in kw:
+        k = kw.pop("swing_scale")
+        kw["swing_kp"] = tuple(k * g for g in (53.0, 35.3, 6.0))
+        kw["swing_kd"] = tuple(k * g for g in (2.65, 1.77, 0.3))
+    if "extra_push_time" in kw:
+        kw["push_max_time"] = kw.get("push_time", 0.1512) + kw.pop("extra_push_time")
     if "launch_pitch_window" in kw:
         kw.setdefault("launch_rate_window", 10.0 * kw["launch_pitch_window"])
     return kw
