@@ -3,7 +3,7 @@
 Not Raibert's spring-mass hopper (``raibert.py``): this robot's legs land like rigid rods (4 kg of rotor inertia
 reflected along every wire) and its ankle holds a ground force only with the centre of pressure near the ankle, so
 a stance that compresses and rebounds like a spring bounces off the floor (docs/baseline.md). This controller
-instead comes to a (short: 69-130 ms with the searched defaults) standing balance after each landing and launches
+instead comes to a (short: 68-93 ms with the searched defaults) standing balance after each landing and launches
 again from it with a force-controlled push, as ``ScriptedJump.land`` does once:
 
 - ``"balance"`` (at least ``balance_time`` s after touchdown, and then until the torso pitch is within
@@ -73,27 +73,28 @@ class CycleHopper(KangarooController):
         speed_schedule: per-target-speed values of some of these parameters (module docstring); None = the
             searched ``DEFAULT_SPEED_SCHEDULE`` for the parameters left at their defaults, {} = none.
         speed_command_limit: the fastest target speed (m/s) the controller follows; faster targets are run as
-            this one. 1.0 by default: no gait found at 1.5 or 2.0 m/s survived longer than this one's (the search
-            at 2.0 m/s kept the 1.0 m/s gait), which hops for 10 s at about 0.27 m/s (docs/baseline.md).
+            this one. 1.0 by default: the gait was searched at 1.0 m/s and falls within a few seconds when it
+            follows 1.5 m/s (docs/baseline.md, tools/hop_search/README.md).
     """
 
     PHASES = ("balance", "push", "flight")
 
-    # Defaults: cross-entropy searches at the 1.0 m/s target (tools/hop_search/search_cycle.py, runs c, g, h, i of
-    # tools/hop_search/README.md, each started from the previous best; this is run i's best, unrounded: the gait is
-    # sensitive). swing_kp, swing_kd = 1.0554 x the earlier (53, 35.3, 6), (2.65, 1.77, 0.3).
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, push_force: float = 2.1907, push_time: float = 0.1222,
-                 push_lean: float = 0.0672, lean_speed_gain: float = 0.0249, max_lean: float = 0.5,
-                 push_pitch_kp: float = 6.2639, push_pitch_kd: float = 3.492, cop_limit: float = 0.1518,
-                 balance_time: float = 0.0691, max_balance_time: float | None = 0.1305,
-                 launch_pitch_window: float = 0.3607, launch_rate_window: float = 3.607,
-                 balance_pitch_kp: float = 81.1898, balance_pitch_kd: float = 13.9112, pitch_target: float | None = 0.3575,
-                 placement_time: float = 0.061, placement_gain: float = 0.0437, placement_offset: float = 0.0055,
-                 leg_length: float = 0.4781, swing_kp=(55.9362, 37.2556, 6.3324), swing_kd=(2.7968, 1.8681, 0.3166),
-                 tail_tension: float = 20.6369, tail_kp: float = -5.7421, tail_kd: float = 0.041,
+    # Defaults: cross-entropy searches at the 1.0 m/s target (tools/hop_search/search_cycle.py, runs c, g, h, i, j of
+    # tools/hop_search/README.md, each started from the previous best): run j's best, unrounded (the gait is
+    # sensitive), with push_lean 0.079 -> 0.091 from a hand sweep chosen on held-out seeds 200-219 (success 11/20,
+    # against 8/20 at 0.079). swing_kp, swing_kd = 1.0764 x the earlier (53, 35.3, 6), (2.65, 1.77, 0.3).
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, push_force: float = 2.2098, push_time: float = 0.1215,
+                 push_lean: float = 0.091, lean_speed_gain: float = 0.0019, max_lean: float = 0.5,
+                 push_pitch_kp: float = 18.5558, push_pitch_kd: float = 4.0257, cop_limit: float = 0.1566,
+                 balance_time: float = 0.0684, max_balance_time: float | None = 0.0932,
+                 launch_pitch_window: float = 0.3174, launch_rate_window: float = 3.174,
+                 balance_pitch_kp: float = 83.1204, balance_pitch_kd: float = 12.1126, pitch_target: float | None = 0.3436,
+                 placement_time: float = 0.0551, placement_gain: float = 0.0549, placement_offset: float = 0.0161,
+                 leg_length: float = 0.477, swing_kp=(57.0492, 37.9969, 6.4584), swing_kd=(2.8525, 1.9052, 0.3229),
+                 tail_tension: float = 19.9943, tail_kp: float = -7.1181, tail_kd: float = 0.2577,
                  contact_threshold: float = 30.0, min_flight_time: float = 0.05, max_tension: float = 500.0,
                  speed_schedule: dict | None = None, speed_command_limit: float = 1.0,
-                 push_max_time: float | None = 0.1309):
+                 push_max_time: float | None = 0.1271):
         super().__init__(env, max_tension=max_tension)
         self.default_target_speed = float(target_speed)
         self.params = dict(

@@ -4,9 +4,9 @@ KangarooHop-v0; ONE process, no pool.
 Each candidate runs ``--seconds`` s episodes at one target speed over ``--seeds`` seeds (seeds 100.. so that the
 harness's seeds 0-9 stay out of the search) and is scored per episode as
 
-    score = f * (1 + w * max(0, 1 - |v_mean - v*| / v*)),   f = time up / episode length,
+    score = f^p * (1 + w * max(0, 1 - |v_mean - v*| / v*)),   f = time up / episode length,
 
-(v_mean the mean forward speed of the COM over the time up, w = ``--speed-weight``, 2), averaged over the seeds: survival first, then speed.
+(v_mean the mean forward speed of the COM over the time up, w = ``--speed-weight``, 2, p = ``--survival-power``, 1), averaged over the seeds: survival first, then speed.
 The sampling distribution is a diagonal Gaussian in the box of ``SPACE`` (normalised to [0, 1]); the elite
 fraction refits it; the best candidate seen is printed with its kwargs as JSON.
 
@@ -113,14 +113,14 @@ def episode(env, controller, speed: float, seed: int, seconds: float) -> dict[st
 
 
 def score(env, kwargs: dict, speed: float, seeds, seconds: float, detail: bool = False, cls=CycleHopper,
-          speed_weight: float = 2.0):
+          speed_weight: float = 2.0, survival_power: float = 1.0):
     c = cls(env, **kwargs)
     runs = [episode(env, c, speed, s, seconds) for s in seeds]
     total = 0.0
     for r in runs:
         f = r["t"] / seconds
         err = abs(r["v"] - speed) / max(speed, 0.1)
-        total += f * (1.0 + speed_weight * max(0.0, 1.0 - err))
+        total += f ** survival_power * (1.0 + speed_weight * max(0.0, 1.0 - err))
     total /= len(runs)
     return (total, runs) if detail else total
 
@@ -140,6 +140,7 @@ def main():
     ap.add_argument("--sigma", type=float, default=0.25, help="initial std (fraction of the box)")
     ap.add_argument("--rng", type=int, default=0)
     ap.add_argument("--speed-weight", type=float, default=2.0)
+    ap.add_argument("--survival-power", type=float, default=1.0, help="f ** this in the score")
     ap.add_argument("--eval", default=None)
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
@@ -173,7 +174,8 @@ def main():
         scores = []
         for x in xs:
             params = {n: float(v) for n, v in zip(names, lo + x * (hi - lo))}
-            s = score(env, {**fixed, **to_kwargs(params)}, a.speed, seeds, a.seconds, cls=cls, speed_weight=a.speed_weight)
+            s = score(env, {**fixed, **to_kwargs(params)}, a.speed, seeds, a.seconds, cls=cls, speed_weight=a.speed_weight,
+                      survival_power=a.survival_power)
             scores.append(s)
             if s > best[0]:
                 best = (s, params)
@@ -186,7 +188,8 @@ def main():
               f"({time.time() - t0:.0f} s)", flush=True)
     print("best", json.dumps({k: round(v, 4) for k, v in best[1].items()}))
     mean_params = {n: float(v) for n, v in zip(names, lo + mean * (hi - lo))}
-    s_mean = score(env, {**fixed, **to_kwargs(mean_params)}, a.speed, seeds, a.seconds, cls=cls, speed_weight=a.speed_weight)
+    s_mean = score(env, {**fixed, **to_kwargs(mean_params)}, a.speed, seeds, a.seconds, cls=cls, speed_weight=a.speed_weight,
+                      survival_power=a.survival_power)
     print(f"final mean score {s_mean:.3f}", json.dumps({k: round(v, 4) for k, v in mean_params.items()}))
     if a.out:
         Path(a.out).parent.mkdir(parents=True, exist_ok=True)
