@@ -36,7 +36,9 @@ PLANAR = ("kangaroo_gym/KangarooJump-v0", "kangaroo_gym/KangarooHop-v0", "kangar
 HOP, JUMP = PLANAR[1], PLANAR[0]
 TINY = {
     "ppo": ["n_steps:128", "batch_size:64", "n_epochs:2", "policy_kwargs:dict(net_arch=[16])"],
-    "sac": ["learning_starts:100", "batch_size:32", "buffer_size:5000", "policy_kwargs:dict(net_arch=[16])"],
+    # train_freq 1 (sac.yml has 4): the resume test counts steps exactly, which a 4-step rollout would round up
+    "sac": ["learning_starts:100", "train_freq:1", "batch_size:32", "buffer_size:5000",
+            "policy_kwargs:dict(net_arch=[16])"],
 }
 QUIET = ["--no-progress-bar", "--verbose", "0"]
 
