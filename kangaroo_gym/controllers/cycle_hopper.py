@@ -57,7 +57,8 @@ class CycleHopper(KangarooController):
         env: a kangaroo env; the target speed is read from the observation (Hop) or ``target_speed``.
         push_force: total push (body weights); push_time: its duration (s), extended while the feet touch up to
             push_max_time (s; None = push_time); push_lean: forward tilt (tan);
-            lean_speed_gain (s/m): extra tilt per m/s below the target; max_lean: bound of the tilt.
+            lean_speed_gain (s/m): extra tilt per m/s below the target (the COM's speed v at each step, or, with
+            latch_push_speed, v as the push starts); max_lean: bound of the tilt.
         push_pitch_kp, push_pitch_kd: pitch servo of the push (N m/rad, N m s/rad), as a force across the leg.
         cop_limit: foremost centre of pressure of the push (m ahead of the ankle; the ankle holds the force only
             near the ankle).
@@ -94,7 +95,7 @@ class CycleHopper(KangarooController):
                  tail_tension: float = 19.9943, tail_kp: float = -7.1181, tail_kd: float = 0.2577,
                  contact_threshold: float = 30.0, min_flight_time: float = 0.05, max_tension: float = 500.0,
                  speed_schedule: dict | None = None, speed_command_limit: float = 1.0,
-                 push_max_time: float | None = 0.1271):
+                 push_max_time: float | None = 0.1271, latch_push_speed: bool = False):
         super().__init__(env, max_tension=max_tension)
         self.default_target_speed = float(target_speed)
         self.params = dict(
@@ -121,6 +122,7 @@ class CycleHopper(KangarooController):
         self.contact_threshold, self.min_flight_time = float(contact_threshold), float(min_flight_time)
         self._has_target = "target_speed" in self.reader.layout
         self.speed_command_limit = float(speed_command_limit)
+        self.latch_push_speed = bool(latch_push_speed)
         self._swing_limit = np.tile([30.0, 30.0, 8.0], 2)  # N m, within what the wires give (raibert.py)
         self._cache: tuple[float, dict[str, float]] | None = None
 
@@ -189,7 +191,10 @@ class CycleHopper(KangarooController):
         com_v = kin.com_velocity()
         v = float(com_v[0])
         if state["phase"] == "push":
-            lean = float(np.clip(p["push_lean"] + p["lean_speed_gain"] * (v_target - v), 0.0, p["max_lean"]))
+            if state["phase_time"] == 0.0 or "push_speed" not in state:
+                state["push_speed"] = v  # the COM's forward speed as the push starts
+            v_lean = state["push_speed"] if self.latch_push_speed else v
+            lean = float(np.clip(p["push_lean"] + p["lean_speed_gain"] * (v_target - v_lean), 0.0, p["max_lean"]))
             tau = self._push_torques(p, lean, pitch, rate)
         elif state["phase"] == "flight":
             com = kin.com()
