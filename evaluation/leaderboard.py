@@ -154,16 +154,26 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser.add_argument("--json", default=None, help="write the leaderboard here")
     parser.add_argument("--readme", default=None, help="rewrite the leaderboard block of this markdown file")
     parser.add_argument("--write-best", action="store_true", help="copy each best seed to .../best/")
+    parser.add_argument("--merge", action="store_true",
+                        help="keep the other tasks of an existing --json file (re-evaluate only --tasks)")
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args(argv)
     if args.episodes < 1:
         parser.error("--episodes must be at least 1")
-    board = {"tasks": {t: run_task(t, Path(args.results), args.episodes, args.seed, not args.no_progress)
-                       for t in args.tasks}}
+    if args.merge and not (args.json and Path(args.json).exists()):
+        parser.error("--merge needs an existing --json file")
+    board = json.loads(Path(args.json).read_text()) if args.merge else {"tasks": {}}
+    if args.merge and (board.get("episodes"), board.get("seed")) != (args.episodes, args.seed):
+        parser.error(f"--merge: {args.json} was made with --episodes {board.get('episodes')} --seed "
+                     f"{board.get('seed')}; use the same")
+    for t in args.tasks:
+        board["tasks"][t] = run_task(t, Path(args.results), args.episodes, args.seed, not args.no_progress)
+    board["tasks"] = {t: board["tasks"][t] for t in TASKS if t in board["tasks"]}  # table order
+    board["episodes"], board["seed"] = args.episodes, args.seed
     table = format_markdown(board)
     print(table)
-    command = "python -m evaluation.leaderboard" + (f" --tasks {' '.join(args.tasks)}" if args.tasks != list(TASKS)
-                                                    else "") + f" --episodes {args.episodes} --seed {args.seed}"
+    command = (f"python -m evaluation.leaderboard --tasks {' '.join(board['tasks'])} --episodes {args.episodes} "
+               f"--seed {args.seed}")
     board["command"] = command
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)

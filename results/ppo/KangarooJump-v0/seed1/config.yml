@@ -29,9 +29,9 @@ n_eval_episodes: 5
 device: auto
 num_threads: 1
 progress_bar: false
-verbose: 1
+verbose: 0
 command: python -m training.train --algo ppo --env kangaroo_gym/KangarooJump-v0 --seed
-  1 --no-progress-bar
+  1 --no-progress-bar --verbose 0
 versions:
   python: 3.11.7
   stable_baselines3: 2.9.2
@@ -39,4 +39,4 @@ versions:
   gymnasium: 1.4.0
   mujoco: 4.0.1
   kangaroo_gym: 0.1.0
-  git_commit: ef56b413309e9c10fba3ee8dfae3cb685e08d86d
+  git_commit: 53e36d18e61e8402f461bde6322f40f7849eee0d
