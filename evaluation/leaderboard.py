@@ -7,8 +7,8 @@ For each task it runs ``evaluation.evaluate`` (the same episodes, seeds ``seed .
 defaults) on the task's baseline controllers and on every published run ``results/{algo}/{env name}/seed*/``
 (``training.publish``). A learned entry pools the episodes of all its seeds: success rate and the task metric are
 mean ± std over seeds x episodes, and the success rate of each seed is listed too. The best seed per task and
-algorithm (highest success rate, then highest mean return) is named in the JSON and, with ``--write-best``, copied
-to ``results/{algo}/{env name}/best/`` (model and normalization statistics), which the README's main job runs.
+algorithm (highest success rate, then highest mean return) is named in the JSON and, with ``--write-best``, linked
+as ``results/{algo}/{env name}/best`` (a relative symlink to the seed directory), which the README's main job runs.
 
 ``--readme FILE`` rewrites the table between the markers ``<!-- leaderboard:start -->`` and
 ``<!-- leaderboard:end -->`` of that file, so the README shows what this command printed.
@@ -124,22 +124,18 @@ def write_readme(path: Path, table: str, command: str) -> None:
 
 
 def write_best(board: dict[str, Any], results: Path) -> list[Path]:
-    """Copy each learned entry's best seed to ``results/{algo}/{env name}/best/``; returns the directories."""
+    """Point ``results/{algo}/{env name}/best`` (a relative symlink) at each learned entry's best seed."""
     out = []
     for task, tb in board["tasks"].items():
         for algo, e in tb["entries"].items():
             if e["kind"] != "learned":
                 continue
-            src = Path(results) / algo / tb["env"].split("/")[-1] / e["best_seed"]
-            dst = src.parent / "best"
-            if dst.exists():
+            dst = Path(results) / algo / tb["env"].split("/")[-1] / "best"
+            if dst.is_symlink() or dst.is_file():
+                dst.unlink()
+            elif dst.exists():
                 shutil.rmtree(dst)
-            dst.mkdir()
-            for name in ("final_model.zip", "vecnormalize.pkl"):
-                if (src / name).exists():
-                    shutil.copy2(src / name, dst / name)
-            (dst / "SOURCE").write_text(f"copy of {src.name} (best seed by success rate, then return; "
-                                        f"evaluation.leaderboard)\n")
+            dst.symlink_to(e["best_seed"], target_is_directory=True)
             out.append(dst)
     return out
 
@@ -153,7 +149,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser.add_argument("--seed", type=int, default=0, help="episode k uses seed + k")
     parser.add_argument("--json", default=None, help="write the leaderboard here")
     parser.add_argument("--readme", default=None, help="rewrite the leaderboard block of this markdown file")
-    parser.add_argument("--write-best", action="store_true", help="copy each best seed to .../best/")
+    parser.add_argument("--write-best", action="store_true", help="link .../best to each best seed")
     parser.add_argument("--merge", action="store_true",
                         help="keep the other tasks of an existing --json file (re-evaluate only --tasks)")
     parser.add_argument("--no-progress", action="store_true")

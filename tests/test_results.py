@@ -1,10 +1,9 @@
-"""The committed training results: every published run is complete and loads into today's envs, the best-seed copies
-are what the leaderboard says, and the leaderboard's numbers reproduce (one episode per task, re-run)."""
+"""The committed training results: every published run is complete and loads into today's envs, the best-seed links
+point where the leaderboard says, and the leaderboard's numbers reproduce (one episode per learned entry, re-run)."""
 
 from __future__ import annotations
 
 import csv
-import filecmp
 import json
 from pathlib import Path
 
@@ -54,15 +53,15 @@ def _board():
     return json.loads(BOARD.read_text())
 
 
-def test_best_copies_are_the_leaderboards_best_seeds():
+def test_best_links_are_the_leaderboards_best_seeds():
     for task, tb in _board()["tasks"].items():
         for algo, entry in tb["entries"].items():
             if entry["kind"] != "learned":
                 continue
             env_dir = RESULTS / algo / tb["env"].split("/")[-1]
-            for name in ("final_model.zip", "vecnormalize.pkl"):
-                assert filecmp.cmp(env_dir / "best" / name, env_dir / entry["best_seed"] / name, shallow=False), \
-                    (task, algo, name)
+            assert (env_dir / "best").is_symlink(), (task, algo)  # relative: it survives a clone
+            assert (env_dir / "best").resolve() == (env_dir / entry["best_seed"]).resolve(), (task, algo)
+            assert (env_dir / "best" / "final_model.zip").exists() and (env_dir / "best" / "vecnormalize.pkl").exists()
 
 
 def test_leaderboard_reproduces_one_episode_per_learned_entry():

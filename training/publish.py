@@ -24,8 +24,10 @@ from pathlib import Path
 import yaml
 
 #: What a published run keeps (files and folders of the run directory); everything else stays in runs/.
+#: (eval/evaluations.npz, the evaluation callback's record, but not its best_model.zip: a SAC model is 3.8 MB and the
+#: leaderboard evaluates the final model.)
 KEEP = ("config.yml", "hyperparams.yml", "sessions.csv", "final_model.zip", "vecnormalize.pkl", "tb", "monitor",
-        "eval")
+        "eval/evaluations.npz")
 
 
 def run_state(run_dir: Path) -> str:
@@ -68,6 +70,7 @@ def publish(run_dir: Path, results: Path, force: bool = False, allow_unfinished:
         if src.is_dir():
             shutil.copytree(src, dest / name)
         elif src.exists():
+            (dest / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src, dest / name)
     return dest
 
