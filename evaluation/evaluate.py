@@ -9,7 +9,8 @@
 tailsit-paper), ``random``
 (uniform actions), ``pretension`` (every wire at min_tension), or the path of a stable-baselines3 ``.zip``;
 its VecNormalize statistics are loaded when a file ``vecnormalize.pkl`` or ``<name>_vecnormalize.pkl`` sits next
-to it (or given with ``--vecnormalize``). Episode ``k`` is reset with seed ``seed + k``, the same for every policy.
+to it (or given with ``--vecnormalize``), and a model trained through an ``env_wrapper`` (its run's ``config.yml``,
+e.g. the joint-torque action space) is evaluated inside the same wrapper. Episode ``k`` is reset with seed ``seed + k``, the same for every policy.
 
 Prints one table, mean ± std per metric over the episodes (metric definitions: ``evaluation/metrics.py``).
 ``--json PATH`` writes ``{"env", "episodes": [per-episode metrics with policy and seed], "summary":
@@ -105,6 +106,41 @@ def _find_vecnormalize(path: Path) -> Path | None:
     return None
 
 
+def run_config(model_path: str | Path) -> dict[str, Any] | None:
+    """The ``config.yml`` of the training run a model file belongs to (next to it, as in a run or a published run,
+    or one folder up, as for ``eval/best_model.zip`` and ``checkpoints/...``), or None."""
+    import yaml
+
+    path = Path(model_path)
+    for folder in (path.parent, path.parent.parent):
+        candidate = folder / "config.yml"
+        if candidate.exists():
+            with open(candidate) as f:
+                config = yaml.safe_load(f)
+            if isinstance(config, dict) and "hyperparams" in config:
+                return config
+    return None
+
+
+def wrap_for_model(env: gym.Env, model_path: str | Path) -> gym.Env:
+    """``env`` inside the ``env_wrapper`` the model was trained with (its run's ``config.yml``), e.g.
+    ``kangaroo_gym.envs.wrappers.JointTorqueAction``; unchanged when it was trained on the bare env."""
+    config = run_config(model_path)
+    spec = (config or {}).get("hyperparams", {}).get("env_wrapper")
+    if not spec:
+        return env
+    from training.config import _instances  # zoo-format spec -> [(class, kwargs)], as in training
+
+    for cls, kwargs in _instances(spec):
+        env = cls(env, **kwargs)
+    return env
+
+
+def _is_model(name: str) -> bool:
+    return name not in CONTROLLERS and name not in ("random", "pretension") and (
+        name.endswith(".zip") or Path(name).exists())
+
+
 def load_policy(name: str, env: gym.Env, seed: int = 0, vecnormalize: str | None = None):
     """A policy object with SB3's ``predict`` from a name or a ``.zip`` path (see the module docstring)."""
     if name in CONTROLLERS:
@@ -113,7 +149,7 @@ def load_policy(name: str, env: gym.Env, seed: int = 0, vecnormalize: str | None
         return RandomPolicy(env, seed)
     if name == "pretension":
         return PretensionPolicy(env)
-    if name.endswith(".zip") or Path(name).exists():
+    if _is_model(name):
         return SB3Policy(name, env, vecnormalize)
     raise ValueError(f"unknown policy {name!r}: a controller ({', '.join(CONTROLLERS)}), 'random', "
                      "'pretension' or an SB3 .zip path")
@@ -170,7 +206,9 @@ def evaluate(env_id: str, policies: list[str], episodes: int = 10, seed: int = 0
     total = episodes * len(policies)
     bar = tqdm(total=total, desc="episodes", disable=not progress, file=sys.stderr)
     for name in policies:
-        env = gym.make(env_id, **env_kwargs)
+        # A model trained through an env_wrapper (e.g. the joint-torque action space) acts on that wrapper.
+        wrap = (lambda e: wrap_for_model(e, name)) if _is_model(name) else (lambda e: e)
+        env = wrap(gym.make(env_id, **env_kwargs))
         policy = load_policy(name, env, seed, vecnormalize)
         label = policy_label(name, list(results["summary"]))
         per_policy = []
@@ -178,7 +216,7 @@ def evaluate(env_id: str, policies: list[str], episodes: int = 10, seed: int = 0
             record = k == 0 and (plot_dir is not None or video_dir is not None)
             render_env = None
             if k == 0 and video_dir is not None:
-                render_env = gym.make(env_id, render_mode="rgb_array", **env_kwargs)
+                render_env = wrap(gym.make(env_id, render_mode="rgb_array", **env_kwargs))
                 policy_env = render_env
             else:
                 policy_env = env

@@ -28,17 +28,18 @@ def test_there_are_published_runs_and_a_leaderboard():
 
 @pytest.mark.parametrize("run", RUNS, ids=lambda p: "/".join(p.parts[-3:]))
 def test_published_run_is_complete_and_fits_the_env(run):
-    from evaluation.evaluate import SB3Policy
+    from evaluation.evaluate import SB3Policy, wrap_for_model
+    from training.publish import run_label
 
     config = yaml.safe_load((run / "config.yml").read_text())
-    algo, env_name = run.parts[-3], run.parts[-2]
-    assert config["algo"] == algo and config["env"].split("/")[-1] == env_name
+    label, env_name = run.parts[-3], run.parts[-2]
+    assert run_label(config) == label and config["env"].split("/")[-1] == env_name
     assert run.name == f"seed{config['seed']}" and config["command"].startswith("python -m training.train")
     with open(run / "sessions.csv", newline="") as f:
         sessions = list(csv.DictReader(f))
     assert sessions[-1]["status"] == "finished"
     assert int(sessions[-1]["end_step"]) >= int(float(config["hyperparams"]["n_timesteps"]))
-    env = gym.make(config["env"])
+    env = wrap_for_model(gym.make(config["env"]), run / "final_model.zip")  # its env_wrapper, if any
     policy = SB3Policy(str(run / "final_model.zip"), env)  # finds vecnormalize.pkl next to it
     # the policy was trained on the observation and action layout the env has today
     assert policy.model.observation_space == env.observation_space

@@ -151,6 +151,35 @@ def test_smoke_training_saves_loads_and_evaluates(algo, env_id, tmp_path):
     assert [p.name for p in pngs] == [f"{env_id.replace('/', '_')}__eval_return.png"]
 
 
+def test_a_model_trained_through_an_env_wrapper_is_published_and_evaluated_inside_it(tmp_path):
+    """The joint-torque action space: the run's env_wrapper names its leaderboard entry and wraps the harness's env."""
+    from evaluation.evaluate import evaluate, policy_label, run_config, wrap_for_model
+    from training.publish import publish, run_label
+
+    import gymnasium as gym
+
+    from kangaroo_gym.envs import JointTorqueAction
+
+    wrapper = "kangaroo_gym.envs.wrappers.JointTorqueAction"
+    run_dir = train(["--algo", "ppo", "--env", JUMP, "--seed", "4", "--n-timesteps", "128", "--save-freq", "128",
+                     "--eval-freq", "10000", "--runs-dir", str(tmp_path), "--hyperparams", *TINY["ppo"],
+                     f"env_wrapper:{wrapper}", *QUIET])
+    model = PPO.load(run_dir / "final_model.zip", device="cpu")
+    assert model.action_space.shape == (8,)  # six joint torques, two tail tensions
+
+    dest = publish(run_dir, tmp_path / "results")
+    assert run_label(run_config(dest / "final_model.zip")) == "ppo-jointtorqueaction"
+    assert dest == tmp_path / "results" / "ppo-jointtorqueaction" / "KangarooJump-v0" / "seed4"
+    assert run_label({"algo": "sac", "hyperparams": {}}) == "sac"
+    wrapped = wrap_for_model(gym.make(JUMP), dest / "final_model.zip")
+    assert isinstance(wrapped, JointTorqueAction) and wrapped.action_space == model.action_space
+    # a model trained on the bare env is not wrapped
+    assert not isinstance(wrap_for_model(gym.make(JUMP), tmp_path / "no_run" / "model.zip"), JointTorqueAction)
+
+    results = evaluate(JUMP, [str(dest / "final_model.zip")], episodes=1, progress=False)  # 8-d actions accepted
+    assert results["summary"][policy_label(str(dest / "final_model.zip"))]["length"]["mean"] >= 1
+
+
 # -- interruption and resume -----------------------------------------------------------------------------------------
 
 def _start(args: list[str]) -> subprocess.Popen:

@@ -4,7 +4,8 @@
     python -m training.publish runs/*__ppo__* --results results
 
 A run directory of ``training.train`` (``runs/{env}__{algo}__{seed}__{time}``) becomes
-``results/{algo}/{env name}/seed{seed}/`` holding what is needed to evaluate the policy (``final_model.zip`` and
+``results/{algo}/{env name}/seed{seed}/`` (``results/{algo}-{wrapper}/...`` for a run trained through an
+``env_wrapper``, e.g. ``sac-jointtorqueaction``) holding what is needed to evaluate the policy (``final_model.zip`` and
 ``vecnormalize.pkl``), to tell its story (``tb/``, ``monitor/``, ``sessions.csv``: steps and wall time of every
 session) and to reproduce it (``config.yml``: the hyperparameters and the command actually used). Checkpoints and
 SAC's replay buffer stay in ``runs/``: they are large and only needed to resume, which a published run is done with.
@@ -40,12 +41,24 @@ def run_state(run_dir: Path) -> str:
     return rows[-1].get("status", "unknown") if rows else "unknown"
 
 
+def run_label(config: dict) -> str:
+    """The leaderboard entry a run belongs to: its algorithm, plus the env wrappers it was trained through, lower
+    case and joined by ``-`` (``sac``; ``sac-jointtorqueaction`` for ``env_wrapper:...JointTorqueAction``), so that
+    runs on another action space are never pooled with the others."""
+    label = str(config["algo"])
+    spec = (config.get("hyperparams") or {}).get("env_wrapper")
+    for item in (spec if isinstance(spec, list) else [spec] if spec else []):
+        name = next(iter(item)) if isinstance(item, dict) else item
+        label += "-" + str(name).replace(":", ".").split(".")[-1].lower()
+    return label
+
+
 def destination(run_dir: Path, results: Path) -> Path:
-    """``results/{algo}/{env name}/seed{seed}`` from the run's ``config.yml``."""
+    """``results/{label}/{env name}/seed{seed}`` from the run's ``config.yml`` (label: :func:`run_label`)."""
     with open(run_dir / "config.yml") as f:
         config = yaml.safe_load(f)
     env_name = str(config["env"]).split("/")[-1]
-    return results / str(config["algo"]) / env_name / f"seed{int(config['seed'])}"
+    return results / run_label(config) / env_name / f"seed{int(config['seed'])}"
 
 
 def publish(run_dir: Path, results: Path, force: bool = False, allow_unfinished: bool = False) -> Path:
