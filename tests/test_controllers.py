@@ -146,14 +146,17 @@ def test_raibert_phase_logic(envs):
     env = envs["kangaroo_gym/KangarooHop-v0"]
     ground = _obs(env, foot_contact=[90.0, 90.0])
     air = _obs(env, foot_contact=[0.0, 0.0])
-    # Default: a launch push of launch_time from standing, then flight whatever the contact.
-    c = RaibertHopper(env, launch_time=0.05)
+    # The touch-signal logic alone: the default phase conditions on the COM and leg velocities (touchdown only
+    # while descending, lift-off only while extending or at l0) are off, the hand-made observations are at rest.
+    touch_only = dict(touchdown_descending=False, liftoff_extending=False, liftoff_at_rest_length=False)
+    # A launch push of launch_time from standing, then flight whatever the contact.
+    c = RaibertHopper(env, launch_time=0.05, **touch_only)
     _, state = c.predict(ground)
     assert state["phase"] == "launch"
     for _ in range(5):
         _, state = c.predict(ground, state)
     assert state["phase"] == "flight"
-    c = RaibertHopper(env, launch_time=0.0)  # no launch: the episode starts in stance
+    c = RaibertHopper(env, launch_time=0.0, **touch_only)  # no launch: the episode starts in stance
     _, state = c.predict(ground)
     assert state["phase"] == "stance"
     for _ in range(9):
@@ -197,7 +200,9 @@ def test_cycle_hopper_phases(envs):
 def test_raibert_flight_places_the_foot_ahead_when_fast(envs):
     """CG-print: in flight at a speed above the target the foot is driven further forward than at the target."""
     env = envs["kangaroo_gym/KangarooHop-v0"]
-    c = RaibertHopper(env, swing_kd=0.0)
+    # Half the default swing stiffness: at the default (70, 47, 8) both targets ask for more than the wires give at
+    # this hand-made posture and the least-squares fallback's tensions no longer order with the hip torque.
+    c = RaibertHopper(env, swing_kd=0.0, swing_kp=(35.0, 23.5, 4.0))
     air_slow = _obs(env, foot_contact=[0.0, 0.0], target_speed=1.0, torso_velocity=[1.0, 0.0])
     air_fast = _obs(env, foot_contact=[0.0, 0.0], target_speed=1.0, torso_velocity=[2.0, 0.0])
     state = dict(c.initial_state(), phase="flight", phase_id=0, phase_time=0.1)

@@ -4,25 +4,42 @@ Both legs in phase, one virtual leg from the centre of mass c to the contact poi
 sole ``contact_along`` m ahead of the ankle: with the 0.034 m heel arm the ankle cannot hold the ground force at
 the toe, so the centre of pressure is kept near the ankle, docs/analysis.md).
 
-- Launch (``"launch"``, the episode's first ``launch_time`` s): constant joint torques from standing plus the hip
-  pitch servo; the robot cannot stand in its start posture (docs/baseline.md), so it starts with a jump.
-- Phases: ``"flight"`` -> ``"stance"`` when the summed foot touch force exceeds ``touchdown_force``;
-  ``"stance"`` -> ``"flight"`` when it drops below it again after ``min_stance_time`` (not on the leg length alone:
-  a swing command while the feet still touch drags them). ``state["stance_time"]`` = T_s, the duration of the last
-  stance.
+- Launch (``"launch"``, the episode's first ``launch_time`` s): a ground force of ``launch_force`` body weights
+  from the contact points through the COM plus the pitch servo across the leg (or, with ``launch_force=None``,
+  constant joint torques ``launch_torques`` plus a hip pitch servo); the robot starts standing.
+- Phases: ``"flight"`` -> ``"stance"`` when the summed foot touch force exceeds ``touchdown_force`` while the COM
+  descends (``touchdown_descending``: the touch signal bounces after lift-off); ``"stance"`` -> ``"flight"`` after
+  ``min_stance_time`` when the touch force drops below it while the leg extends (``liftoff_extending``: it also
+  drops in the landing bounce), or when the leg reaches l0 while extending (``liftoff_at_rest_length``, physics.md
+  §5's second rule: the legs, 4 kg of rotor inertia per wire, otherwise keep pressing on the floor until they are
+  straight). ``state["stance_time"]`` = T_s, the duration of the last stance.
 - Stance: ground force per leg ``F = ([k (l0 - l) - b dl/dt + u_E] e + F_pitch e_perp) / 2``, e the unit vector
   p -> c, ``k = m (pi / T_s*)^2``; energy shaping ``u_E = sat(K_E (E* - E))`` during decompression only (in the
   first stance, hops = 0, throughout), with
   ``E = m|dc/dt|^2/2 + m g c_z + k (l0 - l)^2/2`` and ``E* = m g h* + m v*^2/2`` (h* = ``apex_height`` + l0);
-  pitch servo ``M = -k_phi (phi - phi*) - d_phi dphi/dt`` as a force perpendicular to the leg, ``F_pitch = M / l``
-  (the moment about the COM), plus the tail. Joint torques ``tau = -J_p^T F``.
+  the axial force is capped at ``axial_force_max`` body weights; pitch servo
+  ``M = -k_phi (phi - phi*) - d_phi (dphi/dt - w*)`` as a force perpendicular to the leg, ``F_pitch = M / l``
+  (the moment about the COM), w* = ``liftoff_pitch_rate`` during decompression, else 0 (the torso leaves the
+  ground pitching up a little, which the flight's forward leg swing undoes). Joint torques ``tau = -J_p^T F``;
+  when the wires cannot give them (QP infeasible), ``force_priority="pitch"`` lowers the axial force until they
+  can, so the pitch servo is kept.
 - Flight (CG-print): foot target relative to the COM ``x_f = v T_s / 2 + k_v (v - v*)``,
-  ``z_f = -sqrt(l_td^2 - x_f^2)``, foot at ``touchdown_foot_pitch``; inverse kinematics on the own model gives the
-  joint targets, tracked by a joint PD bounded by ``swing_torque_limit``.
-- Tail: the paper's tail wrench ``J_tail^T f_tail`` reduced to its moment on the torso, which is the torque of the
-  tail's base joint, ``0.035 m x (f_lower - f_upper)`` (both wires pass every joint at 0.035 m, tail.xml):
+  ``z_f = -sqrt(l_td^2 - x_f^2)`` (optionally a shorter leg ``retraction_length`` early in the flight), foot at
+  ``touchdown_foot_pitch``; inverse kinematics on the own model gives the joint targets, tracked by a joint PD
+  bounded by ``swing_torque_limit``.
+- Tail: the paper's tail wrench ``J_tail^T f_tail`` reduced to its moment on the torso, the reaction of the
+  tail's base joint torque, ``0.035 m x (f_upper - f_lower)`` nose-up (both wires pass every joint at 0.035 m,
+  tail.xml; pulling the upper wire pitches the torso nose-up, measured in free fall):
   ``M_tail = -k_tail (phi - phi*) - d_tail dphi/dt``, on top of a co-contraction of both wires.
 - Tensions: the QP per leg (``max_tension``, 450 N by default, the paper's simulation cap).
+- v* is the observation's ``target_speed``, capped at ``speed_command_limit`` (1.0 m/s by default: the gait was
+  searched at 1.0 m/s, tools/hop_search/README.md).
+
+Why the earlier version fell at the first landing (tools/hop_search/trace_raibert.py, tools/hop_search/README.md):
+it touched down on a nearly straight leg (l_td 0.573 m) toe-first (ankle extended to 0.8 rad, the swing QP
+infeasible), the soft spring (T_s* 0.29 s, no preload at l0 0.578) and the ankle could not hold the force at the
+toe, so the robot fell ~0.1 s onto a flattening foot and then sank into a deep crouch (1-1.5 body weights of
+ground force) where the QP was infeasible, and pitched over. Its tail servo also had the wrong sign.
 """
 
 from __future__ import annotations
@@ -39,10 +56,11 @@ from .base import KangarooController
 class RaibertHopper(KangarooController):
     """Raibert hopper for KangarooHop (see the module docstring for the control law).
 
-    The defaults come from cross-entropy searches over 24 of these arguments (30 iterations of 24 candidates scored
-    on time up and hops over two seeds at 1.0 m/s, last run on the model with the standable home posture of
-    robot.STANDING_POSTURE), started from hand-tuned values; docs/baseline.md gives what they achieve (under 1 s up,
-    not the 10 s target).
+    The defaults come from cross-entropy searches (tools/hop_search/search_raibert.py, runs g and h of
+    tools/hop_search/README.md, scored on time spent hopping and speed at 1.0 m/s, search seeds 100-104) over 22 of
+    these arguments, started from a hand-tuned crouched gait (touchdown at 0.46 m, l0 0.54 m, pitch target 0.45);
+    run h's best, rounded to 4 digits, with its negligible retraction (2 ms) dropped. docs/baseline.md gives what
+    they achieve.
 
     Args:
         env: a KangarooHop env (reads ``target_speed`` from the observation; other envs: ``target_speed`` arg).
@@ -57,9 +75,9 @@ class RaibertHopper(KangarooController):
         swing_kp, swing_kd: joint PD gains (hip, knee, ankle; N m/rad, N m s/rad) tracking, in flight, the inverse
             kinematics of the foot target (contact point at (x_f, z_f) from the COM, foot flat).
         touchdown_length: l_td (m), virtual leg length at touchdown (shorter than l0: the spring is preloaded).
-        touchdown_foot_pitch: foot angle (rad, + = toe up) held in flight. Toe-down by default: the shank's capsule
-            ends 10 mm above the sole, so a flat-footed impact that sinks 1 cm into the floor touches it with the
-            shank, which the envs count as a fall.
+        touchdown_foot_pitch: foot angle (rad, + = toe up) held in flight (nearly flat by default: the centre of
+            pressure must stay near the ankle; the shank capsule now stops 4 cm above the ankle, so flat landings
+            no longer touch the floor with it).
         launch_torques, launch_time: the first stance from standing is a push of constant joint torques (N m, hip,
             knee, ankle) for launch_time (s): the virtual spring alone, starting near rest length, cannot lift the
             robot off (0 disables the launch).
@@ -76,21 +94,43 @@ class RaibertHopper(KangarooController):
             flickers at lift-off).
         swing_torque_limit: bound (N m) of the flight joint torques (hip, knee, ankle), within what the wires give.
         max_tension: QP cap (N) of the leg wires.
+        axial_force_max: cap (body weights, both legs) of the stance force along the leg; None = none. The legs
+            give 1-6 body weights along the leg depending on the posture (tools/hop_search/trace_raibert.py prints
+            it), far less than a stiff virtual spring asks for deep in the compression.
+        force_priority: what the stance gives up when the QP cannot produce the axial force and the pitch servo
+            together (the least-squares fallback then gives up an arbitrary mix, mostly the ankle and the pitch
+            moment): ``"pitch"`` keeps the pitch servo and lowers the axial force (bisection, 6 QP solves),
+            ``"axial"`` keeps the axial force and scales the pitch servo down; None = the fallback's answer.
+        liftoff_at_rest_length: also end the stance when the leg reaches l0 while extending (physics.md §5's second
+            lift-off rule). Without it the legs, 4 kg of rotor inertia per wire, keep pressing on the floor until
+            straight after the thrust has ended and the robot falls back into a stance that collapses.
+        liftoff_pitch_rate: (rad/s) during decompression the pitch servo's damping acts on dphi/dt minus this
+            rate: the torso leaves the ground pitching up, which the flight's forward leg swing (whose reaction
+            pitches it nose-down, ~0.25 rad per flight) undoes.
+        retraction_length, retraction_time: in the first retraction_time (s) of a flight the foot target is at
+            retraction_length (m) from the COM instead of touchdown_length: the leg swings forward short, with
+            less reaction on the torso pitch, then extends to the touchdown length. None = no retraction.
+        speed_command_limit: the fastest target speed (m/s) followed (faster targets run as this one, as the cycle
+            hopper's option); None = no limit.
     """
 
     PHASES = ("flight", "stance", "launch")
 
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.29, rest_length: float = 0.578,
-                 damping: float = 25.0, apex_height: float = 0.062, energy_gain: float = 45.0,
-                 energy_force_max: float = 300.0, pitch_target: float | None = 0.28, pitch_kp: float = 112.0,
-                 pitch_kd: float = 17.0, speed_gain: float = 0.021,
-                 swing_kp=(43.5, 100.7, 24.5), swing_kd=(3.5, 2.4, 0.25), touchdown_length: float = 0.573,
-                 tail_kp: float = 18.4, tail_kd: float = 0.78, tail_cocontraction: float = 30.0,
-                 contact_along: float = 0.022, touchdown_force: float = 20.0, min_stance_time: float = 0.051,
-                 min_flight_time: float = 0.05, swing_torque_limit=(30.0, 30.0, 8.0),
-                 launch_torques=(16.1, 32.2, 2.35), launch_time: float = 0.196, touchdown_foot_pitch: float = -0.115,
-                 launch_pitch_gain: float = 0.3, max_tension: float = 450.0, launch_force: float | None = None,
-                 touchdown_descending: bool = False, liftoff_extending: bool = False):
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.2147,
+                 rest_length: float = 0.5236, damping: float = 117.2739, apex_height: float = 0.0412,
+                 energy_gain: float = 37.7132, energy_force_max: float = 305.8138, pitch_target: float | None = 0.4297,
+                 pitch_kp: float = 19.0932, pitch_kd: float = 6.2512, speed_gain: float = 0.019,
+                 swing_kp=(70.3565, 46.9044, 8.0231), swing_kd=(3.5178, 2.3452, 0.395),
+                 touchdown_length: float = 0.473, tail_kp: float = 10.9788, tail_kd: float = 0.0709,
+                 tail_cocontraction: float = 30.0, contact_along: float = 0.0219, touchdown_force: float = 20.0,
+                 min_stance_time: float = 0.051, min_flight_time: float = 0.05,
+                 swing_torque_limit=(30.0, 30.0, 8.0), launch_torques=(16.1, 32.2, 2.35),
+                 launch_time: float = 0.1302, touchdown_foot_pitch: float = 0.0548, launch_pitch_gain: float = 0.3,
+                 max_tension: float = 450.0, launch_force: float | None = 2.2802, touchdown_descending: bool = True,
+                 liftoff_extending: bool = True, axial_force_max: float | None = 3.4239,
+                 force_priority: str | None = "pitch", liftoff_at_rest_length: bool = True,
+                 liftoff_pitch_rate: float = 0.2887, retraction_length: float | None = None,
+                 retraction_time: float = 0.0, speed_command_limit: float | None = 1.0):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -121,6 +161,15 @@ class RaibertHopper(KangarooController):
         self.launch_force = None if launch_force is None else float(launch_force)
         self.touchdown_descending = bool(touchdown_descending)
         self.liftoff_extending = bool(liftoff_extending)
+        self.axial_force_max = None if axial_force_max is None else float(axial_force_max)
+        if force_priority not in (None, "pitch", "axial"):
+            raise ValueError(f"force_priority must be None, 'pitch' or 'axial', got {force_priority!r}")
+        self.force_priority = force_priority
+        self.liftoff_at_rest_length = bool(liftoff_at_rest_length)
+        self.liftoff_pitch_rate = float(liftoff_pitch_rate)
+        self.retraction_length = None if retraction_length is None else float(retraction_length)
+        self.retraction_time = float(retraction_time)
+        self.speed_command_limit = None if speed_command_limit is None else float(speed_command_limit)
         self._has_target = "target_speed" in self.reader.layout
 
     def initial_state(self) -> dict[str, Any]:
@@ -139,6 +188,8 @@ class RaibertHopper(KangarooController):
         kin, r = self.kin, self.reader
         kin.pose(obs)
         v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
+        if self.speed_command_limit is not None:
+            v_target = min(v_target, self.speed_command_limit)
         com = kin.com()
         com_vel = kin.com_velocity()
         pitch = r.scalar(obs, "torso_pitch")
@@ -164,7 +215,12 @@ class RaibertHopper(KangarooController):
             # Lift-off only when the feet leave the ground: a swing command while they still touch would drag them.
             # With liftoff_extending, only while the leg extends (the touch signal also drops in the landing bounce).
             extending = (length_rate > 0.0 and state["phase"] == "stance") or not self.liftoff_extending
-            if state["phase_time"] >= self.min_stance_time and foot_force < self.touchdown_force and extending:
+            # physics.md §5: also lift off when the leg reaches l0 while extending (the heavy legs, 4 kg of rotor
+            # inertia per wire, otherwise keep pressing on the floor until they are straight).
+            at_rest = (self.liftoff_at_rest_length and state["phase"] == "stance" and length_rate > 0.0
+                       and length >= self.rest_length)
+            if state["phase_time"] >= self.min_stance_time and (
+                    (foot_force < self.touchdown_force and extending) or at_rest):
                 state["stance_time"] = state["phase_time"]
                 state["hops"] += 1
                 self._set_phase(state, "flight")
@@ -192,19 +248,33 @@ class RaibertHopper(KangarooController):
             u_energy = 0.0
             if length_rate > 0.0 or state["hops"] == 0:  # decompression; the first stance launches from standing
                 u_energy = float(np.clip(self.energy_gain * (energy_target - energy), 0.0, self.energy_force_max))
+            if length_rate > 0.0 and self.liftoff_pitch_rate:
+                # Decompression: servo the pitch rate to liftoff_pitch_rate, which the flight's leg swing undoes.
+                pitch_moment += self.pitch_kd * self.liftoff_pitch_rate
             axial = self.stiffness * compression - self.damping * length_rate + u_energy
             axial = max(axial, 0.0)  # the ground only pushes
+            if self.axial_force_max is not None:
+                axial = min(axial, self.axial_force_max * self.mass * self.gravity)
             e_perp = np.array([e[2], 0.0, -e[0]])  # e turned by -90 deg about y: a force along it pitches nose-up
-            force = axial * e + (pitch_moment / max(length, 0.2)) * e_perp
-            tau = np.zeros(6)
+            jacobians = [kin.point_jacobian(s, points[s]) for s in range(2)]
+            tau_axial, tau_pitch = np.zeros(6), np.zeros(6)
             for s in range(2):
-                J = kin.point_jacobian(s, points[s])
-                tau[3 * s:3 * s + 3] = -J.T @ (0.5 * force)
+                tau_axial[3 * s:3 * s + 3] = -jacobians[s].T @ (0.5 * e)
+                tau_pitch[3 * s:3 * s + 3] = -jacobians[s].T @ (0.5 * (pitch_moment / max(length, 0.2)) * e_perp)
+            tau = axial * tau_axial + tau_pitch
+            if self.force_priority == "pitch":
+                tau, axial = self._pitch_priority(tau_axial, tau_pitch, axial, state)
+            elif self.force_priority == "axial":
+                tau, axial = self._axial_priority(tau_axial, tau_pitch, axial)
+            state["axial"], state["u_energy"], state["energy_target"] = axial, u_energy, energy_target
         else:
             v = float(com_vel[0])
             x_f = v * state["stance_time"] / 2.0 + self.speed_gain * (v - v_target)
             x_f = float(np.clip(x_f, -0.6 * self.rest_length, 0.6 * self.rest_length))
-            z_f = -math.sqrt(max(self.touchdown_length ** 2 - x_f ** 2, 0.01))
+            leg_target = self.touchdown_length
+            if self.retraction_length is not None and state["phase_time"] < self.retraction_time:
+                leg_target = self.retraction_length  # a short leg swings with less reaction on the torso pitch
+            z_f = -math.sqrt(max(leg_target ** 2 - x_f ** 2, 0.01))
             state["foot_target"] = (x_f, z_f)
             target = np.zeros(6)
             for s in range(2):
@@ -217,15 +287,62 @@ class RaibertHopper(KangarooController):
         tensions = np.zeros(10)
         tensions[:8], state["qp_feasible"] = self.leg_tensions(tau)
         tensions[8:] = self._tail_tensions(pitch, pitch_rate)
+        state.update(leg_length=length, length_rate=length_rate, torques=tau, tensions=tensions)  # diagnostics
         self._advance(state)
         return self.tension_to_action(tensions)
+
+    def _pitch_priority(self, tau_axial: np.ndarray, tau_pitch: np.ndarray, axial: float,
+                        state: dict[str, Any]) -> tuple[np.ndarray, float]:
+        """Largest axial force <= ``axial`` whose torques, with the pitch servo's, the wires give (QP feasible):
+        bisection on the axial force (``pitch_priority``). Beyond the wires' reach the least-squares fallback
+        would give up a mix of both, mostly the pitch moment; this gives up thrust instead."""
+        tau = axial * tau_axial + tau_pitch
+        if self._feasible(tau):
+            return tau, axial
+        lo, hi = 0.0, axial
+        if not self._feasible(tau_pitch):
+            return tau_pitch, 0.0  # not even the pitch servo alone: the QP's least squares does what it can
+        for _ in range(6):
+            mid = 0.5 * (lo + hi)
+            if self._feasible(mid * tau_axial + tau_pitch):
+                lo = mid
+            else:
+                hi = mid
+        return lo * tau_axial + tau_pitch, lo
+
+    def _axial_priority(self, tau_axial: np.ndarray, tau_pitch: np.ndarray,
+                        axial: float) -> tuple[np.ndarray, float]:
+        """The axial force and the largest fraction of the pitch servo's torques that the wires give together
+        (bisection on the fraction); if the axial force alone is out of reach, the largest axial force alone."""
+        tau = axial * tau_axial + tau_pitch
+        if self._feasible(tau):
+            return tau, axial
+        if self._feasible(axial * tau_axial):
+            lo, hi = 0.0, 1.0
+            for _ in range(6):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if self._feasible(axial * tau_axial + mid * tau_pitch) else (lo, mid)
+            return axial * tau_axial + lo * tau_pitch, axial
+        lo, hi = 0.0, axial
+        for _ in range(6):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if self._feasible(mid * tau_axial) else (lo, mid)
+        return lo * tau_axial, lo
+
+    def _feasible(self, tau: np.ndarray) -> bool:
+        for side in range(2):
+            if not self.allocator.solve(self.kin.leg_moment_arm_matrix(side), tau[3 * side:3 * side + 3]).feasible:
+                return False
+        return True
 
     def _tail_tensions(self, pitch: float, pitch_rate: float) -> np.ndarray:
         """Tail (upper, lower) tensions (N) for the pitch moment of the tail wrench."""
         moment = -self.tail_kp * (pitch - self.pitch_target) - self.tail_kd * pitch_rate  # N m on the torso, nose-up
-        # Pulling the lower wire swings the tail down, which pitches the torso nose-up; the torso feels the base
-        # joint's torque, 0.035 m (the relay arm at every tail joint) times the tension difference.
+        # The torso feels the reaction of the base joint's torque, 0.035 m (the relay arm at every tail joint) times
+        # the tension difference: pulling the upper wire swings the tail up and pitches the torso nose-up, the lower
+        # wire nose-down (measured in free fall, tools/hop_search/README.md; this law had the opposite sign before,
+        # which made the tail servo destabilising).
         difference = moment / 0.035
-        upper = self.tail_cocontraction + max(-difference, 0.0)
-        lower = self.tail_cocontraction + max(difference, 0.0)
+        upper = self.tail_cocontraction + max(difference, 0.0)
+        lower = self.tail_cocontraction + max(-difference, 0.0)
         return np.clip([upper, lower], self.env_min_tension, self.max_tension)

@@ -1,0 +1,160 @@
+"""Cross-entropy search over RaibertHopper parameters on KangarooHop-v0, scored on hopping (ONE process, no pool).
+
+Differs from ``search_cycle.py --policy raibert`` (runs e, f of README.md, which learned to stand still) in the
+score, which counts only time spent hopping:
+
+    score = f^p * h * (1 + w * max(0, 1 - |v_mean - v*| / v*)),   f = time up / episode length,
+    h = min(1, hops / (min_hop_rate * time up))
+
+(hops = the env's count; ``--min-hop-rate`` 1.5 /s by default, above the env's success rate of 1 /s), and in its
+box (``SPACE``), which covers the options added for hopping (axial force cap, force priority, the swing gains as
+one scale of the cycle hopper's). Seeds 100.. (``--seed-offset``), so the harness's seeds 0-9 stay held out.
+
+    MUJOCO_GL=egl OMP_NUM_THREADS=1 .venv/bin/python -m tools.hop_search.search_raibert --speed 1.0 \
+        --iterations 10 --population 16 --seeds 3 --seconds 5 --out tools/hop_search/results/raibert_g.json
+
+``--eval '{...}'`` scores one parameter set (a dict of SPACE names, or any RaibertHopper kwargs) and prints the
+per-seed results.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+import kangaroo_gym  # noqa: F401
+from kangaroo_gym.controllers import RaibertHopper
+from tools.hop_search.search_cycle import episode
+
+#: name -> (low, high) of the search box.
+SPACE = {
+    "stance_time": (0.12, 0.35),
+    "rest_length": (0.48, 0.58),
+    "touchdown_length": (0.42, 0.52),
+    "damping": (0.0, 150.0),
+    "apex_height": (0.0, 0.1),
+    "energy_gain": (0.0, 100.0),
+    "energy_force_max": (50.0, 400.0),
+    "axial_force_max": (1.5, 3.5),
+    "pitch_target": (0.3, 0.6),
+    "pitch_kp": (0.0, 150.0),
+    "pitch_kd": (0.0, 20.0),
+    "speed_gain": (0.0, 0.15),
+    "tail_kp": (0.0, 60.0),
+    "tail_kd": (0.0, 6.0),
+    "contact_along": (0.0, 0.06),
+    "touchdown_foot_pitch": (-0.2, 0.15),
+    "swing_scale": (0.5, 2.0),
+    "launch_force": (1.8, 2.6),
+    "launch_time": (0.08, 0.18),
+    "liftoff_pitch_rate": (-1.0, 3.0),
+    "retraction_length": (0.32, 0.48),
+    "retraction_time": (0.0, 0.15),
+}
+
+#: The flight joint PD that ``swing_scale`` multiplies (the cycle hopper's swing gains, cycle_hopper.py).
+SWING_KP = (57.0, 38.0, 6.5)
+SWING_KD = (2.85, 1.9, 0.32)
+
+
+def to_kwargs(x: dict[str, float]) -> dict:
+    kw = dict(x)
+    if "swing_scale" in kw:
+        k = kw.pop("swing_scale")
+        kw["swing_kp"] = tuple(k * g for g in SWING_KP)
+        kw["swing_kd"] = tuple(k * g for g in SWING_KD)
+    return kw
+
+
+def score(env, kwargs: dict, speed: float, seeds, seconds: float, speed_weight: float = 2.0,
+          survival_power: float = 1.0, min_hop_rate: float = 1.5, detail: bool = False):
+    c = RaibertHopper(env, **kwargs)
+    runs = [episode(env, c, speed, s, seconds) for s in seeds]
+    total = 0.0
+    for r in runs:
+        f = r["t"] / seconds
+        h = min(1.0, r["hops"] / max(min_hop_rate * r["t"], 1e-9))
+        err = abs(r["v"] - speed) / max(speed, 0.1)
+        total += f ** survival_power * h * (1.0 + speed_weight * max(0.0, 1.0 - err))
+    total /= len(runs)
+    return (total, runs) if detail else total
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--speed", type=float, default=1.0)
+    ap.add_argument("--iterations", type=int, default=10)
+    ap.add_argument("--population", type=int, default=16)
+    ap.add_argument("--elite", type=float, default=0.25)
+    ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--seed-offset", type=int, default=100)
+    ap.add_argument("--seconds", type=float, default=5.0)
+    ap.add_argument("--init", default="{}", help="JSON: start mean (names of SPACE), else the box centre")
+    ap.add_argument("--fixed", default="{}", help="JSON: RaibertHopper kwargs held fixed")
+    ap.add_argument("--sigma", type=float, default=0.25, help="initial std (fraction of the box)")
+    ap.add_argument("--rng", type=int, default=0)
+    ap.add_argument("--speed-weight", type=float, default=2.0)
+    ap.add_argument("--survival-power", type=float, default=1.0)
+    ap.add_argument("--min-hop-rate", type=float, default=1.5)
+    ap.add_argument("--eval", default=None)
+    ap.add_argument("--out", default=None)
+    a = ap.parse_args()
+    env = gym.make("kangaroo_gym/KangarooHop-v0")
+    seeds = list(range(a.seed_offset, a.seed_offset + a.seeds))
+    fixed = json.loads(a.fixed)
+    opts = dict(speed_weight=a.speed_weight, survival_power=a.survival_power, min_hop_rate=a.min_hop_rate)
+    if a.eval is not None:
+        s, runs = score(env, {**fixed, **to_kwargs(json.loads(a.eval))}, a.speed, seeds, a.seconds, detail=True,
+                        **opts)
+        print(f"score {s:.3f}")
+        for seed, r in zip(seeds, runs):
+            print(seed, r)
+        return
+    names = list(SPACE)
+    lo = np.array([SPACE[n][0] for n in names])
+    hi = np.array([SPACE[n][1] for n in names])
+    init = json.loads(a.init)
+    mean = np.clip([(init.get(n, 0.5 * (l + h)) - l) / (h - l) for n, l, h in zip(names, lo, hi)], 0.0, 1.0)
+    std = np.full(len(names), a.sigma)
+    rng = np.random.default_rng(a.rng)
+    best = (-math.inf, None)
+    n_elite = max(2, int(round(a.elite * a.population)))
+    history = []
+    t0 = time.time()
+    for it in range(a.iterations):
+        xs = np.clip(mean + std * rng.standard_normal((a.population, len(names))), 0.0, 1.0)
+        if it == 0:
+            xs[0] = mean  # the start point itself
+        scores = []
+        for x in xs:
+            params = {n: float(v) for n, v in zip(names, lo + x * (hi - lo))}
+            s = score(env, {**fixed, **to_kwargs(params)}, a.speed, seeds, a.seconds, **opts)
+            scores.append(s)
+            if s > best[0]:
+                best = (s, params)
+        scores = np.array(scores)
+        elite = xs[np.argsort(scores)[-n_elite:]]
+        mean = elite.mean(axis=0)
+        std = np.maximum(elite.std(axis=0), 0.02)
+        history.append(dict(iteration=it, best=float(scores.max()), mean=float(scores.mean())))
+        print(f"it {it:2d} best {scores.max():.3f} mean {scores.mean():.3f} overall {best[0]:.3f} "
+              f"({time.time() - t0:.0f} s)", flush=True)
+        print("  best so far", json.dumps({k: round(v, 4) for k, v in best[1].items()}), flush=True)
+    mean_params = {n: float(v) for n, v in zip(names, lo + mean * (hi - lo))}
+    s_mean = score(env, {**fixed, **to_kwargs(mean_params)}, a.speed, seeds, a.seconds, **opts)
+    print(f"final mean score {s_mean:.3f}", json.dumps({k: round(v, 4) for k, v in mean_params.items()}))
+    if a.out:
+        Path(a.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(a.out).write_text(json.dumps(dict(args=vars(a), best_score=best[0], best=best[1],
+                                               final_mean_score=s_mean, final_mean=mean_params,
+                                               history=history), indent=1))
+
+
+if __name__ == "__main__":
+    main()
