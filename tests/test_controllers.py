@@ -200,8 +200,8 @@ def test_cycle_hopper_phases(envs):
 def test_raibert_flight_places_the_foot_ahead_when_fast(envs):
     """CG-print: in flight at a speed above the target the foot is driven further forward than at the target."""
     env = envs["kangaroo_gym/KangarooHop-v0"]
-    # Half the default swing stiffness: at the default (70, 47, 8) both targets ask for more than the wires give at
-    # this hand-made posture and the least-squares fallback's tensions no longer order with the hip torque.
+    # A softer swing than the default (87, 58, 10): with it both targets ask for more than the wires give at this
+    # hand-made posture, and the least-squares fallback's tensions no longer order with the hip torque.
     c = RaibertHopper(env, swing_kd=0.0, swing_kp=(35.0, 23.5, 4.0))
     air_slow = _obs(env, foot_contact=[0.0, 0.0], target_speed=1.0, torso_velocity=[1.0, 0.0])
     air_fast = _obs(env, foot_contact=[0.0, 0.0], target_speed=1.0, torso_velocity=[2.0, 0.0])

@@ -56,11 +56,11 @@ from .base import KangarooController
 class RaibertHopper(KangarooController):
     """Raibert hopper for KangarooHop (see the module docstring for the control law).
 
-    The defaults come from cross-entropy searches (tools/hop_search/search_raibert.py, runs g and h of
-    tools/hop_search/README.md, scored on time spent hopping and speed at 1.0 m/s, search seeds 100-104) over 22 of
-    these arguments, started from a hand-tuned crouched gait (touchdown at 0.46 m, l0 0.54 m, pitch target 0.45);
-    run h's best, rounded to 4 digits, with its negligible retraction (2 ms) dropped. docs/baseline.md gives what
-    they achieve.
+    The defaults come from cross-entropy searches (tools/hop_search/search_raibert.py, runs g-k of
+    tools/hop_search/README.md, each from the previous best, scored on time spent hopping and speed at 1.0 m/s,
+    search seeds 100-104) over 22 of these arguments, started from a hand-tuned crouched gait (touchdown at 0.46 m,
+    l0 0.54 m, pitch target 0.45); run k's best, rounded to 4 digits, with its negligible retraction (1 ms)
+    dropped. docs/baseline.md gives what they achieve.
 
     Args:
         env: a KangarooHop env (reads ``target_speed`` from the observation; other envs: ``target_speed`` arg).
@@ -116,20 +116,20 @@ class RaibertHopper(KangarooController):
 
     PHASES = ("flight", "stance", "launch")
 
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.2147,
-                 rest_length: float = 0.5236, damping: float = 117.2739, apex_height: float = 0.0412,
-                 energy_gain: float = 37.7132, energy_force_max: float = 305.8138, pitch_target: float | None = 0.4297,
-                 pitch_kp: float = 19.0932, pitch_kd: float = 6.2512, speed_gain: float = 0.019,
-                 swing_kp=(70.3565, 46.9044, 8.0231), swing_kd=(3.5178, 2.3452, 0.395),
-                 touchdown_length: float = 0.473, tail_kp: float = 10.9788, tail_kd: float = 0.0709,
-                 tail_cocontraction: float = 30.0, contact_along: float = 0.0219, touchdown_force: float = 20.0,
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.2184,
+                 rest_length: float = 0.5222, damping: float = 137.8115, apex_height: float = 0.0493,
+                 energy_gain: float = 36.8521, energy_force_max: float = 337.1852, pitch_target: float | None = 0.4557,
+                 pitch_kp: float = 51.9949, pitch_kd: float = 8.5861, speed_gain: float = 0.0368,
+                 swing_kp=(86.9556, 57.9704, 9.916), swing_kd=(4.3478, 2.8985, 0.4882),
+                 touchdown_length: float = 0.466, tail_kp: float = 9.9489, tail_kd: float = 0.133,
+                 tail_cocontraction: float = 30.0, contact_along: float = 0.0258, touchdown_force: float = 20.0,
                  min_stance_time: float = 0.051, min_flight_time: float = 0.05,
                  swing_torque_limit=(30.0, 30.0, 8.0), launch_torques=(16.1, 32.2, 2.35),
-                 launch_time: float = 0.1302, touchdown_foot_pitch: float = 0.0548, launch_pitch_gain: float = 0.3,
-                 max_tension: float = 450.0, launch_force: float | None = 2.2802, touchdown_descending: bool = True,
-                 liftoff_extending: bool = True, axial_force_max: float | None = 3.4239,
+                 launch_time: float = 0.1563, touchdown_foot_pitch: float = 0.0428, launch_pitch_gain: float = 0.3,
+                 max_tension: float = 450.0, launch_force: float | None = 2.3759, touchdown_descending: bool = True,
+                 liftoff_extending: bool = True, axial_force_max: float | None = 3.3073,
                  force_priority: str | None = "pitch", liftoff_at_rest_length: bool = True,
-                 liftoff_pitch_rate: float = 0.2887, retraction_length: float | None = None,
+                 liftoff_pitch_rate: float = 1.2724, retraction_length: float | None = None,
                  retraction_time: float = 0.0, speed_command_limit: float | None = 1.0):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
