@@ -68,7 +68,9 @@ class CycleHopper(KangarooController):
         pitch_target: phi* (rad), None = the env's standing pitch.
         placement_time, placement_gain, placement_offset: foot placement terms (s, s, m).
         leg_length: COM-to-contact distance (m) of the flight target; swing_kp, swing_kd: flight joint PD.
-        tail_tension: both tail wires (N); tail_kp, tail_kd: tail pitch servo (N m/rad, N m s/rad).
+        tail_tension: both tail wires (N); tail_kp, tail_kd: tail pitch servo (N m/rad, N m s/rad). The searched
+            tail_kd is slightly negative: the tail's rate term adds a little anti-damping that the push's pitch
+            servo outweighs.
         contact_threshold: summed foot force (N) of touchdown.
         min_flight_time: shortest flight (s) before a touchdown counts. max_tension: QP cap (N).
         speed_schedule: per-target-speed values of some of these parameters (module docstring); None = the
@@ -92,7 +94,7 @@ class CycleHopper(KangarooController):
                  balance_pitch_kp: float = 83.1204, balance_pitch_kd: float = 12.1126, pitch_target: float | None = 0.3436,
                  placement_time: float = 0.0551, placement_gain: float = 0.0549, placement_offset: float = 0.0161,
                  leg_length: float = 0.477, swing_kp=(57.0492, 37.9969, 6.4584), swing_kd=(2.8525, 1.9052, 0.3229),
-                 tail_tension: float = 19.9943, tail_kp: float = -7.1181, tail_kd: float = 0.2577,
+                 tail_tension: float = 19.9943, tail_kp: float = 7.1181, tail_kd: float = -0.2577,
                  contact_threshold: float = 30.0, min_flight_time: float = 0.05, max_tension: float = 500.0,
                  speed_schedule: dict | None = None, speed_command_limit: float = 1.0,
                  push_max_time: float | None = 0.1271, latch_push_speed: bool = False):
@@ -215,7 +217,10 @@ class CycleHopper(KangarooController):
     def _tail_tensions(self, p: dict[str, float], pitch: float, rate: float) -> np.ndarray:
         """Tail (upper, lower) tensions (N): co-contraction plus the pitch moment (raibert.py's tail law)."""
         moment = p["tail_kp"] * (p["pitch_target"] - pitch) - p["tail_kd"] * rate  # N m on the torso, nose-up
+        # The upper wire pitches the torso nose-up, the lower nose-down (raibert.py, measured in free fall). Until
+        # the sign was found this law had them the other way round and the search chose tail_kp = -7.1181,
+        # tail_kd = +0.2577 on it; the defaults below are those values on the corrected law (same tensions).
         difference = moment / 0.035
-        upper = p["tail_tension"] + max(-difference, 0.0)
-        lower = p["tail_tension"] + max(difference, 0.0)
+        upper = p["tail_tension"] + max(difference, 0.0)
+        lower = p["tail_tension"] + max(-difference, 0.0)
         return np.clip([upper, lower], self.env_min_tension, self.max_tension)
