@@ -110,6 +110,22 @@ class RaibertHopper(KangarooController):
         retraction_length, retraction_time: in the first retraction_time (s) of a flight the foot target is at
             retraction_length (m) from the COM instead of touchdown_length: the leg swings forward short, with
             less reaction on the torso pitch, then extends to the touchdown length. None = no retraction.
+        tail_stance_tension: (N) extra tension of the lower tail wire in stance: the tail is reset to its lower
+            stop while the ground takes the reaction (through the stance pitch servo), so that in flight the tail
+            servo has its whole upward stroke against the leg swing's nose-down reaction (the tail hit its joint
+            limits in flight, tools/hop_search/README.md). Negative: the upper wire instead. 0 = off.
+        tail_swing_feedforward: (m^0, N m of tail moment per N m of summed hip torque) in flight, a tail moment
+            proportional to the swing's hip torques, whose reaction pitches the torso. 0 = off.
+        pitch_speed_gain, pitch_speed_limit: (rad per m/s, rad) the stance pitch target is
+            phi* + clip(pitch_speed_gain (v* - v), +-pitch_speed_limit): the torso leans with the speed error (this
+            gait's speed follows its pitch more than its foot placement). 0 = off.
+        energy_measured_speed: E* takes the measured forward speed instead of v* (``m v_x^2 / 2``), so that the
+            energy shaping regulates the vertical energy, the hop height, alone: with v* a stance that ends faster
+            than v* gets no thrust, the next flight is too short to swing the leg forward and the robot falls
+            (tools/hop_search/README.md). Off by default.
+        placement_pitch_gain: (m/rad) the flight foot target moves ahead by this times (phi* - phi): the stance pitch
+            servo pitches a nose-down torso back up by pushing the feet backwards, which speeds the robot up (the
+            fall chain of tools/hop_search/README.md); a foot further ahead brakes it. 0 = off.
         speed_command_limit: the fastest target speed (m/s) followed (faster targets run as this one, as the cycle
             hopper's option); None = no limit.
     """
@@ -130,7 +146,10 @@ class RaibertHopper(KangarooController):
                  liftoff_extending: bool = True, axial_force_max: float | None = 3.3073,
                  force_priority: str | None = "pitch", liftoff_at_rest_length: bool = True,
                  liftoff_pitch_rate: float = 1.2724, retraction_length: float | None = None,
-                 retraction_time: float = 0.0, speed_command_limit: float | None = 1.0):
+                 retraction_time: float = 0.0, speed_command_limit: float | None = 1.0,
+                 tail_stance_tension: float = 0.0, tail_swing_feedforward: float = 0.0,
+                 pitch_speed_gain: float = 0.0, pitch_speed_limit: float = 0.15,
+                 energy_measured_speed: bool = False, placement_pitch_gain: float = 0.0):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -170,6 +189,12 @@ class RaibertHopper(KangarooController):
         self.retraction_length = None if retraction_length is None else float(retraction_length)
         self.retraction_time = float(retraction_time)
         self.speed_command_limit = None if speed_command_limit is None else float(speed_command_limit)
+        self.tail_stance_tension = float(tail_stance_tension)
+        self.pitch_speed_gain = float(pitch_speed_gain)
+        self.energy_measured_speed = bool(energy_measured_speed)
+        self.placement_pitch_gain = float(placement_pitch_gain)
+        self.pitch_speed_limit = float(pitch_speed_limit)
+        self.tail_swing_feedforward = float(tail_swing_feedforward)
         self._has_target = "target_speed" in self.reader.layout
 
     def initial_state(self) -> dict[str, Any]:
@@ -225,7 +250,12 @@ class RaibertHopper(KangarooController):
                 state["hops"] += 1
                 self._set_phase(state, "flight")
 
-        pitch_moment = -self.pitch_kp * (pitch - self.pitch_target) - self.pitch_kd * pitch_rate
+        pitch_target = self.pitch_target
+        if self.pitch_speed_gain:
+            # Lean with the speed error (the gait's speed follows the torso pitch, tools/hop_search/README.md).
+            pitch_target += float(np.clip(self.pitch_speed_gain * (v_target - float(com_vel[0])),
+                                          -self.pitch_speed_limit, self.pitch_speed_limit))
+        pitch_moment = -self.pitch_kp * (pitch - pitch_target) - self.pitch_kd * pitch_rate
         if state["phase"] == "launch" and self.launch_force is not None:
             # A push of launch_force body weights from the contact points through the COM (no pitching moment but
             # the pitch servo's, across the leg), as the cycle hopper's and jump-land's push.
@@ -242,8 +272,9 @@ class RaibertHopper(KangarooController):
             compression = self.rest_length - length
             energy = (0.5 * self.mass * float(com_vel @ com_vel) + self.mass * self.gravity * com[2]
                       + 0.5 * self.stiffness * compression * compression)
+            v_energy = float(com_vel[0]) if self.energy_measured_speed else v_target
             energy_target = (self.mass * self.gravity * (self.rest_length + self.apex_height)
-                             + 0.5 * self.mass * v_target * v_target)
+                             + 0.5 * self.mass * v_energy * v_energy)
             state["energy"] = energy
             u_energy = 0.0
             if length_rate > 0.0 or state["hops"] == 0:  # decompression; the first stance launches from standing
@@ -270,6 +301,9 @@ class RaibertHopper(KangarooController):
         else:
             v = float(com_vel[0])
             x_f = v * state["stance_time"] / 2.0 + self.speed_gain * (v - v_target)
+            # A nose-down torso at touchdown is pitched back up in stance by pushing the feet backwards, which speeds
+            # the robot up: place the feet further ahead for it.
+            x_f += self.placement_pitch_gain * (self.pitch_target - pitch)
             x_f = float(np.clip(x_f, -0.6 * self.rest_length, 0.6 * self.rest_length))
             leg_target = self.touchdown_length
             if self.retraction_length is not None and state["phase_time"] < self.retraction_time:
@@ -286,7 +320,16 @@ class RaibertHopper(KangarooController):
 
         tensions = np.zeros(10)
         tensions[:8], state["qp_feasible"] = self.leg_tensions(tau)
-        tensions[8:] = self._tail_tensions(pitch, pitch_rate)
+        tail_moment = 0.0
+        if state["phase"] == "flight" and self.tail_swing_feedforward:
+            # Against the reaction of the swing's hip torques on the torso (sign and size searched).
+            tail_moment = self.tail_swing_feedforward * float(tau[0] + tau[3])
+        tensions[8:] = self._tail_tensions(pitch, pitch_rate, tail_moment)
+        if state["phase"] == "stance" and self.tail_stance_tension:
+            # Reset the tail to its lower stop in stance (the reaction goes to the ground through the stance pitch
+            # servo), so that the flight's tail servo has its whole upward stroke against the swing's nose-down pitch.
+            wire = 9 if self.tail_stance_tension > 0.0 else 8  # negative: the upper wire (reset to the upper stop)
+            tensions[wire] = min(tensions[wire] + abs(self.tail_stance_tension), self.max_tension)
         state.update(leg_length=length, length_rate=length_rate, torques=tau, tensions=tensions)  # diagnostics
         self._advance(state)
         return self.tension_to_action(tensions)
@@ -335,9 +378,10 @@ class RaibertHopper(KangarooController):
                 return False
         return True
 
-    def _tail_tensions(self, pitch: float, pitch_rate: float) -> np.ndarray:
-        """Tail (upper, lower) tensions (N) for the pitch moment of the tail wrench."""
+    def _tail_tensions(self, pitch: float, pitch_rate: float, feedforward: float = 0.0) -> np.ndarray:
+        """Tail (upper, lower) tensions (N) for the pitch moment of the tail wrench (plus ``feedforward`` N m)."""
         moment = -self.tail_kp * (pitch - self.pitch_target) - self.tail_kd * pitch_rate  # N m on the torso, nose-up
+        moment += feedforward
         # The torso feels the reaction of the base joint's torque, 0.035 m (the relay arm at every tail joint) times
         # the tension difference: pulling the upper wire swings the tail up and pitches the torso nose-up, the lower
         # wire nose-down (measured in free fall, tools/hop_search/README.md; this law had the opposite sign before,

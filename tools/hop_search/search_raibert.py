@@ -13,6 +13,7 @@ one scale of the cycle hopper's). Seeds 100.. (``--seed-offset``), so the harnes
     MUJOCO_GL=egl OMP_NUM_THREADS=1 .venv/bin/python -m tools.hop_search.search_raibert --speed 1.0 \
         --iterations 10 --population 16 --seeds 3 --seconds 5 --out tools/hop_search/results/raibert_g.json
 
+``--free a,b`` searches only those SPACE names (the others held at ``--init`` or the defaults).
 ``--eval '{...}'`` scores one parameter set (a dict of SPACE names, or any RaibertHopper kwargs) and prints the
 per-seed results.
 """
@@ -56,6 +57,9 @@ SPACE = {
     "liftoff_pitch_rate": (-1.0, 3.0),
     "retraction_length": (0.32, 0.48),
     "retraction_time": (0.0, 0.15),
+    "tail_stance_tension": (-60.0, 60.0),
+    "tail_swing_feedforward": (-0.1, 0.1),
+    "placement_pitch_gain": (-0.3, 0.3),
 }
 
 #: The flight joint PD that ``swing_scale`` multiplies (the cycle hopper's swing gains, cycle_hopper.py).
@@ -102,6 +106,8 @@ def main():
     ap.add_argument("--speed-weight", type=float, default=2.0)
     ap.add_argument("--survival-power", type=float, default=1.0)
     ap.add_argument("--min-hop-rate", type=float, default=1.5)
+    ap.add_argument("--free", default=None,
+                    help="comma-separated SPACE names searched; the others are held at --init (or the defaults)")
     ap.add_argument("--eval", default=None)
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
@@ -117,9 +123,12 @@ def main():
             print(seed, r)
         return
     names = list(SPACE)
+    init = json.loads(a.init)
+    if a.free:
+        names = a.free.split(",")
+        fixed = {**to_kwargs({n: v for n, v in init.items() if n not in names}), **fixed}
     lo = np.array([SPACE[n][0] for n in names])
     hi = np.array([SPACE[n][1] for n in names])
-    init = json.loads(a.init)
     mean = np.clip([(init.get(n, 0.5 * (l + h)) - l) / (h - l) for n, l, h in zip(names, lo, hi)], 0.0, 1.0)
     std = np.full(len(names), a.sigma)
     rng = np.random.default_rng(a.rng)
