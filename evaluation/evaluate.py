@@ -169,7 +169,7 @@ def run_episode(env: gym.Env, policy, seed: int, reset_options: dict | None = No
     frames = []
     if render:
         frames.append(env.render())
-    t = 0.0
+    t, step_count = 0.0, 0
     while True:
         action, state = policy.predict(obs, state=state, episode_start=start, deterministic=True)
         start = np.zeros(1, bool)
@@ -185,7 +185,9 @@ def run_episode(env: gym.Env, policy, seed: int, reset_options: dict | None = No
             series["phase_id"].append(state["phase_id"] if isinstance(state, dict) else 0)
             series["foot_contact"].append(float(np.sum(info["foot_contact"])))
             series["tail_contact"].append(info["tail_contact"])
-        if render:
+        step_count += 1
+        # Video at about VIDEO_FPS, not every control step; the last step is always filmed (the fall, the landing).
+        if render and (step_count % video_stride(base.dt) == 0 or terminated or truncated):
             frames.append(env.render())
         if terminated or truncated:
             break
@@ -260,11 +262,22 @@ def _slug(text: str) -> str:
     return text.replace("/", "_").replace("#", "-")
 
 
+#: Frame rate of the harness's videos: rendering (software EGL here) costs more than the simulation, so a 100 Hz
+#: control loop is filmed every ``video_stride(dt)``-th step (every 4th at 100 Hz: 25 fps, real time).
+VIDEO_FPS = 25.0
+
+
+def video_stride(dt: float) -> int:
+    """Control steps per video frame for a control period ``dt`` (s)."""
+    return max(1, int(round(1.0 / (dt * VIDEO_FPS))))
+
+
 def _write_video(frames: list, path: Path, dt: float) -> None:
     import imageio.v2 as imageio
 
     path.parent.mkdir(parents=True, exist_ok=True)
-    imageio.mimsave(path, [np.asarray(f) for f in frames], fps=int(round(1.0 / dt)), macro_block_size=1)
+    fps = 1.0 / (dt * video_stride(dt))  # real time
+    imageio.mimsave(path, [np.asarray(f) for f in frames], fps=fps, macro_block_size=1)
 
 
 def plot_episode(series: dict, path: Path, title: str = "") -> Path:

@@ -130,3 +130,16 @@ def test_policy_labels_name_model_files_by_their_place_and_stay_unique():
     assert policy_label("model.zip") == "model"
     assert policy_label("raibert", ["raibert"]) == "raibert#2"
     assert policy_label("a/b.zip", ["a/b", "a/b#2"]) == "a/b#3"
+
+
+def test_video_is_filmed_in_real_time_at_the_video_rate_and_ends_on_the_last_step():
+    import gymnasium as gym
+
+    assert ev.video_stride(0.01) == 4 and ev.video_stride(0.04) == 1  # 100 Hz -> every 4th step (25 fps)
+    env = gym.make("kangaroo_gym/KangarooJump-v0", render_mode="rgb_array", width=64, height=48)
+    metrics, _, frames = ev.run_episode(env, ev.load_policy("pretension", env), seed=0, render=True)
+    steps = int(metrics["length"])
+    # the reset frame, every 4th step, and the last step (filmed even off the stride)
+    assert len(frames) == 1 + steps // 4 + (1 if steps % 4 else 0)
+    assert frames[-1].shape == (48, 64, 3)
+    env.close()
