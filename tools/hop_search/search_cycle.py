@@ -125,6 +125,48 @@ def score(env, kwargs: dict, speed: float, seeds, seconds: float, detail: bool =
     return (total, runs) if detail else total
 
 
+def cross_entropy(objective, space: dict[str, tuple[float, float]], init: dict[str, float], a) -> None:
+    """Cross-entropy search (diagonal Gaussian over the box ``space``, elite fraction ``a.elite``) maximizing
+    ``objective(params)``; prints progress and writes ``a.out`` (JSON) when given. Shared by search_raibert.py."""
+    names = list(space)
+    lo = np.array([space[n][0] for n in names])
+    hi = np.array([space[n][1] for n in names])
+    mean = np.clip([(init.get(n, 0.5 * (l + h)) - l) / (h - l) for n, l, h in zip(names, lo, hi)], 0.0, 1.0)
+    std = np.full(len(names), a.sigma)
+    rng = np.random.default_rng(a.rng)
+    best = (-math.inf, None)
+    n_elite = max(2, int(round(a.elite * a.population)))
+    history = []
+    t0 = time.time()
+    for it in range(a.iterations):
+        xs = np.clip(mean + std * rng.standard_normal((a.population, len(names))), 0.0, 1.0)
+        if it == 0:
+            xs[0] = mean  # the start point itself
+        scores = []
+        for x in xs:
+            params = {n: float(v) for n, v in zip(names, lo + x * (hi - lo))}
+            s = objective(params)
+            scores.append(s)
+            if s > best[0]:
+                best = (s, params)
+        scores = np.array(scores)
+        elite = xs[np.argsort(scores)[-n_elite:]]
+        mean = elite.mean(axis=0)
+        std = np.maximum(elite.std(axis=0), 0.02)
+        history.append(dict(iteration=it, best=float(scores.max()), mean=float(scores.mean())))
+        print(f"it {it:2d} best {scores.max():.3f} mean {scores.mean():.3f} overall {best[0]:.3f} "
+              f"({time.time() - t0:.0f} s)", flush=True)
+        print("  best so far", json.dumps({k: round(v, 4) for k, v in best[1].items()}), flush=True)
+    mean_params = {n: float(v) for n, v in zip(names, lo + mean * (hi - lo))}
+    s_mean = objective(mean_params)
+    print(f"final mean score {s_mean:.3f}", json.dumps({k: round(v, 4) for k, v in mean_params.items()}))
+    if a.out:
+        Path(a.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(a.out).write_text(json.dumps(dict(args=vars(a), best_score=best[0], best=best[1],
+                                               final_mean_score=s_mean, final_mean=mean_params,
+                                               history=history), indent=1))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--policy", default="hop-cycle", choices=sorted(CLASSES))
@@ -155,47 +197,9 @@ def main():
         for seed, r in zip(seeds, runs):
             print(seed, r)
         return
-    names = list(space)
-    lo = np.array([space[n][0] for n in names])
-    hi = np.array([space[n][1] for n in names])
-    init = json.loads(a.init)
-    mean = np.array([(init.get(n, 0.5 * (l + h)) - l) / (h - l) for n, l, h in zip(names, lo, hi)])
-    mean = np.clip(mean, 0.0, 1.0)
-    std = np.full(len(names), a.sigma)
-    rng = np.random.default_rng(a.rng)
-    best = (-math.inf, None)
-    n_elite = max(2, int(round(a.elite * a.population)))
-    history = []
-    t0 = time.time()
-    for it in range(a.iterations):
-        xs = np.clip(mean + std * rng.standard_normal((a.population, len(names))), 0.0, 1.0)
-        if it == 0:
-            xs[0] = mean  # the start point itself
-        scores = []
-        for x in xs:
-            params = {n: float(v) for n, v in zip(names, lo + x * (hi - lo))}
-            s = score(env, {**fixed, **to_kwargs(params)}, a.speed, seeds, a.seconds, cls=cls, speed_weight=a.speed_weight,
-                      survival_power=a.survival_power)
-            scores.append(s)
-            if s > best[0]:
-                best = (s, params)
-        scores = np.array(scores)
-        elite = xs[np.argsort(scores)[-n_elite:]]
-        mean = elite.mean(axis=0)
-        std = np.maximum(elite.std(axis=0), 0.02)
-        history.append(dict(iteration=it, best=float(scores.max()), mean=float(scores.mean())))
-        print(f"it {it:2d} best {scores.max():.3f} mean {scores.mean():.3f} overall {best[0]:.3f} "
-              f"({time.time() - t0:.0f} s)", flush=True)
-    print("best", json.dumps({k: round(v, 4) for k, v in best[1].items()}))
-    mean_params = {n: float(v) for n, v in zip(names, lo + mean * (hi - lo))}
-    s_mean = score(env, {**fixed, **to_kwargs(mean_params)}, a.speed, seeds, a.seconds, cls=cls, speed_weight=a.speed_weight,
-                      survival_power=a.survival_power)
-    print(f"final mean score {s_mean:.3f}", json.dumps({k: round(v, 4) for k, v in mean_params.items()}))
-    if a.out:
-        Path(a.out).parent.mkdir(parents=True, exist_ok=True)
-        Path(a.out).write_text(json.dumps(dict(args=vars(a), best_score=best[0], best=best[1],
-                                               final_mean_score=s_mean, final_mean=mean_params,
-                                               history=history), indent=1))
+    cross_entropy(lambda params: score(env, {**fixed, **to_kwargs(params)}, a.speed, seeds, a.seconds, cls=cls,
+                                       speed_weight=a.speed_weight, survival_power=a.survival_power),
+                  {n: space[n] for n in space}, json.loads(a.init), a)
 
 
 if __name__ == "__main__":

@@ -31,7 +31,7 @@ import numpy as np
 
 import kangaroo_gym  # noqa: F401
 from kangaroo_gym.controllers import RaibertHopper
-from tools.hop_search.search_cycle import episode
+from tools.hop_search.search_cycle import cross_entropy, episode
 
 #: name -> (low, high) of the search box.
 SPACE = {
@@ -127,42 +127,8 @@ def main():
     if a.free:
         names = a.free.split(",")
         fixed = {**to_kwargs({n: v for n, v in init.items() if n not in names}), **fixed}
-    lo = np.array([SPACE[n][0] for n in names])
-    hi = np.array([SPACE[n][1] for n in names])
-    mean = np.clip([(init.get(n, 0.5 * (l + h)) - l) / (h - l) for n, l, h in zip(names, lo, hi)], 0.0, 1.0)
-    std = np.full(len(names), a.sigma)
-    rng = np.random.default_rng(a.rng)
-    best = (-math.inf, None)
-    n_elite = max(2, int(round(a.elite * a.population)))
-    history = []
-    t0 = time.time()
-    for it in range(a.iterations):
-        xs = np.clip(mean + std * rng.standard_normal((a.population, len(names))), 0.0, 1.0)
-        if it == 0:
-            xs[0] = mean  # the start point itself
-        scores = []
-        for x in xs:
-            params = {n: float(v) for n, v in zip(names, lo + x * (hi - lo))}
-            s = score(env, {**fixed, **to_kwargs(params)}, a.speed, seeds, a.seconds, **opts)
-            scores.append(s)
-            if s > best[0]:
-                best = (s, params)
-        scores = np.array(scores)
-        elite = xs[np.argsort(scores)[-n_elite:]]
-        mean = elite.mean(axis=0)
-        std = np.maximum(elite.std(axis=0), 0.02)
-        history.append(dict(iteration=it, best=float(scores.max()), mean=float(scores.mean())))
-        print(f"it {it:2d} best {scores.max():.3f} mean {scores.mean():.3f} overall {best[0]:.3f} "
-              f"({time.time() - t0:.0f} s)", flush=True)
-        print("  best so far", json.dumps({k: round(v, 4) for k, v in best[1].items()}), flush=True)
-    mean_params = {n: float(v) for n, v in zip(names, lo + mean * (hi - lo))}
-    s_mean = score(env, {**fixed, **to_kwargs(mean_params)}, a.speed, seeds, a.seconds, **opts)
-    print(f"final mean score {s_mean:.3f}", json.dumps({k: round(v, 4) for k, v in mean_params.items()}))
-    if a.out:
-        Path(a.out).parent.mkdir(parents=True, exist_ok=True)
-        Path(a.out).write_text(json.dumps(dict(args=vars(a), best_score=best[0], best=best[1],
-                                               final_mean_score=s_mean, final_mean=mean_params,
-                                               history=history), indent=1))
+    cross_entropy(lambda params: score(env, {**fixed, **to_kwargs(params)}, a.speed, seeds, a.seconds, **opts),
+                  {n: SPACE[n] for n in names}, init, a)
 
 
 if __name__ == "__main__":
