@@ -1,5 +1,5 @@
 """Tests of training/ (issue 6): hyperparameter files, a smoke training per algorithm that saves, loads and
-evaluates, resuming after SIGINT/SIGTERM, and the rl-baselines3-zoo on the same files.
+evaluates, resuming after SIGINT/SIGTERM and kill -9, and the rl-baselines3-zoo on the same files.
 
 Tiny networks and a few hundred steps through command-line overrides; about a minute on 2 cores.
 """
@@ -238,6 +238,33 @@ def test_resume_after_ctrl_c_continues_steps_schedule_and_logs(tmp_path):
     # the monitor files were appended to, under their single header
     lines = (run_dir / "monitor" / "0.monitor.csv").read_text().splitlines()
     assert len(lines) > monitor_rows and sum(line.startswith("r,l,t") for line in lines) == 1
+
+
+def test_a_killed_session_keeps_its_row_and_the_resume_marks_it(tmp_path):
+    """kill -9 (no clean stop, as at the end of a machine session): sessions.csv still holds the session's steps
+    and wall time up to its last checkpoint, and the resumed session marks it killed and starts where it ended."""
+    total = 4000
+    proc = _start(["--algo", "ppo", "--env", JUMP, "--n-timesteps", str(total), "--save-freq", "512",
+                   "--eval-freq", "0", "--runs-dir", str(tmp_path), "--hyperparams", *TINY["ppo"]])
+    deadline = time.monotonic() + 90
+    while time.monotonic() < deadline and proc.poll() is None:
+        runs = list(tmp_path.glob("*/sessions.csv"))
+        if runs and int(_sessions(runs[0].parent)[-1]["end_step"]) > 0:
+            break
+        time.sleep(0.1)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.communicate(timeout=30)
+    assert proc.returncode == -signal.SIGKILL
+    run_dir = _only_run(tmp_path)
+    (first,) = _sessions(run_dir)
+    assert first["status"] == "running" and 0 < int(first["end_step"]) < total and float(first["wall_time_s"]) > 0
+    resumed = subprocess.run([sys.executable, "-m", "training.train", "--resume", str(run_dir), *QUIET], cwd=ROOT,
+                             env=_env(), capture_output=True, text=True, timeout=120)
+    assert resumed.returncode == 0, resumed.stdout + resumed.stderr
+    first, second = _sessions(run_dir)
+    assert first["status"].startswith("killed")
+    assert int(second["start_step"]) >= int(first["end_step"]) and second["status"] == "finished"
+    assert int(second["end_step"]) >= total
 
 
 def test_resume_after_sigterm_restores_the_replay_buffer(tmp_path):

@@ -21,6 +21,7 @@ import os
 import re
 import signal
 from collections import defaultdict, deque
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -250,15 +251,20 @@ def latest_checkpoint(ckpt_dir: str | Path, needs_vecnormalize: bool, needs_repl
 
 
 class CheckpointCallback(BaseCallback):
-    """:func:`save_checkpoint` every ``save_freq`` calls (one call = one step of every env)."""
+    """:func:`save_checkpoint` every ``save_freq`` calls (one call = one step of every env), then
+    ``on_save(num_timesteps)`` if given (the run's session log)."""
 
-    def __init__(self, ckpt_dir: str | Path, save_freq: int, keep_replay_buffers: int = 1, verbose: int = 0):
+    def __init__(self, ckpt_dir: str | Path, save_freq: int, keep_replay_buffers: int = 1, verbose: int = 0,
+                 on_save: Callable[[int], None] | None = None):
         super().__init__(verbose)
         self.ckpt_dir, self.save_freq, self.keep_replay_buffers = Path(ckpt_dir), save_freq, keep_replay_buffers
+        self.on_save = on_save
 
     def _on_step(self) -> bool:
         if self.save_freq > 0 and self.n_calls % self.save_freq == 0:
             path = save_checkpoint(self.model, self.ckpt_dir, self.keep_replay_buffers)
+            if self.on_save is not None:
+                self.on_save(self.model.num_timesteps)
             if self.verbose:
                 print(f"checkpoint {path}")
         return True

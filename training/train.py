@@ -18,7 +18,8 @@ Hyperparameters: the entry of ``--env`` in ``training/hyperparams/{algo}.yml`` (
                        (+ rl_model_replay_buffer_{steps}_steps.pkl, newest only) every --save-freq steps and on stop
     eval/              evaluations.npz, best_model.zip, best_vecnormalize.pkl
     final_model.zip, vecnormalize.pkl    when the budget is reached
-    sessions.csv       one row per session: UTC start/end, steps at start/end, wall time, how it ended
+    sessions.csv       one row per session: UTC start/end, steps at start/end, wall time, how it ended (rewritten at
+                       every checkpoint: a killed session keeps its row, up to its last checkpoint)
 
 SIGINT (Ctrl-C) or SIGTERM stops at the next env step and saves a checkpoint (exit code 128 + signal);
 ``--resume RUN_DIR`` loads the newest complete checkpoint and continues the same step counter, learning-rate
@@ -195,14 +196,46 @@ def make_envs(config: dict[str, Any], exp: Experiment, run_dir: Path, seed: int,
 
 # -- the run ---------------------------------------------------------------------------------------------------------
 
-def _append_session(run_dir: Path, row: dict[str, Any]) -> None:
-    path = run_dir / "sessions.csv"
-    new = not path.exists()
-    with path.open("a", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(row))
-        if new:
+class SessionLog:
+    """The run's ``sessions.csv``: one row per session, written when the session starts and rewritten at every
+    checkpoint and at the end, so a session that dies without a clean stop (kill -9, the end of a machine session)
+    still records its steps and wall time up to its last checkpoint, which is where ``--resume`` continues. Such a
+    row is left saying ``running``; the next session marks it ``killed``."""
+
+    FIELDS = ("started_utc", "ended_utc", "start_step", "end_step", "wall_time_s", "status")
+    RUNNING, KILLED = "running", "killed (no clean stop: steps and time up to its last checkpoint)"
+
+    def __init__(self, run_dir: Path, start_step: int):
+        self.path = run_dir / "sessions.csv"
+        self.rows: list[dict[str, Any]] = []
+        if self.path.exists():
+            with self.path.open(newline="") as f:
+                self.rows = list(csv.DictReader(f))
+        if self.rows and self.rows[-1]["status"] == self.RUNNING:
+            self.rows[-1]["status"] = self.KILLED
+        now = _utc_now()
+        self.row = {"started_utc": now, "ended_utc": now, "start_step": start_step, "end_step": start_step,
+                    "wall_time_s": 0.0, "status": self.RUNNING}
+        self.rows.append(self.row)
+        self._t0 = time.monotonic()
+        self._write()
+
+    def update(self, step: int, status: str = RUNNING) -> None:
+        self.row.update(ended_utc=_utc_now(), end_step=step, wall_time_s=round(time.monotonic() - self._t0, 1),
+                        status=status)
+        self._write()
+
+    def _write(self) -> None:
+        tmp = self.path.with_suffix(".csv.tmp")  # replaced in one step: a kill mid-write leaves the old file
+        with tmp.open("w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=list(self.FIELDS))
             writer.writeheader()
-        writer.writerow(row)
+            writer.writerows(self.rows)
+        tmp.replace(self.path)
+
+
+def _utc_now() -> str:
+    return dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")
 
 
 def _yaml_callbacks(exp: Experiment) -> list[BaseCallback]:
@@ -274,8 +307,9 @@ def train(argv: list[str] | None = None) -> Path:
     n_envs = exp.n_envs
     stopper = cb.StopOnSignal()
     callbacks: list[BaseCallback] = [stopper, *_yaml_callbacks(exp)]
+    session = SessionLog(run_dir, model.num_timesteps)
     callbacks.append(cb.CheckpointCallback(ckpt_dir, max(config["save_freq"] // n_envs, 1) if config["save_freq"]
-                                           else 0, verbose=verbose))
+                                           else 0, verbose=verbose, on_save=session.update))
     eval_env = None
     if config["eval_freq"]:
         eval_env = make_envs(config, exp, run_dir, config["seed"] + EVAL_SEED_OFFSET, eval_env=True)
@@ -287,7 +321,7 @@ def train(argv: list[str] | None = None) -> Path:
                                          log_dir=run_dir / "eval", verbose=verbose))
 
     remaining = exp.n_timesteps - model.num_timesteps
-    started, t0, status = dt.datetime.now(dt.timezone.utc), time.monotonic(), "finished"
+    status = "finished"
     stopper.install()
     try:
         if remaining > 0:
@@ -314,11 +348,7 @@ def train(argv: list[str] | None = None) -> Path:
             model.save(run_dir / "final_model.zip")
             if exp.normalize:
                 model.get_vec_normalize_env().save(str(run_dir / "vecnormalize.pkl"))
-        _append_session(run_dir, {
-            "started_utc": started.isoformat(timespec="seconds"),
-            "ended_utc": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
-            "start_step": start_step, "end_step": model.num_timesteps,
-            "wall_time_s": round(time.monotonic() - t0, 1), "status": status})
+        session.update(model.num_timesteps, status)
         for venv in (env, eval_env):
             try:
                 if venv is not None:
