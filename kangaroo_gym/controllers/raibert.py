@@ -48,6 +48,7 @@ import math
 from typing import Any
 
 import gymnasium as gym
+import mujoco
 import numpy as np
 
 from .base import KangarooController
@@ -128,28 +129,55 @@ class RaibertHopper(KangarooController):
             fall chain of tools/hop_search/README.md); a foot further ahead brakes it. 0 = off.
         speed_command_limit: the fastest target speed (m/s) followed (faster targets run as this one, as the cycle
             hopper's option); None = no limit.
+        touchdown_pitch_prediction: (gain) the flight inverse kinematics is done for the torso pitch predicted at
+            touchdown, ``phi + gain dphi/dt t_left`` (t_left: time until the foot target reaches the floor on the
+            ballistic COM path) instead of the current pitch. 0 = off.
+        swing_lead: (s) the flight joint targets are extrapolated this far ahead along their own rate of change
+            (to lead the PD's lag). 0 = off.
+        liftoff_pitch_rate_speed: (rad/s per m/s) the decompression's pitch rate target is
+            ``liftoff_pitch_rate + this v_x``: the stride, hence the flight's hip excursion and its nose-down
+            reaction, grows with the speed. 0 = off.
+        touchdown_speed_matching, touchdown_descent_matching, matching_window: touchdown velocity matching: in
+            the last ``matching_window`` s before the predicted touchdown the foot target moves relative to the
+            COM at ``-(touchdown_speed_matching v_x, touchdown_descent_matching v_z,td)`` (it starts ahead of /
+            below the placement point and reaches it at touchdown; joint rate feedforward in the swing PD's
+            damping), so that the foot meets the floor with less of the COM's velocity: every landing of the
+            default gait is a ~6 body-weight impact that takes ~0.18 m/s of forward speed. 0 = off.
+        decompression_after_bottom: count the stance as decompressing (energy pump, lift-off pitch rate target)
+            only once the leg has compressed in this stance (it also extends briefly in the landing bounce, where
+            the energy pump then fired into the impact). Off by default.
+        speed_integral_gain, speed_integral_limit: (s, m) integral action of the foot placement: at every lift-off
+            ``x_i += speed_integral_gain (v_x - v*)``, clipped to +-speed_integral_limit, and x_f += x_i. The stance
+            brakes more than a symmetric one (the landing impact, 5-6 body weights with the foot ahead, against
+            2 in the push with it behind), so the proportional term alone settles well below v* (0.73 against
+            1.0 m/s), and a larger k_v makes the gait fall. 0 = off.
     """
 
     PHASES = ("flight", "stance", "launch")
 
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.2184,
-                 rest_length: float = 0.5222, damping: float = 137.8115, apex_height: float = 0.0493,
-                 energy_gain: float = 36.8521, energy_force_max: float = 337.1852, pitch_target: float | None = 0.4557,
-                 pitch_kp: float = 51.9949, pitch_kd: float = 8.5861, speed_gain: float = 0.0368,
-                 swing_kp=(86.9556, 57.9704, 9.916), swing_kd=(4.3478, 2.8985, 0.4882),
-                 touchdown_length: float = 0.466, tail_kp: float = 9.9489, tail_kd: float = 0.133,
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.1987,
+                 rest_length: float = 0.5249, damping: float = 137.8115, apex_height: float = 0.0525,
+                 energy_gain: float = 34.7923, energy_force_max: float = 337.1852, pitch_target: float | None = 0.5091,
+                 pitch_kp: float = 36.0865, pitch_kd: float = 9.7592, speed_gain: float = 0.0434,
+                 swing_kp=(91.3516, 60.901, 10.4173), swing_kd=(4.5676, 3.0451, 0.5129),
+                 touchdown_length: float = 0.4689, tail_kp: float = 4.0725, tail_kd: float = 0.133,
                  tail_cocontraction: float = 30.0, contact_along: float = 0.0258, touchdown_force: float = 20.0,
                  min_stance_time: float = 0.051, min_flight_time: float = 0.05,
                  swing_torque_limit=(30.0, 30.0, 8.0), launch_torques=(16.1, 32.2, 2.35),
                  launch_time: float = 0.1563, touchdown_foot_pitch: float = 0.0428, launch_pitch_gain: float = 0.3,
                  max_tension: float = 450.0, launch_force: float | None = 2.3759, touchdown_descending: bool = True,
-                 liftoff_extending: bool = True, axial_force_max: float | None = 3.3073,
+                 liftoff_extending: bool = True, axial_force_max: float | None = 3.3334,
                  force_priority: str | None = "pitch", liftoff_at_rest_length: bool = True,
-                 liftoff_pitch_rate: float = 1.2724, retraction_length: float | None = None,
+                 liftoff_pitch_rate: float = 0.8992, retraction_length: float | None = None,
                  retraction_time: float = 0.0, speed_command_limit: float | None = 1.0,
                  tail_stance_tension: float = 0.0, tail_swing_feedforward: float = 0.0,
                  pitch_speed_gain: float = 0.0, pitch_speed_limit: float = 0.15,
-                 energy_measured_speed: bool = False, placement_pitch_gain: float = 0.0):
+                 energy_measured_speed: bool = False, placement_pitch_gain: float = 0.0,
+                 touchdown_pitch_prediction: float = 0.0541, swing_lead: float = 0.0017,
+                 liftoff_pitch_rate_speed: float = 1.0284, touchdown_speed_matching: float = 0.0317,
+                 touchdown_descent_matching: float = 0.0319, matching_window: float = 0.0753,
+                 decompression_after_bottom: bool = False, speed_integral_gain: float = 0.0053,
+                 speed_integral_limit: float = 0.005):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -195,6 +223,15 @@ class RaibertHopper(KangarooController):
         self.placement_pitch_gain = float(placement_pitch_gain)
         self.pitch_speed_limit = float(pitch_speed_limit)
         self.tail_swing_feedforward = float(tail_swing_feedforward)
+        self.touchdown_pitch_prediction = float(touchdown_pitch_prediction)
+        self.swing_lead = float(swing_lead)
+        self.liftoff_pitch_rate_speed = float(liftoff_pitch_rate_speed)
+        self.touchdown_speed_matching = float(touchdown_speed_matching)
+        self.touchdown_descent_matching = float(touchdown_descent_matching)
+        self.matching_window = float(matching_window)
+        self.decompression_after_bottom = bool(decompression_after_bottom)
+        self.speed_integral_gain = float(speed_integral_gain)
+        self.speed_integral_limit = float(speed_integral_limit)
         self._has_target = "target_speed" in self.reader.layout
 
     def initial_state(self) -> dict[str, Any]:
@@ -204,7 +241,7 @@ class RaibertHopper(KangarooController):
             state.update(phase="launch", phase_id=2)
         else:
             state.update(phase="stance", phase_id=1)
-        state.update(stance_time=self.stance_time, hops=0, energy=0.0)
+        state.update(stance_time=self.stance_time, hops=0, energy=0.0, placement_integral=0.0)
         return state
 
     # -- control law ---------------------------------------------------------------------------------------------------
@@ -248,6 +285,11 @@ class RaibertHopper(KangarooController):
                     (foot_force < self.touchdown_force and extending) or at_rest):
                 state["stance_time"] = state["phase_time"]
                 state["hops"] += 1
+                if self.speed_integral_gain and state["phase"] == "stance":
+                    # Integral action on the foot placement, once per hop on the lift-off speed error.
+                    state["placement_integral"] = float(np.clip(
+                        state["placement_integral"] + self.speed_integral_gain * (float(com_vel[0]) - v_target),
+                        -self.speed_integral_limit, self.speed_integral_limit))
                 self._set_phase(state, "flight")
 
         pitch_target = self.pitch_target
@@ -277,11 +319,19 @@ class RaibertHopper(KangarooController):
                              + 0.5 * self.mass * v_energy * v_energy)
             state["energy"] = energy
             u_energy = 0.0
-            if length_rate > 0.0 or state["hops"] == 0:  # decompression; the first stance launches from standing
+            if length_rate < 0.0:
+                state["compressed"] = True
+            # Decompression: the leg extends (with decompression_after_bottom, only once it has compressed in this
+            # stance: it also extends briefly in the landing bounce, and the energy pump then fired into the impact).
+            decompressing = length_rate > 0.0 and (state.get("compressed", False) or not self.decompression_after_bottom)
+            if decompressing or state["hops"] == 0:  # the first stance launches from standing
                 u_energy = float(np.clip(self.energy_gain * (energy_target - energy), 0.0, self.energy_force_max))
-            if length_rate > 0.0 and self.liftoff_pitch_rate:
-                # Decompression: servo the pitch rate to liftoff_pitch_rate, which the flight's leg swing undoes.
-                pitch_moment += self.pitch_kd * self.liftoff_pitch_rate
+            if decompressing and (self.liftoff_pitch_rate or self.liftoff_pitch_rate_speed):
+                # Decompression: servo the pitch rate to liftoff_pitch_rate (+ liftoff_pitch_rate_speed v: the
+                # stride, the flight's hip excursion and so its nose-down reaction grow with the speed), which the
+                # flight's leg swing undoes.
+                rate_target = self.liftoff_pitch_rate + self.liftoff_pitch_rate_speed * float(com_vel[0])
+                pitch_moment += self.pitch_kd * rate_target
             axial = self.stiffness * compression - self.damping * length_rate + u_energy
             axial = max(axial, 0.0)  # the ground only pushes
             if self.axial_force_max is not None:
@@ -299,8 +349,10 @@ class RaibertHopper(KangarooController):
                 tau, axial = self._axial_priority(tau_axial, tau_pitch, axial)
             state["axial"], state["u_energy"], state["energy_target"] = axial, u_energy, energy_target
         else:
+            if state["phase_time"] == 0.0:
+                state["swing_target"], state["compressed"] = None, False
             v = float(com_vel[0])
-            x_f = v * state["stance_time"] / 2.0 + self.speed_gain * (v - v_target)
+            x_f = v * state["stance_time"] / 2.0 + self.speed_gain * (v - v_target) + state["placement_integral"]
             # A nose-down torso at touchdown is pitched back up in stance by pushing the feet backwards, which speeds
             # the robot up: place the feet further ahead for it.
             x_f += self.placement_pitch_gain * (self.pitch_target - pitch)
@@ -310,11 +362,61 @@ class RaibertHopper(KangarooController):
                 leg_target = self.retraction_length  # a short leg swings with less reaction on the torso pitch
             z_f = -math.sqrt(max(leg_target ** 2 - x_f ** 2, 0.01))
             state["foot_target"] = (x_f, z_f)
+            # Time left until the foot target reaches the floor (ballistic COM).
+            vz = float(com_vel[2])
+            clearance = float(com[2]) + z_f
+            t_left = (vz + math.sqrt(max(vz * vz + 2.0 * self.gravity * clearance, 0.0))) / self.gravity
+            foot_rate = None
+            if self.touchdown_speed_matching or self.touchdown_descent_matching:
+                # Touchdown velocity matching: in the last matching_window s the foot target moves backwards and up
+                # relative to the COM so that the foot meets the floor with (1 - matching) of the COM's velocity,
+                # not all of it: each landing was an inelastic impact along the leg (the legs carry 4 kg of rotor
+                # inertia per wire) that took ~0.18 m/s of forward speed (tools/hop_search/README.md).
+                tau_left = min(t_left, self.matching_window)
+                vz_td = vz - self.gravity * t_left  # COM vertical velocity at touchdown (< 0)
+                dx = self.touchdown_speed_matching * v
+                dz = self.touchdown_descent_matching * vz_td
+                x_f += dx * tau_left
+                z_f += dz * tau_left
+                if t_left < self.matching_window:
+                    foot_rate = np.array([-dx, -dz, 0.0])  # foot velocity relative to the COM (x, z, foot pitch)
+                reach = 0.98 * self.rest_length
+                if x_f * x_f + z_f * z_f > reach * reach:  # keep the target within reach
+                    scale = reach / math.hypot(x_f, z_f)
+                    x_f, z_f = x_f * scale, z_f * scale
             target = np.zeros(6)
+            ik_com = com
+            if self.touchdown_pitch_prediction:
+                # Inverse kinematics for the torso pitch predicted at touchdown (pitch + gain x rate x time left):
+                # the joint targets are those of the landing posture from early in the flight on, and the torso's
+                # nose-down rotation, which moves the foot backwards, is anticipated (the foot landed ~2 cm short,
+                # tools/hop_search/README.md).
+                saved_root = kin.data.qpos[:7].copy()
+                self._pitch_pose(self.touchdown_pitch_prediction * pitch_rate * t_left)
+                ik_com = kin.com()
             for s in range(2):
-                target[3 * s:3 * s + 3] = kin.foot_ik(s, com + np.array([x_f, 0.0, z_f]), self.contact_along,
+                target[3 * s:3 * s + 3] = kin.foot_ik(s, ik_com + np.array([x_f, 0.0, z_f]), self.contact_along,
                                                           self.touchdown_foot_pitch)
-            tau = self.swing_kp * (target - kin.leg_angles()) - self.swing_kd * kin.leg_velocities()
+            if self.touchdown_pitch_prediction:
+                kin.data.qpos[:7] = saved_root  # back to the observed torso pitch
+                mujoco.mj_kinematics(kin.model, kin.data)
+                mujoco.mj_comPos(kin.model, kin.data)
+                mujoco.mj_tendon(kin.model, kin.data)
+            if self.swing_lead:
+                # Lead the PD's lag: extrapolate the (moving) joint target by swing_lead seconds.
+                previous = state.get("swing_target")
+                state["swing_target"] = target
+                if previous is not None:
+                    target = target + (self.swing_lead / self.dt) * (target - previous)
+            target_rate = np.zeros(6)
+            if foot_rate is not None:
+                # Joint rates of that foot velocity (contact point x, z and foot pitch held), at the current posture.
+                row = np.array([-1.0, 1.0, -1.0])  # d(foot pitch)/d(hip, knee, ankle), as in Kinematics.foot_ik
+                for s in range(2):
+                    J = kin.point_jacobian(s, kin.foot_point(s, self.contact_along))
+                    A = np.vstack([J[0], J[2], row])
+                    target_rate[3 * s:3 * s + 3] = np.linalg.solve(A.T @ A + 1e-3 * np.eye(3), A.T @ foot_rate)
+            tau = self.swing_kp * (target - kin.leg_angles()) - self.swing_kd * (kin.leg_velocities() - target_rate)
             # Bounded so that the QP stays feasible: beyond it the least-squares answer gives up the ankle first.
             tau = np.clip(tau, -self.swing_torque_limit, self.swing_torque_limit)
 
@@ -333,6 +435,18 @@ class RaibertHopper(KangarooController):
         state.update(leg_length=length, length_rate=length_rate, torques=tau, tensions=tensions)  # diagnostics
         self._advance(state)
         return self.tension_to_action(tensions)
+
+    def _pitch_pose(self, delta: float) -> None:
+        """Pose the own model with the torso pitched ``delta`` rad further nose-up (positions and COM only)."""
+        kin = self.kin
+        if kin.is_planar:
+            kin.data.qpos[2] += delta
+        else:  # a rotation about the heading frame's y axis (about +y by -delta: nose-up), applied in the world frame
+            q = np.zeros(4)
+            mujoco.mju_mulQuat(q, np.array([math.cos(delta / 2), 0.0, -math.sin(delta / 2), 0.0]), kin.data.qpos[3:7])
+            kin.data.qpos[3:7] = q
+        mujoco.mj_kinematics(kin.model, kin.data)
+        mujoco.mj_comPos(kin.model, kin.data)
 
     def _pitch_priority(self, tau_axial: np.ndarray, tau_pitch: np.ndarray, axial: float,
                         state: dict[str, Any]) -> tuple[np.ndarray, float]:

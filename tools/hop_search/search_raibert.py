@@ -60,6 +60,13 @@ SPACE = {
     "tail_stance_tension": (-60.0, 60.0),
     "tail_swing_feedforward": (-0.1, 0.1),
     "placement_pitch_gain": (-0.3, 0.3),
+    "touchdown_pitch_prediction": (0.0, 1.0),
+    "swing_lead": (0.0, 0.04),
+    "liftoff_pitch_rate_speed": (-1.0, 2.0),
+    "touchdown_speed_matching": (0.0, 1.0),
+    "touchdown_descent_matching": (0.0, 0.8),
+    "matching_window": (0.02, 0.15),
+    "speed_integral_gain": (0.0, 0.02),
 }
 
 #: The flight joint PD that ``swing_scale`` multiplies (the cycle hopper's swing gains, cycle_hopper.py).
