@@ -155,29 +155,29 @@ class RaibertHopper(KangarooController):
 
     PHASES = ("flight", "stance", "launch")
 
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.1987,
-                 rest_length: float = 0.5249, damping: float = 137.8115, apex_height: float = 0.0525,
-                 energy_gain: float = 34.7923, energy_force_max: float = 337.1852, pitch_target: float | None = 0.5091,
-                 pitch_kp: float = 36.0865, pitch_kd: float = 9.7592, speed_gain: float = 0.0434,
-                 swing_kp=(91.3516, 60.901, 10.4173), swing_kd=(4.5676, 3.0451, 0.5129),
-                 touchdown_length: float = 0.4689, tail_kp: float = 4.0725, tail_kd: float = 0.133,
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.1887,
+                 rest_length: float = 0.5249, damping: float = 137.8115, apex_height: float = 0.0794,
+                 energy_gain: float = 41.0211, energy_force_max: float = 337.1852, pitch_target: float | None = 0.493,
+                 pitch_kp: float = 31.0661, pitch_kd: float = 10.5714, speed_gain: float = 0.0352,
+                 swing_kp=(96.8564, 64.5709, 11.045), swing_kd=(4.8428, 3.2285, 0.5438),
+                 touchdown_length: float = 0.4697, tail_kp: float = 2.6993, tail_kd: float = 0.133,
                  tail_cocontraction: float = 30.0, contact_along: float = 0.0258, touchdown_force: float = 20.0,
                  min_stance_time: float = 0.051, min_flight_time: float = 0.05,
                  swing_torque_limit=(30.0, 30.0, 8.0), launch_torques=(16.1, 32.2, 2.35),
                  launch_time: float = 0.1563, touchdown_foot_pitch: float = 0.0428, launch_pitch_gain: float = 0.3,
                  max_tension: float = 450.0, launch_force: float | None = 2.3759, touchdown_descending: bool = True,
-                 liftoff_extending: bool = True, axial_force_max: float | None = 3.3334,
+                 liftoff_extending: bool = True, axial_force_max: float | None = 3.3606,
                  force_priority: str | None = "pitch", liftoff_at_rest_length: bool = True,
-                 liftoff_pitch_rate: float = 0.8992, retraction_length: float | None = None,
+                 liftoff_pitch_rate: float = 0.809, retraction_length: float | None = None,
                  retraction_time: float = 0.0, speed_command_limit: float | None = 1.0,
                  tail_stance_tension: float = 0.0, tail_swing_feedforward: float = 0.0,
                  pitch_speed_gain: float = 0.0, pitch_speed_limit: float = 0.15,
-                 energy_measured_speed: bool = False, placement_pitch_gain: float = 0.0,
+                 energy_measured_speed: bool = True, placement_pitch_gain: float = 0.0,
                  touchdown_pitch_prediction: float = 0.0541, swing_lead: float = 0.0017,
-                 liftoff_pitch_rate_speed: float = 1.0284, touchdown_speed_matching: float = 0.0317,
+                 liftoff_pitch_rate_speed: float = 0.9435, touchdown_speed_matching: float = 0.0317,
                  touchdown_descent_matching: float = 0.0319, matching_window: float = 0.0753,
-                 decompression_after_bottom: bool = False, speed_integral_gain: float = 0.0053,
-                 speed_integral_limit: float = 0.005):
+                 decompression_after_bottom: bool = False, speed_integral_gain: float = 0.0085,
+                 speed_integral_limit: float = 0.0441):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)

@@ -66,7 +66,8 @@ SPACE = {
     "touchdown_speed_matching": (0.0, 1.0),
     "touchdown_descent_matching": (0.0, 0.8),
     "matching_window": (0.02, 0.15),
-    "speed_integral_gain": (0.0, 0.02),
+    "speed_integral_gain": (0.0, 0.03),
+    "speed_integral_limit": (0.0, 0.08),
 }
 
 #: The flight joint PD that ``swing_scale`` multiplies (the cycle hopper's swing gains, cycle_hopper.py).
