@@ -57,11 +57,13 @@ from .base import KangarooController
 class RaibertHopper(KangarooController):
     """Raibert hopper for KangarooHop (see the module docstring for the control law).
 
-    The defaults come from cross-entropy searches (tools/hop_search/search_raibert.py, runs g-k of
+    The defaults come from cross-entropy searches (tools/hop_search/search_raibert.py, runs g-k and p-r of
     tools/hop_search/README.md, each from the previous best, scored on time spent hopping and speed at 1.0 m/s,
-    search seeds 100-104) over 22 of these arguments, started from a hand-tuned crouched gait (touchdown at 0.46 m,
-    l0 0.54 m, pitch target 0.45); run k's best, rounded to 4 digits, with its negligible retraction (1 ms)
-    dropped. docs/baseline.md gives what they achieve.
+    search seeds 100-105) over these arguments, started from a hand-tuned crouched gait (touchdown at 0.46 m,
+    l0 0.54 m, pitch target 0.45): run k's best (0.63 m/s), then runs p-r with the speed options (lift-off pitch
+    rate growing with speed, integral foot placement, energy target on the measured speed; run q's
+    ``speed_integral_limit`` hand-set), run r's final mean rounded to 4 digits (0.75 m/s). docs/baseline.md gives
+    what they achieve.
 
     Args:
         env: a KangarooHop env (reads ``target_speed`` from the observation; other envs: ``target_speed`` arg).
@@ -136,7 +138,9 @@ class RaibertHopper(KangarooController):
             (to lead the PD's lag). 0 = off.
         liftoff_pitch_rate_speed: (rad/s per m/s) the decompression's pitch rate target is
             ``liftoff_pitch_rate + this v_x``: the stride, hence the flight's hip excursion and its nose-down
-            reaction, grows with the speed. 0 = off.
+            reaction, grows with the speed. 0 = off. ``liftoff_rate_touchdown_speed``: v_x is the speed latched at
+            the stance's touchdown instead of the current one (a stance that speeds up then asks for no more
+            pitch rate, hence no more forward push).
         touchdown_speed_matching, touchdown_descent_matching, matching_window: touchdown velocity matching: in
             the last ``matching_window`` s before the predicted touchdown the foot target moves relative to the
             COM at ``-(touchdown_speed_matching v_x, touchdown_descent_matching v_z,td)`` (it starts ahead of /
@@ -177,7 +181,7 @@ class RaibertHopper(KangarooController):
                  liftoff_pitch_rate_speed: float = 0.9435, touchdown_speed_matching: float = 0.0317,
                  touchdown_descent_matching: float = 0.0319, matching_window: float = 0.0753,
                  decompression_after_bottom: bool = False, speed_integral_gain: float = 0.0085,
-                 speed_integral_limit: float = 0.0441):
+                 speed_integral_limit: float = 0.0441, liftoff_rate_touchdown_speed: bool = False):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -232,6 +236,7 @@ class RaibertHopper(KangarooController):
         self.decompression_after_bottom = bool(decompression_after_bottom)
         self.speed_integral_gain = float(speed_integral_gain)
         self.speed_integral_limit = float(speed_integral_limit)
+        self.liftoff_rate_touchdown_speed = bool(liftoff_rate_touchdown_speed)
         self._has_target = "target_speed" in self.reader.layout
 
     def initial_state(self) -> dict[str, Any]:
@@ -272,6 +277,7 @@ class RaibertHopper(KangarooController):
         if state["phase"] == "flight":
             descending = com_vel[2] < 0.0 or not self.touchdown_descending
             if foot_force > self.touchdown_force and state["phase_time"] > self.min_flight_time and descending:
+                state["touchdown_speed"] = float(com_vel[0])
                 self._set_phase(state, "stance")
         else:
             # Lift-off only when the feet leave the ground: a swing command while they still touch would drag them.
@@ -330,7 +336,8 @@ class RaibertHopper(KangarooController):
                 # Decompression: servo the pitch rate to liftoff_pitch_rate (+ liftoff_pitch_rate_speed v: the
                 # stride, the flight's hip excursion and so its nose-down reaction grow with the speed), which the
                 # flight's leg swing undoes.
-                rate_target = self.liftoff_pitch_rate + self.liftoff_pitch_rate_speed * float(com_vel[0])
+                rate_speed = state.get("touchdown_speed", 0.0) if self.liftoff_rate_touchdown_speed else float(com_vel[0])
+                rate_target = self.liftoff_pitch_rate + self.liftoff_pitch_rate_speed * rate_speed
                 pitch_moment += self.pitch_kd * rate_target
             axial = self.stiffness * compression - self.damping * length_rate + u_energy
             axial = max(axial, 0.0)  # the ground only pushes

@@ -19,12 +19,13 @@ import numpy as np
 
 import kangaroo_gym  # noqa: F401
 from kangaroo_gym.controllers import RaibertHopper
+from tools.hop_search.search_raibert import to_kwargs
 
 
 def run(speed: float, seed: int, kwargs: dict, seconds: float) -> dict:
     env = gym.make("kangaroo_gym/KangarooHop-v0")
     base = env.unwrapped
-    c = RaibertHopper(env, **kwargs)
+    c = RaibertHopper(env, **to_kwargs(kwargs))  # SPACE names (swing_scale) or kwargs
     obs, info = env.reset(seed=seed, options={"target_speed": speed})
     state, x0, t, last_phase, t_phase, target = None, base.com_x, 0.0, None, 0.0, (np.nan, np.nan)
     print("    t  enter   prev_dur   vx     h     pitch  rate   foot_x  foot_z  tgt_x  tgt_z   hip   knee  tail0")
