@@ -140,7 +140,7 @@ class RaibertHopper(KangarooController):
             ``liftoff_pitch_rate + this v_x``: the stride, hence the flight's hip excursion and its nose-down
             reaction, grows with the speed. 0 = off. ``liftoff_rate_touchdown_speed``: v_x is the speed latched at
             the stance's touchdown instead of the current one (a stance that speeds up then asks for no more
-            pitch rate, hence no more forward push).
+            pitch rate, hence no more forward push). ``liftoff_rate_speed_cap``: that speed at most v*.
         touchdown_speed_matching, touchdown_descent_matching, matching_window: touchdown velocity matching: in
             the last ``matching_window`` s before the predicted touchdown the foot target moves relative to the
             COM at ``-(touchdown_speed_matching v_x, touchdown_descent_matching v_z,td)`` (it starts ahead of /
@@ -181,7 +181,8 @@ class RaibertHopper(KangarooController):
                  liftoff_pitch_rate_speed: float = 0.9435, touchdown_speed_matching: float = 0.0317,
                  touchdown_descent_matching: float = 0.0319, matching_window: float = 0.0753,
                  decompression_after_bottom: bool = False, speed_integral_gain: float = 0.0085,
-                 speed_integral_limit: float = 0.0441, liftoff_rate_touchdown_speed: bool = False):
+                 speed_integral_limit: float = 0.0441, liftoff_rate_touchdown_speed: bool = False,
+                 liftoff_rate_speed_cap: bool = False):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -237,6 +238,7 @@ class RaibertHopper(KangarooController):
         self.speed_integral_gain = float(speed_integral_gain)
         self.speed_integral_limit = float(speed_integral_limit)
         self.liftoff_rate_touchdown_speed = bool(liftoff_rate_touchdown_speed)
+        self.liftoff_rate_speed_cap = bool(liftoff_rate_speed_cap)
         self._has_target = "target_speed" in self.reader.layout
 
     def initial_state(self) -> dict[str, Any]:
@@ -337,6 +339,8 @@ class RaibertHopper(KangarooController):
                 # stride, the flight's hip excursion and so its nose-down reaction grow with the speed), which the
                 # flight's leg swing undoes.
                 rate_speed = state.get("touchdown_speed", 0.0) if self.liftoff_rate_touchdown_speed else float(com_vel[0])
+                if self.liftoff_rate_speed_cap:
+                    rate_speed = min(rate_speed, v_target)  # faster than v*: no more pitch rate, no more push
                 rate_target = self.liftoff_pitch_rate + self.liftoff_pitch_rate_speed * rate_speed
                 pitch_moment += self.pitch_kd * rate_target
             axial = self.stiffness * compression - self.damping * length_rate + u_energy
