@@ -155,6 +155,18 @@ class RaibertHopper(KangarooController):
             brakes more than a symmetric one (the landing impact, 5-6 body weights with the foot ahead, against
             2 in the push with it behind), so the proportional term alone settles well below v* (0.73 against
             1.0 m/s), and a larger k_v makes the gait fall. 0 = off.
+        overspeed_placement_gain, overspeed_speed: (s, m/s) a one-sided placement gain: x_f += gain
+            max(v_x - min(overspeed_speed, v*), 0), against the runaway of the faster settings (stances that keep
+            speeding up past v* until the feet lift off far behind and meet the floor mid-swing). 0 = off.
+        stance_push_impulse_max: (N s) the forward impulse of the stance pitch servo's force (its horizontal
+            component, ``M / l`` along e_perp) is summed over each stance; once it reaches this, nose-up (forward
+            pushing) pitch moments are dropped for the rest of the stance. None = off.
+        placement_offset: (m) constant added to x_f (with ``speed_command_limit`` at the gait's own speed, a
+            larger ``speed_gain`` about that speed instead of the saturated integral term's constant offset).
+        apex_height_speed, touchdown_length_speed, speed_reference: (s^2 = m per m/s, m per m/s, m/s) the apex
+            height target grows by ``apex_height_speed max(v_x - speed_reference, 0)`` (a longer flight for the
+            swing when faster), the touchdown length by ``touchdown_length_speed (v_x - speed_reference)`` (at
+            most 0.98 l0). 0 = off.
     """
 
     PHASES = ("flight", "stance", "launch")
@@ -165,7 +177,7 @@ class RaibertHopper(KangarooController):
                  pitch_kp: float = 31.0661, pitch_kd: float = 10.5714, speed_gain: float = 0.0352,
                  swing_kp=(96.8564, 64.5709, 11.045), swing_kd=(4.8428, 3.2285, 0.5438),
                  touchdown_length: float = 0.4697, tail_kp: float = 2.6993, tail_kd: float = 0.133,
-                 tail_cocontraction: float = 30.0, contact_along: float = 0.0258, touchdown_force: float = 20.0,
+                 tail_cocontraction: float = 90.0, contact_along: float = 0.0258, touchdown_force: float = 20.0,
                  min_stance_time: float = 0.051, min_flight_time: float = 0.05,
                  swing_torque_limit=(30.0, 30.0, 8.0), launch_torques=(16.1, 32.2, 2.35),
                  launch_time: float = 0.1563, touchdown_foot_pitch: float = 0.0428, launch_pitch_gain: float = 0.3,
@@ -180,9 +192,12 @@ class RaibertHopper(KangarooController):
                  touchdown_pitch_prediction: float = 0.0541, swing_lead: float = 0.0017,
                  liftoff_pitch_rate_speed: float = 0.9435, touchdown_speed_matching: float = 0.0317,
                  touchdown_descent_matching: float = 0.0319, matching_window: float = 0.0753,
-                 decompression_after_bottom: bool = False, speed_integral_gain: float = 0.0085,
-                 speed_integral_limit: float = 0.0441, liftoff_rate_touchdown_speed: bool = False,
-                 liftoff_rate_speed_cap: bool = False):
+                 decompression_after_bottom: bool = False, speed_integral_gain: float = 0.012,
+                 speed_integral_limit: float = 0.06, liftoff_rate_touchdown_speed: bool = False,
+                 liftoff_rate_speed_cap: bool = False, overspeed_placement_gain: float = 0.0,
+                 overspeed_speed: float = 0.8, stance_push_impulse_max: float | None = None,
+                 placement_offset: float = 0.0, apex_height_speed: float = 0.0,
+                 touchdown_length_speed: float = -0.03, speed_reference: float = 0.75):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -239,6 +254,13 @@ class RaibertHopper(KangarooController):
         self.speed_integral_limit = float(speed_integral_limit)
         self.liftoff_rate_touchdown_speed = bool(liftoff_rate_touchdown_speed)
         self.liftoff_rate_speed_cap = bool(liftoff_rate_speed_cap)
+        self.overspeed_placement_gain = float(overspeed_placement_gain)
+        self.overspeed_speed = float(overspeed_speed)
+        self.placement_offset = float(placement_offset)
+        self.apex_height_speed = float(apex_height_speed)
+        self.touchdown_length_speed = float(touchdown_length_speed)
+        self.speed_reference = float(speed_reference)
+        self.stance_push_impulse_max = None if stance_push_impulse_max is None else float(stance_push_impulse_max)
         self._has_target = "target_speed" in self.reader.layout
 
     def initial_state(self) -> dict[str, Any]:
@@ -323,7 +345,8 @@ class RaibertHopper(KangarooController):
             energy = (0.5 * self.mass * float(com_vel @ com_vel) + self.mass * self.gravity * com[2]
                       + 0.5 * self.stiffness * compression * compression)
             v_energy = float(com_vel[0]) if self.energy_measured_speed else v_target
-            energy_target = (self.mass * self.gravity * (self.rest_length + self.apex_height)
+            apex = self.apex_height + self.apex_height_speed * max(float(com_vel[0]) - self.speed_reference, 0.0)
+            energy_target = (self.mass * self.gravity * (self.rest_length + apex)
                              + 0.5 * self.mass * v_energy * v_energy)
             state["energy"] = energy
             u_energy = 0.0
@@ -348,6 +371,15 @@ class RaibertHopper(KangarooController):
             if self.axial_force_max is not None:
                 axial = min(axial, self.axial_force_max * self.mass * self.gravity)
             e_perp = np.array([e[2], 0.0, -e[0]])  # e turned by -90 deg about y: a force along it pitches nose-up
+            if self.stance_push_impulse_max is not None and state["hops"] > 0:
+                # Budget of the forward impulse of the pitch servo's force in one stance: once spent, no more
+                # forward push (the runaway of the faster settings, tools/hop_search/README.md).
+                push = state.get("push_impulse", 0.0)
+                force_x = pitch_moment / max(length, 0.2) * e_perp[0]
+                if force_x > 0.0 and push >= self.stance_push_impulse_max:
+                    pitch_moment = 0.0
+                    force_x = 0.0
+                state["push_impulse"] = push + max(force_x, 0.0) * self.dt
             jacobians = [kin.point_jacobian(s, points[s]) for s in range(2)]
             tau_axial, tau_pitch = np.zeros(6), np.zeros(6)
             for s in range(2):
@@ -361,14 +393,21 @@ class RaibertHopper(KangarooController):
             state["axial"], state["u_energy"], state["energy_target"] = axial, u_energy, energy_target
         else:
             if state["phase_time"] == 0.0:
-                state["swing_target"], state["compressed"] = None, False
+                state["swing_target"], state["compressed"], state["push_impulse"] = None, False, 0.0
             v = float(com_vel[0])
             x_f = v * state["stance_time"] / 2.0 + self.speed_gain * (v - v_target) + state["placement_integral"]
+            x_f += self.placement_offset
             # A nose-down torso at touchdown is pitched back up in stance by pushing the feet backwards, which speeds
             # the robot up: place the feet further ahead for it.
             x_f += self.placement_pitch_gain * (self.pitch_target - pitch)
+            if self.overspeed_placement_gain:
+                # One-sided placement gain against the stance speed runaway (tools/hop_search/README.md).
+                x_f += self.overspeed_placement_gain * max(v - min(self.overspeed_speed, v_target), 0.0)
             x_f = float(np.clip(x_f, -0.6 * self.rest_length, 0.6 * self.rest_length))
             leg_target = self.touchdown_length
+            if self.touchdown_length_speed:
+                leg_target += self.touchdown_length_speed * (v - self.speed_reference)
+                leg_target = min(leg_target, 0.98 * self.rest_length)
             if self.retraction_length is not None and state["phase_time"] < self.retraction_time:
                 leg_target = self.retraction_length  # a short leg swings with less reaction on the torso pitch
             z_f = -math.sqrt(max(leg_target ** 2 - x_f ** 2, 0.01))
