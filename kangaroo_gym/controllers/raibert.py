@@ -62,8 +62,10 @@ class RaibertHopper(KangarooController):
     search seeds 100-105) over these arguments, started from a hand-tuned crouched gait (touchdown at 0.46 m,
     l0 0.54 m, pitch target 0.45): run k's best (0.63 m/s), then runs p-r with the speed options (lift-off pitch
     rate growing with speed, integral foot placement, energy target on the measured speed; run q's
-    ``speed_integral_limit`` hand-set), run r's final mean rounded to 4 digits (0.75 m/s). docs/baseline.md gives
-    what they achieve.
+    ``speed_integral_limit`` hand-set), run r's final mean rounded to 4 digits (0.75 m/s); then hand probes
+    (tools/hop_search/README.md, "Faster again"): a stronger, wider integral term (0.012 / 0.06 m instead of
+    0.0085 / 0.044 m) made safe by ``tail_cocontraction`` 90 N (was 30) and ``touchdown_length_speed`` -0.03
+    (0.80 m/s). docs/baseline.md gives what they achieve.
 
     Args:
         env: a KangarooHop env (reads ``target_speed`` from the observation; other envs: ``target_speed`` arg).
