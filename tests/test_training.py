@@ -171,6 +171,11 @@ def test_a_model_trained_through_an_env_wrapper_is_published_and_evaluated_insid
     assert run_label(run_config(dest / "final_model.zip")) == "ppo-jointtorqueaction"
     assert dest == tmp_path / "results" / "ppo-jointtorqueaction" / "KangarooJump-v0" / "seed4"
     assert run_label({"algo": "sac", "hyperparams": {}}) == "sac"
+    assert run_label({"algo": "sac", "hyperparams": {}, "env_kwargs": {}}) == "sac"
+    # a run trained on another reward gets its own entry, never pooled with the default-reward runs
+    assert run_label({"algo": "ppo", "hyperparams": {}, "env_kwargs": {"impact_cost_weight": 4.0,
+                                                                      "hold_time": 0.5}}) == \
+        "ppo-hold_time0.5-impact_cost_weight4.0"
     wrapped = wrap_for_model(gym.make(JUMP), dest / "final_model.zip")
     assert isinstance(wrapped, JointTorqueAction) and wrapped.action_space == model.action_space
     # a model trained on the bare env is not wrapped

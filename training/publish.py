@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import re
 import shutil
 import sys
 from pathlib import Path
@@ -43,13 +44,18 @@ def run_state(run_dir: Path) -> str:
 
 def run_label(config: dict) -> str:
     """The leaderboard entry a run belongs to: its algorithm, plus the env wrappers it was trained through, lower
-    case and joined by ``-`` (``sac``; ``sac-jointtorqueaction`` for ``env_wrapper:...JointTorqueAction``), so that
-    runs on another action space are never pooled with the others."""
+    case and joined by ``-`` (``sac``; ``sac-jointtorqueaction`` for ``env_wrapper:...JointTorqueAction``), plus
+    every env keyword argument it was trained with as ``-{name}{value}`` (``ppo-impact_cost_weight4.0`` for
+    ``--env-kwargs impact_cost_weight:4.0``), so that runs on another action space or another reward are never
+    pooled with the others. (The leaderboard evaluates every run on the default task: a reward keyword changes
+    what the policy was trained on, not what it is scored on.)"""
     label = str(config["algo"])
     spec = (config.get("hyperparams") or {}).get("env_wrapper")
     for item in (spec if isinstance(spec, list) else [spec] if spec else []):
         name = next(iter(item)) if isinstance(item, dict) else item
         label += "-" + str(name).replace(":", ".").split(".")[-1].lower()
+    for key, value in sorted((config.get("env_kwargs") or {}).items()):
+        label += "-" + re.sub(r"[^A-Za-z0-9_.]+", "_", f"{key}{value}").strip("_")
     return label
 
 
