@@ -9,6 +9,14 @@ When ``tau`` cannot be produced within the bounds, no backend returns a usable a
 backends leave a meaningless x behind), so the allocator checks every answer itself and falls back to the bounded
 least-squares problem ``min ||G^T f + tau||^2 + eps ||f||^2, f_min <= f <= f_max``, which always has one, and says
 so in ``Allocation.feasible``. It never returns a tension outside the bounds.
+
+Optionally (``reference``, off by default) the objective becomes ``||f - f_ref||^2``: the tensions closest to a
+reference tension that produce ``tau``. Why it exists: for wires that positively span joint space (a strictly
+positive null vector n of G^T) the paper's min-norm QP leaves at least one wire on its lower bound at every instant
+(KKT: with no bound active, f = G lambda, so n.f = 0, impossible for f > 0), so "every wire contributing" is out of
+its reach whatever the routing; with a reference above the lower bound, f - f_ref = G lambda gives n.f = n.f_ref > 0
+and every wire can stay clear of its bound. The reference shifts the co-contraction, not the torque: tau is met
+exactly in both cases.
 """
 
 from __future__ import annotations
@@ -38,10 +46,13 @@ class TensionAllocator:
         solver: qpsolvers backend name (``qpsolvers.available_solvers``); daqp by default.
         tolerance: largest torque residual (N m) for an answer to count as exact.
         regularization: the eps of the least-squares fallback, which makes its answer unique.
+        reference: None (the paper's ``min ||f||^2``) or a reference tension f_ref (N, scalar or (n_wires,), within
+            the bounds): minimize ``||f - f_ref||^2`` instead (see the module docstring).
     """
 
     def __init__(self, n_wires: int, f_min: float | np.ndarray = 0.0, f_max: float | np.ndarray = 500.0,
-                 solver: str = "daqp", tolerance: float = 1e-6, regularization: float = 1e-8):
+                 solver: str = "daqp", tolerance: float = 1e-6, regularization: float = 1e-8,
+                 reference: float | np.ndarray | None = None):
         if solver not in qpsolvers.available_solvers:
             raise ValueError(f"unknown or uninstalled QP solver {solver!r}; available: {qpsolvers.available_solvers}")
         self.n_wires = int(n_wires)
@@ -54,8 +65,20 @@ class TensionAllocator:
         self.solver = solver
         self.tolerance = float(tolerance)
         self.regularization = float(regularization)
+        if reference is None:
+            self.reference = None
+        else:
+            ref = np.asarray(reference, dtype=float)
+            if ref.ndim > 1 or (ref.ndim == 1 and ref.shape != (self.n_wires,)):
+                raise ValueError(f"reference must be a scalar or have shape ({self.n_wires},), got {ref.shape}")
+            self.reference = np.broadcast_to(ref, (self.n_wires,)).copy()
+            if not np.all(np.isfinite(self.reference)):
+                raise ValueError("reference tension must be finite (got NaN or inf)")
+            if np.any(self.reference < self.f_min) or np.any(self.reference > self.f_max):
+                raise ValueError(f"reference tension {self.reference} must lie within [f_min, f_max]")
         self._eye = np.eye(self.n_wires)
-        self._zeros = np.zeros(self.n_wires)
+        # q of qpsolvers' 1/2 x'Px + q'x: 0 for min ||f||^2, -f_ref for min ||f - f_ref||^2
+        self._q = np.zeros(self.n_wires) if self.reference is None else -self.reference
         self._problems: dict[int, qpsolvers.Problem] = {}
 
     def solve(self, G: np.ndarray, tau: np.ndarray) -> Allocation:
@@ -76,7 +99,7 @@ class TensionAllocator:
         problem = self._problems.get(tau.shape[0])
         if problem is None:
             problem = self._problems[tau.shape[0]] = qpsolvers.Problem(
-                self._eye, self._zeros, A=np.zeros((tau.shape[0], self.n_wires)), b=np.zeros(tau.shape[0]),
+                self._eye, self._q, A=np.zeros((tau.shape[0], self.n_wires)), b=np.zeros(tau.shape[0]),
                 lb=self.f_min, ub=self.f_max)
         A = problem.A
         np.negative(G.T, out=A)
@@ -97,7 +120,8 @@ class TensionAllocator:
 
     def _least_squares(self, A: np.ndarray, tau: np.ndarray) -> Allocation:
         P = A.T @ A + self.regularization * self._eye
-        f = qpsolvers.solve_qp(P, -A.T @ tau, lb=self.f_min, ub=self.f_max, solver=self.solver)
+        q = -A.T @ tau + self.regularization * self._q  # eps ||f||^2 or eps ||f - f_ref||^2
+        f = qpsolvers.solve_qp(P, q, lb=self.f_min, ub=self.f_max, solver=self.solver)
         if f is None:  # cannot happen for a strictly convex box QP; never return out-of-bounds values anyway
             f = np.clip(np.linalg.lstsq(A, tau, rcond=None)[0], self.f_min, self.f_max)
         f = np.clip(f, self.f_min, self.f_max)

@@ -26,8 +26,9 @@ def test_paper_jump_torques_are_feasible_under_the_145N_cap(leg_G):
     assert np.all(alloc.tensions <= 145.0) and np.all(alloc.tensions >= 0.0)
 
 
-def _closed_form(G, tau, f_min, f_max):
-    """Independent reference: 3 equalities, 4 unknowns -> f = f_p + a n over the 1-D null space, a clamped."""
+def _closed_form(G, tau, f_min, f_max, f_ref=0.0):
+    """Independent reference: 3 equalities, 4 unknowns -> f = f_p + a n over the 1-D null space, a clamped
+    (a minimizes ||f - f_ref||^2; f_ref = 0: the minimum-norm answer)."""
     A = -G.T
     f_p = np.linalg.pinv(A) @ tau
     n = np.linalg.svd(A)[2][-1]
@@ -39,7 +40,7 @@ def _closed_form(G, tau, f_min, f_max):
         lo, hi = max(lo, a), min(hi, b)
     if lo > hi:
         return None
-    return f_p + np.clip(-(f_p @ n) / (n @ n), lo, hi) * n
+    return f_p + np.clip(-((f_p - f_ref) @ n) / (n @ n), lo, hi) * n
 
 
 def test_solution_is_the_minimum_norm_one(leg_G):
@@ -61,6 +62,28 @@ def test_positive_spanning_leaves_one_wire_at_its_lower_bound(leg_G):
     """With a strictly positive null vector n, f* is orthogonal to n when unconstrained, so one f_i must be at 0."""
     alloc = TensionAllocator(4, 0.0, 500.0).solve(leg_G, np.array([5.0, 10.0, 1.0]))
     assert alloc.feasible and alloc.tensions.min() == pytest.approx(0.0, abs=1e-6)
+
+
+def test_a_reference_tension_keeps_every_wire_off_its_bound_and_the_torque_exact(leg_G):
+    """The option for "every wire contributing": min ||f - f_ref||^2 gives the closest answer to f_ref (checked in
+    closed form), the same torque, and no wire on the lower bound where the min-norm QP leaves one there."""
+    tau = np.array([9.6, 19.2, 1.4])  # [P] §VI-A
+    plain = TensionAllocator(4, 10.0, 145.0).solve(leg_G, tau)
+    assert plain.tensions.min() == pytest.approx(10.0, abs=1e-6)  # the theorem: one wire on its bound
+    ref = TensionAllocator(4, 10.0, 145.0, reference=80.0).solve(leg_G, tau)
+    assert ref.feasible
+    np.testing.assert_allclose(-leg_G.T @ ref.tensions, tau, atol=1e-6)
+    np.testing.assert_allclose(ref.tensions, _closed_form(leg_G, tau, 10.0, 145.0, 80.0), atol=1e-5)
+    assert ref.tensions.min() > 10.0 + 1.0
+    assert np.all(ref.tensions <= 145.0)
+    # reference=0 with f_min=0 is the paper's QP
+    rng = np.random.default_rng(3)
+    for tau in rng.uniform(-10.0, 10.0, (10, 3)):
+        a, b = TensionAllocator(4).solve(leg_G, tau), TensionAllocator(4, reference=0.0).solve(leg_G, tau)
+        np.testing.assert_allclose(a.tensions, b.tensions, atol=1e-6)
+    # the fallback keeps the bounds with a reference too
+    far = TensionAllocator(4, 10.0, 145.0, reference=40.0).solve(leg_G, np.array([60.0, 80.0, 30.0]))
+    assert not far.feasible and np.all(far.tensions >= 10.0) and np.all(far.tensions <= 145.0)
 
 
 def test_unreachable_torque_returns_bounded_least_squares_and_says_so(leg_G):
@@ -121,6 +144,12 @@ def test_bad_configuration_raises():
         TensionAllocator(4, 200.0, 100.0)
     with pytest.raises(ValueError, match="QP solver"):
         TensionAllocator(4, solver="no-such-solver")
+    with pytest.raises(ValueError, match="reference tension .* within"):
+        TensionAllocator(4, 10.0, 145.0, reference=5.0)
+    with pytest.raises(ValueError, match="reference must be a scalar or have shape"):
+        TensionAllocator(4, reference=[1.0, 2.0])
+    with pytest.raises(ValueError, match="reference tension must be finite"):
+        TensionAllocator(4, reference=float("nan"))
 
 
 def test_answers_do_not_share_memory_with_the_reused_problem():

@@ -38,6 +38,17 @@ def test_single_jump_lands_near_the_paper(single_jump):
     assert len(res["wires_above_pretension"]) == 6
 
 
+def test_single_jump_with_a_reference_tension_has_all_four_leg_wires_contributing(single_jump):
+    """The owner's option for issue 2 (not the paper's QP): min ||f - f_ref||^2 lifts the flexor off its bound
+    while the jump stays the paper's (same joint torques: hip rise within 5 mm of the min-norm replica)."""
+    res = run_single_jump(SingleJumpConfig(qp_reference=60.0))["result"]
+    assert res["all_leg_wires_contribute"] is True
+    assert len(res["wires_above_pretension"]) == 8
+    assert max(res["peak_tension_N"].values()) <= 145.0 + 1e-6
+    assert abs(res["hip_rise_m"] - single_jump["result"]["hip_rise_m"]) < 0.005
+    assert 0.01 <= res["sole_lift_m"] <= 0.05
+
+
 def test_single_jump_is_symmetric_and_returns_to_pretension(single_jump):
     s = single_jump["series"]
     np.testing.assert_allclose(s["commanded"][:, :4], s["commanded"][:, 4:8], atol=1e-6)

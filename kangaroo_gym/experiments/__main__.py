@@ -26,6 +26,9 @@ def _parser() -> argparse.ArgumentParser:
     sj.add_argument("--torques", type=float, nargs=3, default=(9.6, 19.2, 1.4), metavar=("HIP", "KNEE", "ANKLE"),
                     help="constant extension torques per leg, N m (paper: 9.6 19.2 1.4)")
     sj.add_argument("--command-delay", type=float, default=0.0, help="transport delay of the commands, s")
+    sj.add_argument("--reference-tension", type=float, default=None, metavar="N",
+                    help="QP objective ||f - f_ref||^2 with this f_ref (N) instead of the paper's ||f||^2: keeps "
+                         "every wire off its lower bound (not the paper's QP; see kangaroo_gym/allocation.py)")
     sj.add_argument("--variant", choices=("planar", "3d"), default="planar")
     sj.add_argument("--no-video", action="store_true", help="skip the MP4 video")
     tb = sub.add_parser("tail-bend", help="tail with constant and anti-phase sinusoidal tensions ([P] §VI-B)")
@@ -50,6 +53,7 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         cfg = SingleJumpConfig(variant=args.variant, torques=tuple(args.torques), max_tension=args.max_tension,
                                push_duration=args.duration, command_delay=args.command_delay,
+                               qp_reference=args.reference_tension,
                                record_video=not (args.json or args.no_video))
         run = run_single_jump(cfg)
         res = run["result"]

@@ -38,6 +38,9 @@ class SingleJumpConfig:
     # leaves one wire at its lower bound (at 0 that wire would go slack mid-push). Hip rise and sole lift differ by
     # under 2 mm between the two choices.
     qp_min_tension: float = PRETENSION
+    # None: the paper's objective min ||f||^2. A tension (N): min ||f - f_ref||^2 instead, which can keep every wire
+    # above its lower bound (allocation.py explains why min ||f||^2 cannot); not the paper's QP, off by default.
+    qp_reference: float | None = None
     settle_time: float = 1.0  # s hanging at pretension before the push (the robot sinks into its belts)
     after_time: float = 1.2  # s recorded after the push
     control_rate: float = 500.0  # Hz at which the QP is re-solved (PROPOSED: a driver-side loop)
@@ -66,7 +69,7 @@ def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
     phys.reset("home")
     dt = phys.timestep
     substeps = max(1, int(round(1.0 / (cfg.control_rate * dt))))
-    allocator = TensionAllocator(len(LEG_WIRES), cfg.qp_min_tension, cfg.max_tension)
+    allocator = TensionAllocator(len(LEG_WIRES), cfg.qp_min_tension, cfg.max_tension, reference=cfg.qp_reference)
     tau = np.asarray(cfg.torques, dtype=float)
     wire_ids = {side: [WIRE_NAMES.index(f"{side}_{w}") for w in LEG_WIRES] for side in SIDES}
     joint_cols = {side: list(range(3 * k, 3 * k + 3)) for k, side in enumerate(SIDES)}  # LEG_JOINT_NAMES order
@@ -132,6 +135,7 @@ def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
         "max_tension_N": cfg.max_tension,
         "push_duration_s": cfg.push_duration,
         "command_delay_s": cfg.command_delay,
+        "qp_reference_tension_N": cfg.qp_reference,
         "hip_rise_m": float(s["hip_z"][after].max() - hip0),
         "sole_lift_m": float(max(0.0, s["sole_z"][after].max() - sole0)),
         "apex_time_s": float(t[after][np.argmax(s["hip_z"][after])] - t_push0),
