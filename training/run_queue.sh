@@ -24,5 +24,6 @@ while true; do
   # shellcheck disable=SC2086
   "$python" -m training.train --algo "$algo" --env "kangaroo_gym/$env" --seed "$seed" --no-progress-bar --verbose 0 \
     $extra > "$log" 2>&1
-  echo "$(date -u +%FT%TZ) end $line rc=$?" >> runs/queue.log
+  rc=$?  # before the $(date) below, which would reset $?
+  echo "$(date -u +%FT%TZ) end $line rc=$rc" >> runs/queue.log
 done
