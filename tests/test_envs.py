@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import kangaroo_gym.envs  # noqa: F401  (registers the ids even where `import kangaroo_gym` resolves oddly)
-from kangaroo_gym.envs import ENV_IDS, JointTorqueAction
+from kangaroo_gym.envs import ENV_IDS, ActionFilter, JointTorqueAction
 from kangaroo_gym.physics import KangarooPhysics
 from kangaroo_gym.robot import WIRE_NAMES
 
@@ -591,6 +591,65 @@ def test_joint_torque_wrapper_normalized_passes_check_env():
         check_env(env, skip_render_check=True)
     assert not [w for w in caught if not any(a in str(w.message) for a in ALLOWED_WARNINGS)
                 and "different from the unwrapped" not in str(w.message)]
+
+
+# -- the action filter --------------------------------------------------------------------------------------------
+
+def test_action_filter_is_a_first_order_lag_seen_in_the_observation():
+    env = ActionFilter(make_planar_hop(reset_noise_scale=0.0), time_constant=0.03)
+    base = env.unwrapped
+    alpha = base.dt / (0.03 + base.dt)
+    assert env.alpha == pytest.approx(alpha)
+    obs, info = env.reset(seed=0)
+    prev = base.obs_index("previous_action")
+    np.testing.assert_allclose(obs[prev], -1.0)  # every wire at min_tension
+    for k in range(1, 6):
+        obs, *_, info = env.step(np.ones(10, np.float32) * 5.0)  # clipped to +1 before filtering
+        expected = 1.0 - 2.0 * (1.0 - alpha) ** k
+        np.testing.assert_allclose(info["filtered_action"], expected, rtol=1e-6)
+        # the filter state is the env's previous action, in the observation: the task stays Markov
+        np.testing.assert_allclose(obs[prev], expected, rtol=1e-5)
+    env.reset(seed=1)  # the state starts over
+    *_, info = env.step(np.zeros(10, np.float32))
+    np.testing.assert_allclose(info["filtered_action"], -1.0 + alpha, rtol=1e-6)
+    # time_constant 0 passes the action through
+    direct = ActionFilter(make_planar_hop(reset_noise_scale=0.0), time_constant=0.0)
+    direct.reset(seed=0)
+    a = np.linspace(-1, 1, 10).astype(np.float32)
+    obs, *_ = direct.step(a)
+    np.testing.assert_allclose(obs[prev], a, atol=1e-7)
+
+
+def test_action_filter_takes_the_chatter_out_of_the_wire_tensions():
+    """A bang-bang command (all wires +-1 every other step): the tensions the wires feel swing far less."""
+    def swing(env):
+        env.reset(seed=0)
+        tension = []
+        for k in range(60):
+            *_, info = env.step(np.full(10, 1.0 if k % 2 else -1.0, np.float32))
+            tension.append(np.asarray(info["wire_tension"], float))
+        return np.abs(np.diff(np.array(tension)[20:], axis=0)).mean()
+
+    raw = swing(make_planar_hop(reset_noise_scale=0.0))
+    filtered = swing(ActionFilter(make_planar_hop(reset_noise_scale=0.0), time_constant=0.03))
+    assert filtered < 0.2 * raw  # 479 N -> 70 N per step measured (alpha 0.25: a +-0.14 swing of the command)
+
+
+def test_action_filter_rejects_bad_input_and_wrong_envs():
+    env = ActionFilter(make_planar_hop(reset_noise_scale=0.0))
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="NaN"):
+        env.step(np.full(10, np.nan))
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(9))
+    with pytest.raises(ValueError, match="time_constant"):
+        ActionFilter(make_planar_hop(), time_constant=-0.1)
+    with pytest.raises(TypeError, match="wire tensions"):
+        ActionFilter(JointTorqueAction(make_planar_hop()))  # filter inside the torque wrapper instead
+    inner = JointTorqueAction(ActionFilter(make_planar_hop(reset_noise_scale=0.0)))
+    inner.reset(seed=0)
+    *_, info = inner.step(np.zeros(8, np.float32))
+    assert "filtered_action" in info and info["qp_feasible"]
 
 
 # -- rendering ----------------------------------------------------------------------------------------------------

@@ -114,3 +114,63 @@ class JointTorqueAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
         info["qp_feasible"] = feasible
         info["qp_residual"] = residual
         return obs, reward, terminated, truncated, info
+
+
+class ActionFilter(gym.Wrapper, gym.utils.RecordConstructorArgs):
+    """First-order low-pass filter on the action: ``y_t = y_{t-1} + alpha (a_t - y_{t-1})``, then ``y_t`` goes to
+    the env, with ``alpha = dt / (time_constant + dt)`` (dt: the env's control period).
+
+    Why: learned tension policies chatter. Measured on KangarooTailSit-v0 (episode seed 0): PPO's tensions change by
+    50-180 N from one 10 ms step to the next on average (per wire), the scripted sit by 2-6 N; the chatter hits the
+    floor through the feet and the tail (15-17 steps above 300 N against the scripted sit's 4) and never lets the
+    robot be still, which TailSit's and Jump's success need. The filter takes the fast part out of the command,
+    as a smoothing stage in the robot's driver would. It keeps the task Markov: the filter state ``y_{t-1}`` is the
+    env's previous action, which is in the observation (``previous_action``).
+
+    It filters the wire tensions themselves: the action space is the kangaroo env's (``Box(-1, 1, (10,))``);
+    out-of-range values are clipped before filtering, NaN, inf or a wrong shape raise ``ValueError``. At reset the
+    state is the env's starting action, every wire at ``min_tension`` (-1). (With ``JointTorqueAction``, put the
+    filter inside it: ``JointTorqueAction(ActionFilter(env))`` filters the tensions the QP chose.)
+
+    Args:
+        env: a kangaroo env, or a wrapper of one that keeps its action space.
+        time_constant: filter time constant (s), >= 0; 0 passes the action through. Default 0.03 s (alpha 0.25
+            at 100 Hz): a 3 dB bandwidth of 5 Hz, above the 2-3 Hz of a hop or a sit-down, below the chatter.
+
+    info adds ``filtered_action`` (the action sent to the env).
+    """
+
+    def __init__(self, env: gym.Env, time_constant: float = 0.03):
+        gym.utils.RecordConstructorArgs.__init__(self, time_constant=time_constant)
+        gym.Wrapper.__init__(self, env)
+        base = env.unwrapped
+        if not isinstance(base, KangarooEnv) or env.action_space != base.action_space:
+            raise TypeError("ActionFilter filters the wire tensions: it needs a kangaroo env (or a wrapper keeping "
+                            f"its action space {getattr(base, 'action_space', None)}), got {env.action_space}")
+        tc = float(time_constant)
+        if not np.isfinite(tc) or tc < 0.0:
+            raise ValueError(f"time_constant must be a finite number >= 0 (s), got {time_constant!r}")
+        dt = base.dt
+        self.time_constant = tc
+        self.alpha = dt / (tc + dt)
+        self._low = env.action_space.low.astype(np.float64)
+        self._high = env.action_space.high.astype(np.float64)
+        self._state = self._low.copy()
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        self._state[:] = self._low  # the kangaroo envs start with every wire at min_tension
+        info["filtered_action"] = self._state.copy()
+        return obs, info
+
+    def step(self, action) -> tuple[Any, float, bool, bool, dict[str, Any]]:
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != self._state.shape:
+            raise ValueError(f"action must have shape {self._state.shape}, got {a.shape}")
+        if not np.isfinite(a).all():
+            raise ValueError(f"action contains NaN or inf at index {np.flatnonzero(~np.isfinite(a)).tolist()}")
+        a = np.clip(a, self._low, self._high)
+        self._state += self.alpha * (a - self._state)
+        obs, reward, terminated, truncated, info = self.env.step(self._state.astype(self.env.action_space.dtype))
+        info["filtered_action"] = self._state.copy()
+        return obs, reward, terminated, truncated, info
