@@ -257,6 +257,17 @@ def summary(hops: list[dict], after: float = 1.0) -> dict:
     return s
 
 
+def rounded(x, digits: int = 4):
+    """``x`` (nested dicts / lists of floats) with the floats rounded, for a compact JSON file."""
+    if isinstance(x, float):
+        return round(x, digits) if math.isfinite(x) else None
+    if isinstance(x, dict):
+        return {k: rounded(v, digits) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [rounded(v, digits) for v in x]
+    return x
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--policy", default="results/sac/KangarooHop-v0/best/final_model.zip")
@@ -286,7 +297,7 @@ def main() -> None:
     for k, v in s.items():
         print(f"  {k:20s} {np.round(v, 3).tolist() if isinstance(v, list) else v if isinstance(v, dict) else round(v, 3)}")
     if a.json:
-        Path(a.json).write_text(json.dumps(dict(hops=all_hops, summary=s), indent=1))
+        Path(a.json).write_text(json.dumps(rounded(dict(hops=all_hops, summary=s))))
 
 
 if __name__ == "__main__":
