@@ -56,6 +56,7 @@ SPACE = {
     "launch_time": (0.08, 0.18),
     "speed_integral_gain": (0.0, 0.03),
     "speed_integral_limit": (0.0, 0.1),
+    "tuck_time": (0.0, 0.12),
 }
 
 START = {"pitch_target": 0.15, "tail_moment_bias": -10.0, "tail_kp": 20.0, "strut_pitch_scale": 3.0,
