@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import kangaroo_gym.envs  # noqa: F401  (registers the ids even where `import kangaroo_gym` resolves oddly)
-from kangaroo_gym.envs import ENV_IDS, ActionFilter, JointTorqueAction
+from kangaroo_gym.envs import ENV_IDS, ActionFilter, JointTorqueAction, TensionLimit
 from kangaroo_gym.physics import KangarooPhysics
 from kangaroo_gym.robot import WIRE_NAMES
 
@@ -650,6 +650,29 @@ def test_action_filter_rejects_bad_input_and_wrong_envs():
     inner.reset(seed=0)
     *_, info = inner.step(np.zeros(8, np.float32))
     assert "filtered_action" in info and info["qp_feasible"]
+
+
+def test_tension_limit_maps_the_action_onto_a_lower_tension_range():
+    env = TensionLimit(make_planar_hop(reset_noise_scale=0.0), max_tension=260.0)
+    base = env.unwrapped
+    env.reset(seed=0)
+    a = np.array([-1.0, -0.5, 0.0, 0.5, 1.0, 3.0, -3.0, 0.2, 0.4, 0.6], np.float32)
+    env.step(a)
+    expected = base.min_tension + 0.5 * (np.clip(a, -1, 1) + 1.0) * (260.0 - base.min_tension)
+    np.testing.assert_allclose(base.data.ctrl * 124.4, expected, rtol=1e-5)  # 124.4 N per ctrl unit (dcmotor)
+    # with the filter inside, the command the env gets is the filtered one; the policy's 0 asks for 135 N
+    both = TensionLimit(ActionFilter(make_planar_hop(reset_noise_scale=0.0), time_constant=0.0), max_tension=260.0)
+    both.reset(seed=0)
+    *_, info = both.step(np.zeros(10, np.float32))
+    np.testing.assert_allclose(both.unwrapped.data.ctrl * 124.4, 135.0, rtol=1e-5)
+    with pytest.raises(ValueError, match="max_tension"):
+        TensionLimit(make_planar_hop(), max_tension=600.0)
+    with pytest.raises(ValueError, match="NaN"):
+        env.step(np.full(10, np.nan))
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(3))
+    with pytest.raises(TypeError, match="wire tensions"):
+        TensionLimit(JointTorqueAction(make_planar_hop()))
 
 
 # -- rendering ----------------------------------------------------------------------------------------------------

@@ -16,7 +16,7 @@ from .base import KangarooEnv
 from .hop import KangarooHopEnv
 from .jump import KangarooJumpEnv
 from .tail_sit import KangarooTailSitEnv
-from .wrappers import ActionFilter, JointTorqueAction
+from .wrappers import ActionFilter, JointTorqueAction, TensionLimit
 
 NAMESPACE = "kangaroo_gym"
 
@@ -45,4 +45,4 @@ def register() -> None:
 register()
 
 __all__ = ["KangarooEnv", "KangarooHopEnv", "KangarooJumpEnv", "KangarooTailSitEnv", "JointTorqueAction",
-           "ActionFilter", "ENV_IDS", "register"]
+           "ActionFilter", "TensionLimit", "ENV_IDS", "register"]

@@ -174,3 +174,43 @@ class ActionFilter(gym.Wrapper, gym.utils.RecordConstructorArgs):
         obs, reward, terminated, truncated, info = self.env.step(self._state.astype(self.env.action_space.dtype))
         info["filtered_action"] = self._state.copy()
         return obs, reward, terminated, truncated, info
+
+
+class TensionLimit(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
+    """Map the action ``Box(-1, 1, (10,))`` to ``[min_tension, max_tension]`` N with a lower ``max_tension`` than
+    the env's, so that a policy's neutral output (0) asks for a moderate co-contraction.
+
+    Why: an untrained policy's mean action is 0, which the kangaroo envs map to 255 N on every wire. Measured on
+    KangarooTailSit-v0 (Gaussian actions of std 0.6 around the mean, 20 episodes): around 0 the ground force
+    passes TailSit's 400 N bound within 20 ms on 20/20 episodes, so the success-gated rewards are never seen early
+    in training; around -0.5 (132 N) with ``ActionFilter(time_constant=0.1)`` on 1/20 within 1 s. The scripted sit
+    needs at most about 250 N. The policy sees the limit only through its action range; the env, its observation
+    and its success are unchanged.
+
+    Args:
+        env: a kangaroo env or a wrapper keeping its tension action space (e.g. ``ActionFilter``).
+        max_tension: tension (N) of action +1, within the env's (min_tension, max_tension].
+    """
+
+    def __init__(self, env: gym.Env, max_tension: float = 260.0):
+        gym.utils.RecordConstructorArgs.__init__(self, max_tension=max_tension)
+        gym.ActionWrapper.__init__(self, env)
+        base = env.unwrapped
+        if not isinstance(base, KangarooEnv) or env.action_space != base.action_space:
+            raise TypeError("TensionLimit maps wire tensions: it needs a kangaroo env (or a wrapper keeping its "
+                            f"action space {getattr(base, 'action_space', None)}), got {env.action_space}")
+        top = float(max_tension)
+        if not (np.isfinite(top) and base.min_tension < top <= base.max_tension):
+            raise ValueError(f"max_tension must lie in ({base.min_tension}, {base.max_tension}] N, got {max_tension!r}")
+        self.max_tension = top
+        # env action e = -1 + (f - min) * 2 / (env max - min), f = min + (a + 1) (top - min) / 2  ->  e = s a + (s - 1)
+        self._scale = (top - base.min_tension) / (base.max_tension - base.min_tension)
+
+    def action(self, action):
+        a = np.asarray(action, dtype=np.float64)
+        if a.shape != self.action_space.shape:
+            raise ValueError(f"action must have shape {self.action_space.shape}, got {a.shape}")
+        if not np.isfinite(a).all():
+            raise ValueError(f"action contains NaN or inf at index {np.flatnonzero(~np.isfinite(a)).tolist()}")
+        a = np.clip(a, -1.0, 1.0)
+        return (self._scale * a + (self._scale - 1.0)).astype(self.env.action_space.dtype)
