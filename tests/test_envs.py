@@ -644,7 +644,7 @@ def test_action_filter_rejects_bad_input_and_wrong_envs():
         env.step(np.zeros(9))
     with pytest.raises(ValueError, match="time_constant"):
         ActionFilter(make_planar_hop(), time_constant=-0.1)
-    with pytest.raises(TypeError, match="wire tensions"):
+    with pytest.raises(TypeError, match="works on the wire tensions"):
         ActionFilter(JointTorqueAction(make_planar_hop()))  # filter inside the torque wrapper instead
     inner = JointTorqueAction(ActionFilter(make_planar_hop(reset_noise_scale=0.0)))
     inner.reset(seed=0)
@@ -671,7 +671,7 @@ def test_tension_limit_maps_the_action_onto_a_lower_tension_range():
         env.step(np.full(10, np.nan))
     with pytest.raises(ValueError, match="shape"):
         env.step(np.zeros(3))
-    with pytest.raises(TypeError, match="wire tensions"):
+    with pytest.raises(TypeError, match="works on the wire tensions"):
         TensionLimit(JointTorqueAction(make_planar_hop()))
 
 

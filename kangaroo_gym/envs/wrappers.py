@@ -19,6 +19,25 @@ from .base import KangarooEnv
 DEFAULT_TORQUE_LIMIT = (40.0, 40.0, 20.0)
 
 
+def _tension_env(env: gym.Env, wrapper: str) -> KangarooEnv:
+    """The kangaroo env under ``env``, checking that ``env`` still takes its wire tensions (``Box(-1, 1, (10,))``)."""
+    base = env.unwrapped
+    if not isinstance(base, KangarooEnv) or env.action_space != base.action_space:
+        raise TypeError(f"{wrapper} works on the wire tensions: it needs a kangaroo env (or a wrapper keeping its "
+                        f"action space {getattr(base, 'action_space', None)}), got {env.action_space}")
+    return base
+
+
+def _checked(action, shape: tuple[int, ...]) -> np.ndarray:
+    """``action`` as float64 of ``shape``; ValueError on a wrong shape, NaN or inf."""
+    a = np.asarray(action, dtype=np.float64)
+    if a.shape != shape:
+        raise ValueError(f"action must have shape {shape}, got {a.shape}")
+    if not np.isfinite(a).all():
+        raise ValueError(f"action contains NaN or inf at index {np.flatnonzero(~np.isfinite(a)).tolist()}")
+    return a
+
+
 class JointTorqueAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
     """Take joint torques for the legs and tensions for the tail, and turn them into the ten wire tensions.
 
@@ -143,10 +162,7 @@ class ActionFilter(gym.Wrapper, gym.utils.RecordConstructorArgs):
     def __init__(self, env: gym.Env, time_constant: float = 0.03):
         gym.utils.RecordConstructorArgs.__init__(self, time_constant=time_constant)
         gym.Wrapper.__init__(self, env)
-        base = env.unwrapped
-        if not isinstance(base, KangarooEnv) or env.action_space != base.action_space:
-            raise TypeError("ActionFilter filters the wire tensions: it needs a kangaroo env (or a wrapper keeping "
-                            f"its action space {getattr(base, 'action_space', None)}), got {env.action_space}")
+        base = _tension_env(env, "ActionFilter")
         tc = float(time_constant)
         if not np.isfinite(tc) or tc < 0.0:
             raise ValueError(f"time_constant must be a finite number >= 0 (s), got {time_constant!r}")
@@ -164,12 +180,7 @@ class ActionFilter(gym.Wrapper, gym.utils.RecordConstructorArgs):
         return obs, info
 
     def step(self, action) -> tuple[Any, float, bool, bool, dict[str, Any]]:
-        a = np.asarray(action, dtype=np.float64)
-        if a.shape != self._state.shape:
-            raise ValueError(f"action must have shape {self._state.shape}, got {a.shape}")
-        if not np.isfinite(a).all():
-            raise ValueError(f"action contains NaN or inf at index {np.flatnonzero(~np.isfinite(a)).tolist()}")
-        a = np.clip(a, self._low, self._high)
+        a = np.clip(_checked(action, self._state.shape), self._low, self._high)
         self._state += self.alpha * (a - self._state)
         obs, reward, terminated, truncated, info = self.env.step(self._state.astype(self.env.action_space.dtype))
         info["filtered_action"] = self._state.copy()
@@ -195,10 +206,7 @@ class TensionLimit(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
     def __init__(self, env: gym.Env, max_tension: float = 260.0):
         gym.utils.RecordConstructorArgs.__init__(self, max_tension=max_tension)
         gym.ActionWrapper.__init__(self, env)
-        base = env.unwrapped
-        if not isinstance(base, KangarooEnv) or env.action_space != base.action_space:
-            raise TypeError("TensionLimit maps wire tensions: it needs a kangaroo env (or a wrapper keeping its "
-                            f"action space {getattr(base, 'action_space', None)}), got {env.action_space}")
+        base = _tension_env(env, "TensionLimit")
         top = float(max_tension)
         if not (np.isfinite(top) and base.min_tension < top <= base.max_tension):
             raise ValueError(f"max_tension must lie in ({base.min_tension}, {base.max_tension}] N, got {max_tension!r}")
@@ -207,10 +215,5 @@ class TensionLimit(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
         self._scale = (top - base.min_tension) / (base.max_tension - base.min_tension)
 
     def action(self, action):
-        a = np.asarray(action, dtype=np.float64)
-        if a.shape != self.action_space.shape:
-            raise ValueError(f"action must have shape {self.action_space.shape}, got {a.shape}")
-        if not np.isfinite(a).all():
-            raise ValueError(f"action contains NaN or inf at index {np.flatnonzero(~np.isfinite(a)).tolist()}")
-        a = np.clip(a, -1.0, 1.0)
+        a = np.clip(_checked(action, self.action_space.shape), -1.0, 1.0)
         return (self._scale * a + (self._scale - 1.0)).astype(self.env.action_space.dtype)
