@@ -42,6 +42,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 import kangaroo_gym  # noqa: E402,F401
 from kangaroo_gym import robot  # noqa: E402
 from kangaroo_gym.controllers.kinematics import Kinematics, ObservationReader  # noqa: E402
+from tools.hop_search.trace_raibert import ground_reaction  # noqa: E402
 
 ENV_ID = "kangaroo_gym/KangarooHop-v0"
 
@@ -55,23 +56,6 @@ def make_policy(name: str, env: gym.Env, kwargs: dict):
         return env, RaibertHopper(env, **kwargs)
     env = wrap_for_model(env, name) if name.endswith(".zip") else env
     return env, load_policy(name, env)
-
-
-def ground_reaction(base) -> tuple[np.ndarray, float]:
-    """Total force (world, N) of the floor on the robot and the x of its centre of pressure (world, m)."""
-    m, d = base.model, base.data
-    total, f6, moment = np.zeros(3), np.zeros(6), 0.0
-    for i in range(d.ncon):
-        c = d.contact[i]
-        b1, b2 = m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]
-        if b1 != 0 and b2 != 0:
-            continue
-        mujoco.mj_contactForce(m, d, i, f6)
-        f = c.frame.reshape(3, 3).T @ f6[:3]
-        f = -f if b2 == 0 else f
-        total += f
-        moment += f[2] * c.pos[0]
-    return total, (moment / total[2] if total[2] > 1e-6 else float("nan"))
 
 
 def record(policy_name: str, speed: float, seed: int, seconds: float, kwargs: dict, along: float) -> dict:

@@ -85,7 +85,7 @@ def to_kwargs(x: dict[str, float]) -> dict:
 
 
 def score(env, kwargs: dict, speed: float, seeds, seconds: float, speed_weight: float = 2.0,
-          survival_power: float = 1.0, min_hop_rate: float = 1.5, detail: bool = False):
+          survival_power: float = 1.0, min_hop_rate: float = 1.5, hop_floor: float = 0.0, detail: bool = False):
     c = RaibertHopper(env, **kwargs)
     runs = [episode(env, c, speed, s, seconds) for s in seeds]
     total = 0.0
@@ -93,7 +93,8 @@ def score(env, kwargs: dict, speed: float, seeds, seconds: float, speed_weight: 
         f = r["t"] / seconds
         h = min(1.0, r["hops"] / max(min_hop_rate * r["t"], 1e-9))
         err = abs(r["v"] - speed) / max(speed, 0.1)
-        total += f ** survival_power * h * (1.0 + speed_weight * max(0.0, 1.0 - err))
+        hop_credit = hop_floor + (1.0 - hop_floor) * h  # hop_floor 0: no credit without hops
+        total += f ** survival_power * hop_credit * (1.0 + speed_weight * max(0.0, 1.0 - err))
     total /= len(runs)
     return (total, runs) if detail else total
 

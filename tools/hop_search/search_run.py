@@ -19,8 +19,8 @@ import json
 import gymnasium as gym
 
 import kangaroo_gym  # noqa: F401
-from kangaroo_gym.controllers import RaibertHopper
 from tools.hop_search.search_cycle import cross_entropy, episode
+from tools.hop_search.search_raibert import score as raibert_score
 from tools.hop_search.search_raibert import to_kwargs as raibert_kwargs
 
 #: Held fixed: the running gait with the strut stance, no speed cap, the hop gait's speed options off.
@@ -74,18 +74,11 @@ def to_kwargs(x: dict) -> dict:
     return {**FIXED, **kw}
 
 
-def score(env, kwargs: dict, speed: float, seeds, seconds: float, speed_weight: float = 2.0,
-          survival_power: float = 1.0, min_hop_rate: float = 1.0, hop_floor: float = 0.3, detail: bool = False):
-    c = RaibertHopper(env, **kwargs)
-    runs = [episode(env, c, speed, s, seconds) for s in seeds]
-    total = 0.0
-    for r in runs:
-        f = r["t"] / seconds
-        h = min(1.0, r["hops"] / max(min_hop_rate * r["t"], 1e-9))
-        err = abs(r["v"] - speed) / max(speed, 0.1)
-        total += f ** survival_power * (hop_floor + (1.0 - hop_floor) * h) * (1.0 + speed_weight * max(0.0, 1.0 - err))
-    total /= len(runs)
-    return (total, runs) if detail else total
+def score(env, kwargs: dict, speed: float, seeds, seconds: float, min_hop_rate: float = 1.0,
+          hop_floor: float = 0.3, **options):
+    """search_raibert.score with this search's defaults: a floor on the hop credit, one hop per second."""
+    return raibert_score(env, kwargs, speed, seeds, seconds, min_hop_rate=min_hop_rate, hop_floor=hop_floor,
+                         **options)
 
 
 def main() -> None:
