@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 
 import kangaroo_gym.envs  # noqa: F401  (registers the ids even where `import kangaroo_gym` resolves oddly)
-from kangaroo_gym.envs import ENV_IDS, ActionFilter, JointTorqueAction, TensionLimit
+from kangaroo_gym.envs import ENV_IDS, ActionFilter, InPhaseLegs, JointTorqueAction, TensionLimit
 from kangaroo_gym.physics import KangarooPhysics
-from kangaroo_gym.robot import WIRE_NAMES
+from kangaroo_gym.robot import LEG_JOINT_NAMES, WIRE_NAMES
 
 REPO = Path(__file__).resolve().parents[1]
 PLANAR_IDS = [i for i in ENV_IDS if "3D" not in i]
@@ -673,6 +673,29 @@ def test_tension_limit_maps_the_action_onto_a_lower_tension_range():
         env.step(np.zeros(3))
     with pytest.raises(TypeError, match="works on the wire tensions"):
         TensionLimit(JointTorqueAction(make_planar_hop()))
+
+
+def test_in_phase_legs_drives_both_legs_with_one_command():
+    env = InPhaseLegs(make_planar_hop(reset_noise_scale=0.0))
+    base = env.unwrapped
+    assert env.action_space.shape == (6,)
+    env.reset(seed=0)
+    a = np.array([-1.0, -0.2, 0.5, 3.0, 0.1, -0.7], np.float32)  # 3.0 is clipped to +1
+    env.step(a)
+    tension = base.min_tension + 0.5 * (np.clip(a, -1, 1) + 1.0) * (base.max_tension - base.min_tension)
+    expected = np.concatenate([tension[:4], tension[:4], tension[4:]])  # robot.WIRE_NAMES order
+    np.testing.assert_allclose(base.data.ctrl * 124.4, expected, rtol=1e-5)  # 124.4 N per ctrl unit (dcmotor)
+    # from a symmetric start the two legs then move as one: the same joint angles through a hop-like push
+    for k in range(60):
+        obs, *_ = env.step(np.array([0.6, -0.8, 0.4, -0.9, -0.5, -0.5]) if k < 30 else np.full(6, -0.9))
+    q = base.data.qpos[[base.model.joint(j).qposadr[0] for j in LEG_JOINT_NAMES]]
+    assert np.ptp(q[:3] - q[3:]) < 1e-6 and np.ptp(q) > 0.05  # the legs moved, and moved together
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(10))
+    with pytest.raises(ValueError, match="NaN"):
+        env.step(np.full(6, np.nan))
+    with pytest.raises(TypeError, match="works on the wire tensions"):
+        InPhaseLegs(JointTorqueAction(make_planar_hop()))
 
 
 # -- rendering ----------------------------------------------------------------------------------------------------

@@ -16,7 +16,7 @@ from .base import KangarooEnv
 from .hop import KangarooHopEnv
 from .jump import KangarooJumpEnv
 from .tail_sit import KangarooTailSitEnv
-from .wrappers import ActionFilter, JointTorqueAction, TensionLimit
+from .wrappers import ActionFilter, InPhaseLegs, JointTorqueAction, TensionLimit
 
 NAMESPACE = "kangaroo_gym"
 
@@ -44,5 +44,5 @@ def register() -> None:
 # Registering here too (idempotent) makes ``import kangaroo_gym.envs`` enough on its own.
 register()
 
-__all__ = ["KangarooEnv", "KangarooHopEnv", "KangarooJumpEnv", "KangarooTailSitEnv", "JointTorqueAction",
+__all__ = ["KangarooEnv", "KangarooHopEnv", "KangarooJumpEnv", "KangarooTailSitEnv", "JointTorqueAction", "InPhaseLegs",
            "ActionFilter", "TensionLimit", "ENV_IDS", "register"]

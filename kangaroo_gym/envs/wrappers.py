@@ -217,3 +217,40 @@ class TensionLimit(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
     def action(self, action):
         a = np.clip(_checked(action, self.action_space.shape), -1.0, 1.0)
         return (self._scale * a + (self._scale - 1.0)).astype(self.env.action_space.dtype)
+
+
+class InPhaseLegs(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
+    """Drive both legs with one set of four wire tensions: the legs move in phase, as in a kangaroo's hop.
+
+    Action ``Box(-1, 1, (6,))``: the four leg wires of ``robot.LEG_WIRES`` (gluteal_vastus, rectus_femoris,
+    gastrocnemius, iliopsoas_tibialis; the same command to the left and the right module of each) then tail_upper
+    and tail_lower, each mapped like the env's own action (-1 -> min_tension, +1 -> max_tension). Out-of-range
+    values are clipped; NaN, inf or a wrong shape raise ``ValueError``.
+
+    Why: the Hop task does not ask for a gait, and the learned policies run with the legs alternating
+    (tools/hop_search/README.md, round 3) while the Raibert baseline hops with them in phase. With this wrapper a
+    learned policy can only hop, so the two are compared on the same gait. The legs still differ a little in
+    their states (their contacts are separate), so the wrapper constrains the command, not the motion.
+
+    Args:
+        env: a kangaroo env or a wrapper keeping its tension action space (e.g. ``ActionFilter``).
+    """
+
+    def __init__(self, env: gym.Env):
+        gym.utils.RecordConstructorArgs.__init__(self)
+        gym.ActionWrapper.__init__(self, env)
+        base = _tension_env(env, "InPhaseLegs")
+        n_leg = len(robot.LEG_WIRES)
+        names = list(base.wire_names)
+        # env action index of each wire, taken from the names so that a reordering of WIRE_NAMES cannot mix them up
+        self._index = np.array([names.index(f"{side}_{wire}") for side in robot.SIDES for wire in robot.LEG_WIRES]
+                               + [names.index(w) for w in robot.TAIL_WIRES])
+        n_tail = len(robot.TAIL_WIRES)
+        self._source = np.array(list(range(n_leg)) * len(robot.SIDES) + list(range(n_leg, n_leg + n_tail)))
+        self.action_space = spaces.Box(-1.0, 1.0, (n_leg + n_tail,), dtype=env.action_space.dtype)
+
+    def action(self, action):
+        a = np.clip(_checked(action, self.action_space.shape), -1.0, 1.0)
+        out = np.empty(self.env.action_space.shape, dtype=self.env.action_space.dtype)
+        out[self._index] = a[self._source]
+        return out
