@@ -177,6 +177,30 @@ def test_raibert_phase_logic(envs):
     assert state["phase"] == "stance"
 
 
+@pytest.mark.parametrize("hop_mean", [False, True])
+def test_raibert_speed_integral_uses_the_lift_off_or_the_hop_mean_speed(envs, hop_mean):
+    """At lift-off the placement integral adds gain x (v - v*): v the lift-off speed, or with
+    speed_integral_hop_mean the COM's mean speed since the last lift-off (here 0.8 m/s, the lift-off 1.0 m/s)."""
+    env = envs["kangaroo_gym/KangarooHop-v0"]
+    gain = 0.05
+    c = RaibertHopper(env, launch_time=0.0, touchdown_descending=False, liftoff_extending=False,
+                      liftoff_at_rest_length=False, speed_integral_gain=gain, speed_integral_hop_mean=hop_mean)
+    air = _obs(env, foot_contact=[0.0, 0.0], target_speed=1.0, torso_velocity=[1.0, 0.0])
+    c.kin.pose(air)
+    v_liftoff = float(c.kin.com_velocity()[0])  # the whole-body COM at the hand-made posture
+    state = dict(c.initial_state(), phase="stance", phase_id=1, phase_time=0.2, hops=3,
+                 hop_distance=0.8 * 0.4, hop_duration=0.4)
+    _, state = c.predict(air, state)
+    assert state["phase"] == "flight" and state["hops"] == 4
+    if hop_mean:  # the lift-off step's advance counts too
+        v_hop = (0.8 * 0.4 + v_liftoff * c.dt) / (0.4 + c.dt)
+        assert state["placement_integral"] == pytest.approx(gain * (v_hop - 1.0), rel=1e-6)
+        assert state["placement_integral"] < -0.009  # the mean speed, 0.2 m/s short
+    else:
+        assert state["placement_integral"] == pytest.approx(gain * (v_liftoff - 1.0), rel=1e-6, abs=1e-9)
+    assert state["hop_distance"] == 0.0 and state["hop_duration"] == 0.0  # the next hop starts its own mean
+
+
 def test_cycle_hopper_phases(envs):
     env = envs["kangaroo_gym/KangarooHop-v0"]
     c = CycleHopper(env, balance_time=0.05, push_time=0.1)

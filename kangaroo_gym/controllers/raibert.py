@@ -157,6 +157,10 @@ class RaibertHopper(KangarooController):
             brakes more than a symmetric one (the landing impact, 5-6 body weights with the foot ahead, against
             2 in the push with it behind), so the proportional term alone settles well below v* (0.73 against
             1.0 m/s), and a larger k_v makes the gait fall. 0 = off.
+        speed_integral_hop_mean: the integral's speed error is the mean forward speed of the COM over the last hop
+            (lift-off to lift-off, what the task's mean speed counts) instead of the speed at lift-off, which is the
+            hop's fastest moment (each landing takes ~0.1-0.2 m/s, the push gives it back): on the lift-off speed
+            the integral settles with the mean 0.05-0.1 m/s below v*. Off by default.
         overspeed_placement_gain, overspeed_speed: (s, m/s) a one-sided placement gain: x_f += gain
             max(v_x - min(overspeed_speed, v*), 0), against the runaway of the faster settings (stances that keep
             speeding up past v* until the feet lift off far behind and meet the floor mid-swing). 0 = off.
@@ -195,7 +199,8 @@ class RaibertHopper(KangarooController):
                  liftoff_pitch_rate_speed: float = 0.9435, touchdown_speed_matching: float = 0.0317,
                  touchdown_descent_matching: float = 0.0319, matching_window: float = 0.0753,
                  decompression_after_bottom: bool = False, speed_integral_gain: float = 0.012,
-                 speed_integral_limit: float = 0.06, liftoff_rate_touchdown_speed: bool = False,
+                 speed_integral_limit: float = 0.06, speed_integral_hop_mean: bool = False,
+                 liftoff_rate_touchdown_speed: bool = False,
                  liftoff_rate_speed_cap: bool = False, overspeed_placement_gain: float = 0.0,
                  overspeed_speed: float = 0.8, stance_push_impulse_max: float | None = None,
                  placement_offset: float = 0.0, apex_height_speed: float = 0.0,
@@ -254,6 +259,7 @@ class RaibertHopper(KangarooController):
         self.decompression_after_bottom = bool(decompression_after_bottom)
         self.speed_integral_gain = float(speed_integral_gain)
         self.speed_integral_limit = float(speed_integral_limit)
+        self.speed_integral_hop_mean = bool(speed_integral_hop_mean)
         self.liftoff_rate_touchdown_speed = bool(liftoff_rate_touchdown_speed)
         self.liftoff_rate_speed_cap = bool(liftoff_rate_speed_cap)
         self.overspeed_placement_gain = float(overspeed_placement_gain)
@@ -272,7 +278,8 @@ class RaibertHopper(KangarooController):
             state.update(phase="launch", phase_id=2)
         else:
             state.update(phase="stance", phase_id=1)
-        state.update(stance_time=self.stance_time, hops=0, energy=0.0, placement_integral=0.0)
+        state.update(stance_time=self.stance_time, hops=0, energy=0.0, placement_integral=0.0, hop_distance=0.0,
+                     hop_duration=0.0)
         return state
 
     # -- control law ---------------------------------------------------------------------------------------------------
@@ -288,6 +295,8 @@ class RaibertHopper(KangarooController):
         pitch = r.scalar(obs, "torso_pitch")
         pitch_rate = r.scalar(obs, "torso_pitch_rate")
         foot_force = float(np.sum(r(obs, "foot_contact")))
+        state["hop_distance"] += float(com_vel[0]) * self.dt  # the COM's advance since the last lift-off
+        state["hop_duration"] += self.dt
         points = [kin.foot_point(s, self.contact_along) for s in range(2)]
         p = 0.5 * (points[0] + points[1])
         leg = com - p
@@ -318,10 +327,14 @@ class RaibertHopper(KangarooController):
                 state["stance_time"] = state["phase_time"]
                 state["hops"] += 1
                 if self.speed_integral_gain and state["phase"] == "stance":
-                    # Integral action on the foot placement, once per hop on the lift-off speed error.
+                    # Integral action on the foot placement, once per hop on the lift-off (or hop-mean) speed error.
+                    v_hop = float(com_vel[0])
+                    if self.speed_integral_hop_mean and state["hops"] > 1:  # hop 1 includes the launch from rest
+                        v_hop = state["hop_distance"] / state["hop_duration"]
                     state["placement_integral"] = float(np.clip(
-                        state["placement_integral"] + self.speed_integral_gain * (float(com_vel[0]) - v_target),
+                        state["placement_integral"] + self.speed_integral_gain * (v_hop - v_target),
                         -self.speed_integral_limit, self.speed_integral_limit))
+                state["hop_distance"], state["hop_duration"] = 0.0, 0.0
                 self._set_phase(state, "flight")
 
         pitch_target = self.pitch_target

@@ -68,6 +68,8 @@ SPACE = {
     "matching_window": (0.02, 0.15),
     "speed_integral_gain": (0.0, 0.03),
     "speed_integral_limit": (0.0, 0.08),
+    "tail_cocontraction": (30.0, 150.0),
+    "touchdown_length_speed": (-0.1, 0.05),
 }
 
 #: The flight joint PD that ``swing_scale`` multiplies (the cycle hopper's swing gains, cycle_hopper.py).
@@ -85,7 +87,8 @@ def to_kwargs(x: dict[str, float]) -> dict:
 
 
 def score(env, kwargs: dict, speed: float, seeds, seconds: float, speed_weight: float = 2.0,
-          survival_power: float = 1.0, min_hop_rate: float = 1.5, hop_floor: float = 0.0, detail: bool = False):
+          survival_power: float = 1.0, min_hop_rate: float = 1.5, hop_floor: float = 0.0, success_weight: float = 0.0,
+          detail: bool = False):
     c = RaibertHopper(env, **kwargs)
     runs = [episode(env, c, speed, s, seconds) for s in seeds]
     total = 0.0
@@ -95,6 +98,7 @@ def score(env, kwargs: dict, speed: float, seeds, seconds: float, speed_weight: 
         err = abs(r["v"] - speed) / max(speed, 0.1)
         hop_credit = hop_floor + (1.0 - hop_floor) * h  # hop_floor 0: no credit without hops
         total += f ** survival_power * hop_credit * (1.0 + speed_weight * max(0.0, 1.0 - err))
+        total += success_weight * r["success"]  # the env's is_success at the episode's end
     total /= len(runs)
     return (total, runs) if detail else total
 
@@ -115,6 +119,8 @@ def main():
     ap.add_argument("--speed-weight", type=float, default=2.0)
     ap.add_argument("--survival-power", type=float, default=1.0)
     ap.add_argument("--min-hop-rate", type=float, default=1.5)
+    ap.add_argument("--success-weight", type=float, default=0.0,
+                    help="added per episode that ends in the env's success (up the whole time, speed within 10 %%)")
     ap.add_argument("--free", default=None,
                     help="comma-separated SPACE names searched; the others are held at --init (or the defaults)")
     ap.add_argument("--eval", default=None)
@@ -123,7 +129,8 @@ def main():
     env = gym.make("kangaroo_gym/KangarooHop-v0")
     seeds = list(range(a.seed_offset, a.seed_offset + a.seeds))
     fixed = json.loads(a.fixed)
-    opts = dict(speed_weight=a.speed_weight, survival_power=a.survival_power, min_hop_rate=a.min_hop_rate)
+    opts = dict(speed_weight=a.speed_weight, survival_power=a.survival_power, min_hop_rate=a.min_hop_rate,
+                success_weight=a.success_weight)
     if a.eval is not None:
         s, runs = score(env, {**fixed, **to_kwargs(json.loads(a.eval))}, a.speed, seeds, a.seconds, detail=True,
                         **opts)
