@@ -37,7 +37,7 @@ from tools.hop_search.search_cycle import cross_entropy, episode
 SPACE = {
     "stance_time": (0.12, 0.35),
     "rest_length": (0.48, 0.58),
-    "touchdown_length": (0.42, 0.52),
+    "touchdown_length": (0.42, 0.56),
     "damping": (0.0, 150.0),
     "apex_height": (0.0, 0.1),
     "energy_gain": (0.0, 100.0),
