@@ -201,6 +201,24 @@ def test_raibert_speed_integral_uses_the_lift_off_or_the_hop_mean_speed(envs, ho
     assert state["hop_distance"] == 0.0 and state["hop_duration"] == 0.0  # the next hop starts its own mean
 
 
+def test_raibert_speed_command_rate_ramps_the_target(envs):
+    """With speed_command_rate r the controller follows min(v*, r t): at t = 0.2 s and r = 0.5 m/s^2 its flight
+    foot target is the one it places for a 0.1 m/s target without the ramp; later the full target."""
+    env = envs["kangaroo_gym/KangarooHop-v0"]
+    flight = dict(phase="flight", phase_id=0, phase_time=0.1)
+
+    def foot_target(speed, t, **kw):
+        c = RaibertHopper(env, **kw)
+        obs = _obs(env, foot_contact=[0.0, 0.0], target_speed=speed, torso_velocity=[0.5, 0.0])
+        _, state = c.predict(obs, dict(c.initial_state(), t=t, **flight))
+        return np.array(state["foot_target"])
+
+    ramped = foot_target(1.0, 0.2, speed_command_rate=0.5)
+    np.testing.assert_allclose(ramped, foot_target(0.1, 0.2), atol=1e-12)
+    assert ramped[0] > foot_target(1.0, 0.2)[0] + 0.02  # a lower target places the foot further ahead (k_v)
+    np.testing.assert_allclose(foot_target(1.0, 5.0, speed_command_rate=0.5), foot_target(1.0, 5.0), atol=1e-12)
+
+
 def test_cycle_hopper_phases(envs):
     env = envs["kangaroo_gym/KangarooHop-v0"]
     c = CycleHopper(env, balance_time=0.05, push_time=0.1)

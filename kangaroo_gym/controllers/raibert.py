@@ -159,6 +159,11 @@ class RaibertHopper(KangarooController):
             brakes more than a symmetric one (the landing impact, 5-6 body weights with the foot ahead, against
             2 in the push with it behind), so the proportional term alone settles well below v* (0.73 against
             1.0 m/s), and a larger k_v makes the gait fall. 0 = off.
+        speed_command_rate: (m/s per s) the target the controller follows rises from 0 at this rate after reset
+            (a ramp; the integral placement then winds up against the ramp, not against the full target during
+            the speed-up from standing). None = off (the target from the first step).
+        speed_integral_band: (m/s) the integral placement integrates only hops whose speed error is within this
+            band (anti-windup: the speed-up from standing leaves it at its bound otherwise). None = off.
         speed_integral_hop_mean: the integral's speed error is the mean forward speed of the COM over the last hop
             (lift-off to lift-off, what the task's mean speed counts) instead of the speed at lift-off, which is the
             hop's fastest moment (each landing takes ~0.1-0.2 m/s, the push gives it back): on the lift-off speed
@@ -203,6 +208,7 @@ class RaibertHopper(KangarooController):
                  touchdown_descent_matching: float = 0.0319, matching_window: float = 0.0753,
                  decompression_after_bottom: bool = False, speed_integral_gain: float = 0.0193,
                  speed_integral_limit: float = 0.0574, speed_integral_hop_mean: bool = True,
+                 speed_command_rate: float | None = None, speed_integral_band: float | None = None,
                  liftoff_rate_touchdown_speed: bool = False,
                  liftoff_rate_speed_cap: bool = False, overspeed_placement_gain: float = 0.0,
                  overspeed_speed: float = 0.8, stance_push_impulse_max: float | None = None,
@@ -263,6 +269,8 @@ class RaibertHopper(KangarooController):
         self.speed_integral_gain = float(speed_integral_gain)
         self.speed_integral_limit = float(speed_integral_limit)
         self.speed_integral_hop_mean = bool(speed_integral_hop_mean)
+        self.speed_command_rate = None if speed_command_rate is None else float(speed_command_rate)
+        self.speed_integral_band = None if speed_integral_band is None else float(speed_integral_band)
         self.liftoff_rate_touchdown_speed = bool(liftoff_rate_touchdown_speed)
         self.liftoff_rate_speed_cap = bool(liftoff_rate_speed_cap)
         self.overspeed_placement_gain = float(overspeed_placement_gain)
@@ -293,6 +301,8 @@ class RaibertHopper(KangarooController):
         v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
         if self.speed_command_limit is not None:
             v_target = min(v_target, self.speed_command_limit)
+        if self.speed_command_rate is not None:
+            v_target = min(v_target, self.speed_command_rate * state["t"])
         com = kin.com()
         com_vel = kin.com_velocity()
         pitch = r.scalar(obs, "torso_pitch")
@@ -334,9 +344,10 @@ class RaibertHopper(KangarooController):
                     v_hop = float(com_vel[0])
                     if self.speed_integral_hop_mean and state["hops"] > 1:  # hop 1 includes the launch from rest
                         v_hop = state["hop_distance"] / state["hop_duration"]
-                    state["placement_integral"] = float(np.clip(
-                        state["placement_integral"] + self.speed_integral_gain * (v_hop - v_target),
-                        -self.speed_integral_limit, self.speed_integral_limit))
+                    if self.speed_integral_band is None or abs(v_hop - v_target) <= self.speed_integral_band:
+                        state["placement_integral"] = float(np.clip(
+                            state["placement_integral"] + self.speed_integral_gain * (v_hop - v_target),
+                            -self.speed_integral_limit, self.speed_integral_limit))
                 state["hop_distance"], state["hop_duration"] = 0.0, 0.0
                 self._set_phase(state, "flight")
 
