@@ -217,6 +217,10 @@ def test_raibert_speed_command_rate_ramps_the_target(envs):
     np.testing.assert_allclose(ramped, foot_target(0.1, 0.2), atol=1e-12)
     assert ramped[0] > foot_target(1.0, 0.2)[0] + 0.02  # a lower target places the foot further ahead (k_v)
     np.testing.assert_allclose(foot_target(1.0, 5.0, speed_command_rate=0.5), foot_target(1.0, 5.0), atol=1e-12)
+    with pytest.raises(ValueError, match="speed_command_rate"):
+        RaibertHopper(env, speed_command_rate=-1.0)
+    with pytest.raises(ValueError, match="speed_integral_band"):
+        RaibertHopper(env, speed_integral_band=float("nan"))
 
 
 def test_cycle_hopper_phases(envs):

@@ -67,7 +67,7 @@ class RaibertHopper(KangarooController):
     0.0085 / 0.044 m) made safe by ``tail_cocontraction`` 90 N (was 30) and ``touchdown_length_speed`` -0.03
     (0.80 m/s); then run v (round 4): the integral on the hop's mean speed (``speed_integral_hop_mean``) and a
     search of 15 of these arguments with a success bonus, its final mean rounded to 4 digits (0.92 m/s at a
-    1.0 m/s target, the task's success on 48 of 50 held-out seeds). docs/baseline.md gives what they achieve.
+    1.0 m/s target, the task's success on 76 of 80 held-out seeds). docs/baseline.md gives what they achieve.
 
     Args:
         env: a KangarooHop env (reads ``target_speed`` from the observation; other envs: ``target_speed`` arg).
@@ -271,6 +271,10 @@ class RaibertHopper(KangarooController):
         self.speed_integral_hop_mean = bool(speed_integral_hop_mean)
         self.speed_command_rate = None if speed_command_rate is None else float(speed_command_rate)
         self.speed_integral_band = None if speed_integral_band is None else float(speed_integral_band)
+        for name in ("speed_command_rate", "speed_integral_band"):
+            value = getattr(self, name)
+            if value is not None and not (math.isfinite(value) and value > 0.0):
+                raise ValueError(f"{name} must be a finite number > 0 or None, got {value!r}")
         self.liftoff_rate_touchdown_speed = bool(liftoff_rate_touchdown_speed)
         self.liftoff_rate_speed_cap = bool(liftoff_rate_speed_cap)
         self.overspeed_placement_gain = float(overspeed_placement_gain)
