@@ -10,7 +10,7 @@ kangaroo_gym/KangarooHop-v0:
   learning_starts: 10000
   monitor_kwargs: dict(info_keywords=('is_success', 'hop_count', 'cost_of_transport'))
   n_envs: 1
-  n_timesteps: 250000.0
+  n_timesteps: 500000.0
   normalize: dict(norm_obs=True, norm_reward=False)
   policy: MlpPolicy
   policy_kwargs: dict(net_arch=[256, 256])
