@@ -188,8 +188,8 @@ def test_raibert_speed_integral_uses_the_lift_off_or_the_hop_mean_speed(envs, ho
     air = _obs(env, foot_contact=[0.0, 0.0], target_speed=1.0, torso_velocity=[1.0, 0.0])
     c.kin.pose(air)
     v_liftoff = float(c.kin.com_velocity()[0])  # the whole-body COM at the hand-made posture
-    state = dict(c.initial_state(), phase="stance", phase_id=1, phase_time=0.2, hops=3,
-                 hop_distance=0.8 * 0.4, hop_duration=0.4)
+    state = dict(c.initial_state(), phase="stance", phase_id=1, phase_time=0.2, hops=3, t=0.4,
+                 hop_distance=0.8 * 0.4, hop_start=0.0)  # 0.4 s since the last lift-off at 0.8 m/s
     _, state = c.predict(air, state)
     assert state["phase"] == "flight" and state["hops"] == 4
     if hop_mean:  # the lift-off step's advance counts too
@@ -198,29 +198,7 @@ def test_raibert_speed_integral_uses_the_lift_off_or_the_hop_mean_speed(envs, ho
         assert state["placement_integral"] < -0.009  # the mean speed, 0.2 m/s short
     else:
         assert state["placement_integral"] == pytest.approx(gain * (v_liftoff - 1.0), rel=1e-6, abs=1e-9)
-    assert state["hop_distance"] == 0.0 and state["hop_duration"] == 0.0  # the next hop starts its own mean
-
-
-def test_raibert_speed_command_rate_ramps_the_target(envs):
-    """With speed_command_rate r the controller follows min(v*, r t): at t = 0.2 s and r = 0.5 m/s^2 its flight
-    foot target is the one it places for a 0.1 m/s target without the ramp; later the full target."""
-    env = envs["kangaroo_gym/KangarooHop-v0"]
-    flight = dict(phase="flight", phase_id=0, phase_time=0.1)
-
-    def foot_target(speed, t, **kw):
-        c = RaibertHopper(env, **kw)
-        obs = _obs(env, foot_contact=[0.0, 0.0], target_speed=speed, torso_velocity=[0.5, 0.0])
-        _, state = c.predict(obs, dict(c.initial_state(), t=t, **flight))
-        return np.array(state["foot_target"])
-
-    ramped = foot_target(1.0, 0.2, speed_command_rate=0.5)
-    np.testing.assert_allclose(ramped, foot_target(0.1, 0.2), atol=1e-12)
-    assert ramped[0] > foot_target(1.0, 0.2)[0] + 0.02  # a lower target places the foot further ahead (k_v)
-    np.testing.assert_allclose(foot_target(1.0, 5.0, speed_command_rate=0.5), foot_target(1.0, 5.0), atol=1e-12)
-    with pytest.raises(ValueError, match="speed_command_rate"):
-        RaibertHopper(env, speed_command_rate=-1.0)
-    with pytest.raises(ValueError, match="speed_integral_band"):
-        RaibertHopper(env, speed_integral_band=float("nan"))
+    assert state["hop_distance"] == 0.0 and state["hop_start"] == pytest.approx(0.4 + c.dt)  # the next hop's mean
 
 
 def test_cycle_hopper_phases(envs):

@@ -159,11 +159,6 @@ class RaibertHopper(KangarooController):
             brakes more than a symmetric one (the landing impact, 5-6 body weights with the foot ahead, against
             2 in the push with it behind), so the proportional term alone settles well below v* (0.73 against
             1.0 m/s), and a larger k_v makes the gait fall. 0 = off.
-        speed_command_rate: (m/s per s) the target the controller follows rises from 0 at this rate after reset
-            (a ramp; the integral placement then winds up against the ramp, not against the full target during
-            the speed-up from standing). None = off (the target from the first step).
-        speed_integral_band: (m/s) the integral placement integrates only hops whose speed error is within this
-            band (anti-windup: the speed-up from standing leaves it at its bound otherwise). None = off.
         speed_integral_hop_mean: the integral's speed error is the mean forward speed of the COM over the last hop
             (lift-off to lift-off, what the task's mean speed counts) instead of the speed at lift-off, which is the
             hop's fastest moment (each landing takes ~0.1-0.2 m/s, the push gives it back): on the lift-off speed
@@ -208,7 +203,6 @@ class RaibertHopper(KangarooController):
                  touchdown_descent_matching: float = 0.0319, matching_window: float = 0.0753,
                  decompression_after_bottom: bool = False, speed_integral_gain: float = 0.0193,
                  speed_integral_limit: float = 0.0574, speed_integral_hop_mean: bool = True,
-                 speed_command_rate: float | None = None, speed_integral_band: float | None = None,
                  liftoff_rate_touchdown_speed: bool = False,
                  liftoff_rate_speed_cap: bool = False, overspeed_placement_gain: float = 0.0,
                  overspeed_speed: float = 0.8, stance_push_impulse_max: float | None = None,
@@ -269,12 +263,6 @@ class RaibertHopper(KangarooController):
         self.speed_integral_gain = float(speed_integral_gain)
         self.speed_integral_limit = float(speed_integral_limit)
         self.speed_integral_hop_mean = bool(speed_integral_hop_mean)
-        self.speed_command_rate = None if speed_command_rate is None else float(speed_command_rate)
-        self.speed_integral_band = None if speed_integral_band is None else float(speed_integral_band)
-        for name in ("speed_command_rate", "speed_integral_band"):
-            value = getattr(self, name)
-            if value is not None and not (math.isfinite(value) and value > 0.0):
-                raise ValueError(f"{name} must be a finite number > 0 or None, got {value!r}")
         self.liftoff_rate_touchdown_speed = bool(liftoff_rate_touchdown_speed)
         self.liftoff_rate_speed_cap = bool(liftoff_rate_speed_cap)
         self.overspeed_placement_gain = float(overspeed_placement_gain)
@@ -294,7 +282,7 @@ class RaibertHopper(KangarooController):
         else:
             state.update(phase="stance", phase_id=1)
         state.update(stance_time=self.stance_time, hops=0, energy=0.0, placement_integral=0.0, hop_distance=0.0,
-                     hop_duration=0.0)
+                     hop_start=0.0)
         return state
 
     # -- control law ---------------------------------------------------------------------------------------------------
@@ -305,15 +293,12 @@ class RaibertHopper(KangarooController):
         v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
         if self.speed_command_limit is not None:
             v_target = min(v_target, self.speed_command_limit)
-        if self.speed_command_rate is not None:
-            v_target = min(v_target, self.speed_command_rate * state["t"])
         com = kin.com()
         com_vel = kin.com_velocity()
         pitch = r.scalar(obs, "torso_pitch")
         pitch_rate = r.scalar(obs, "torso_pitch_rate")
         foot_force = float(np.sum(r(obs, "foot_contact")))
         state["hop_distance"] += float(com_vel[0]) * self.dt  # the COM's advance since the last lift-off
-        state["hop_duration"] += self.dt
         points = [kin.foot_point(s, self.contact_along) for s in range(2)]
         p = 0.5 * (points[0] + points[1])
         leg = com - p
@@ -347,12 +332,12 @@ class RaibertHopper(KangarooController):
                     # Integral action on the foot placement, once per hop on the lift-off (or hop-mean) speed error.
                     v_hop = float(com_vel[0])
                     if self.speed_integral_hop_mean and state["hops"] > 1:  # hop 1 includes the launch from rest
-                        v_hop = state["hop_distance"] / state["hop_duration"]
-                    if self.speed_integral_band is None or abs(v_hop - v_target) <= self.speed_integral_band:
-                        state["placement_integral"] = float(np.clip(
-                            state["placement_integral"] + self.speed_integral_gain * (v_hop - v_target),
-                            -self.speed_integral_limit, self.speed_integral_limit))
-                state["hop_distance"], state["hop_duration"] = 0.0, 0.0
+                        # over the steps since the hop's first (hop_start), this one included
+                        v_hop = state["hop_distance"] / (state["t"] + self.dt - state["hop_start"])
+                    state["placement_integral"] = float(np.clip(
+                        state["placement_integral"] + self.speed_integral_gain * (v_hop - v_target),
+                        -self.speed_integral_limit, self.speed_integral_limit))
+                state["hop_distance"], state["hop_start"] = 0.0, state["t"] + self.dt
                 self._set_phase(state, "flight")
 
         pitch_target = self.pitch_target

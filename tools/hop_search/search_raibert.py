@@ -70,7 +70,6 @@ SPACE = {
     "speed_integral_limit": (0.0, 0.08),
     "tail_cocontraction": (30.0, 150.0),
     "touchdown_length_speed": (-0.1, 0.05),
-    "speed_command_rate": (0.2, 2.0),
 }
 
 #: The flight joint PD that ``swing_scale`` multiplies (the cycle hopper's swing gains, cycle_hopper.py).
