@@ -1,6 +1,7 @@
 """How close ``env.step()`` comes to the speed of the bare physics of the same model.
 
-For KangarooHop-v0, KangarooHop3D-v0 and, as the reference, Gymnasium's Hopper-v5, in one run:
+For KangarooHop-v0, KangarooHop3D-v0 (each also with ``slack_wires=True``: a spool joint and a rope constraint per
+wire) and, as the reference, Gymnasium's Hopper-v5, in one run:
 
   env      ``env.step(action)`` of ``gym.make(id)`` (with the wrappers a user gets: TimeLimit, OrderEnforcing,
            PassiveEnvChecker), on pre-generated uniform random actions, resetting when an episode ends;
@@ -84,8 +85,8 @@ def _time_interleaved(env: gym.Env, actions: np.ndarray, seed: int, ctrls: np.nd
     return env_time, physics_time
 
 
-def benchmark(env_id: str, steps: int, repeats: int, seed: int = 0) -> dict:
-    env = gym.make(env_id)
+def benchmark(env_id: str, steps: int, repeats: int, seed: int = 0, env_kwargs: dict | None = None) -> dict:
+    env = gym.make(env_id, **(env_kwargs or {}))
     rng = np.random.default_rng(seed)
     space = env.action_space
     actions = rng.uniform(space.low, space.high, (steps, space.shape[0])).astype(np.float32)
@@ -113,6 +114,8 @@ def main(argv=None) -> None:
     args = parser.parse_args(argv)
 
     results = {env_id: benchmark(env_id, args.steps, args.repeats, args.seed) for env_id in KANGAROO_IDS}
+    for env_id in KANGAROO_IDS:
+        results[f"{env_id} slack"] = benchmark(env_id, args.steps, args.repeats, args.seed, {"slack_wires": True})
     hopper = benchmark(REFERENCE_ID, args.steps, args.repeats, args.seed)
     if args.json:
         out = {env_id: {k: r[k] for k in ("env_steps_per_s", "physics_steps_per_s", "ratio")}
@@ -120,9 +123,9 @@ def main(argv=None) -> None:
         out["hopper_v5_ratio"] = hopper["ratio"]
         print(json.dumps(out))
         return
-    print(f"{'env':34s} {'frame_skip':>10s} {'env steps/s':>12s} {'physics steps/s':>16s} {'ratio':>6s}")
+    print(f"{'env':40s} {'frame_skip':>10s} {'env steps/s':>12s} {'physics steps/s':>16s} {'ratio':>6s}")
     for env_id, r in [*results.items(), (REFERENCE_ID, hopper)]:
-        print(f"{env_id:34s} {r['frame_skip']:>10d} {r['env_steps_per_s']:>12.0f} {r['physics_steps_per_s']:>16.0f} "
+        print(f"{env_id:40s} {r['frame_skip']:>10d} {r['env_steps_per_s']:>12.0f} {r['physics_steps_per_s']:>16.0f} "
               f"{r['ratio']:>6.3f}")
     print(f"({args.steps} pre-generated random actions per measurement, median of {args.repeats} repeats; "
           f"resets not timed)")

@@ -12,6 +12,11 @@ An episode is recorded step by step with ``EpisodeRecorder.add(reward, info)`` (
                           number the tension caps (145 / 450 / 500 N) bound. The actual tension at the leg
                           (``info["wire_tension"]``) adds the rotor-inertia transients and can briefly exceed it
   electrical_energy_J     energy drawn from the supply: sum of max(0, electrical power) x dt (no regeneration)
+  wire_push_impulse_Ns    impulse of the negative part of the delivered tensions (``info["wire_tension"]``),
+                          summed over the wires: sum of max(0, -tension) x dt. A real wire cannot push; in the
+                          default (-v0) model the rotor, rigidly coupled to its wire, pushes it when the wire
+                          shortens faster than the rotor follows (hard landings). 0 with ``slack_wires=True``.
+                          A policy with a large value relies on that fault of the model.
 Hop (when ``info`` has ``hop_count``):
   hop_count               hops counted by the env (a flight of at least min_flight_time ending in a touchdown)
   hop_rate_per_s          hop_count / duration_s
@@ -34,7 +39,8 @@ from typing import Any
 import numpy as np
 
 #: Metrics shown by default in the harness table, per task (the common ones first).
-COMMON_METRICS = ("return", "success", "length", "duration_s", "peak_wire_tension_N", "electrical_energy_J")
+COMMON_METRICS = ("return", "success", "length", "duration_s", "peak_wire_tension_N", "electrical_energy_J",
+                  "wire_push_impulse_Ns")
 TASK_METRICS = {
     "hop": ("hop_count", "mean_speed_m_s", "speed_error_m_s", "cost_of_transport"),
     "jump": ("apex_height_m", "flight_time_s"),
@@ -93,7 +99,7 @@ class EpisodeRecorder:
         n = len(infos)
         out = {"return": float(np.sum(self.rewards)), "length": float(n), "duration_s": n * self.dt,
                "success": 0.0, "fell": float(self.terminated), "peak_wire_tension_N": 0.0,
-               "electrical_energy_J": 0.0}
+               "electrical_energy_J": 0.0, "wire_push_impulse_Ns": 0.0}
         if n == 0:
             return out
         last = infos[-1]
@@ -103,6 +109,9 @@ class EpisodeRecorder:
             out["peak_wire_tension_N"] = float(max(np.max(i[key]) for i in infos))
         if "electrical_power" in last:
             out["electrical_energy_J"] = float(sum(max(0.0, i["electrical_power"]) for i in infos) * self.dt)
+        if "wire_tension" in last:
+            out["wire_push_impulse_Ns"] = float(sum(-np.minimum(i["wire_tension"], 0.0).sum() for i in infos)
+                                                * self.dt)
         task = task_of(last)
         if task == "hop":
             out["hop_count"] = float(last["hop_count"])

@@ -1,7 +1,8 @@
 """Build a compiled kangaroo model, with the options the envs and experiments need, through MjSpec.
 
 The MJCF files in ``envs_assets/`` are the model. The options below only add to them (a command delay on every
-wire module, the belts of the hung experiments, a torso fixed in space) so that no variant is a copy of a file.
+wire module, the belts of the hung experiments, a torso fixed in space, wires that can go slack) so that no variant
+is a copy of a file.
 """
 
 from __future__ import annotations
@@ -9,11 +10,24 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from . import wire_module
 from .assets import model_path
 from .robot import LEG_JOINT_NAMES, SIDES, STANDING_PITCH, STANDING_POSTURE, WIRE_NAMES
 
 #: Belt anchors on the torso (envs_assets/parts/torso.xml) for the hung experiments ([P] §VI).
 BELT_SITES = ("belt_waist", "belt_chest")
+
+#: Slack-wire option (``build_spec(slack_wires=True)``): the run of wire stored behind each module's exit site, drawn
+#: as a straight extension of the wire's first segment (m). CHOSEN: longer than any wire pays out over its joint
+#: ranges from the home pose (0.20 m at most, the iliopsoas-tibialis wire; swept over 20,000 random postures).
+SPOOL_STORE = 0.25
+#: Rope stiffness of a slack-able wire: MuJoCo ``solref`` (time constant s, damping ratio) of its length limit.
+#: CHOSEN: the stiffest the 1 ms step integrates well (2 x 2 ms); it stretches a wire 0.6 mm at 500 N
+#: (tests/test_slack_wires.py measures it). The paper gives no wire stiffness ([P] §V-A: a Dyneema-type wire).
+WIRE_SOLREF = (0.004, 1.0)
+#: Mass (kg) of the body that carries a wire's spool coordinate. Negligible on purpose: the module's mass is in the
+#: torso's; its rotor inertia is the joint's armature (the dcmotor's, reflected through the gear: 4.0 kg).
+SPOOL_BODY_MASS = 1e-4
 
 
 def standing_qpos(model: mujoco.MjModel, posture=STANDING_POSTURE, pitch: float = STANDING_PITCH) -> np.ndarray:
@@ -47,7 +61,7 @@ def _has_joint(model: mujoco.MjModel, name: str) -> bool:
 
 def build_spec(variant: str = "planar", *, command_delay: float = 0.0, belts: float | None = None,
                fixed_torso: bool = False, timestep: float | None = None,
-               start_posture=None) -> mujoco.MjSpec:
+               start_posture=None, slack_wires: bool = False) -> mujoco.MjSpec:
     """The MjSpec of a model variant with options applied.
 
     Args:
@@ -62,6 +76,12 @@ def build_spec(variant: str = "planar", *, command_delay: float = 0.0, belts: fl
         timestep: physics step (s); None keeps the model's 1 ms.
         start_posture: (hip, knee, ankle) rad of both legs for the "home" keyframe (and the belt anchors), the
             torso 20 deg nose-up and the soles on the floor; None keeps the model's keyframe.
+        slack_wires: each wire's rotor is its own degree of freedom (a "spool" slide joint on the torso that carries
+            the rotor inertia and the module's actuator), tied to the leg or tail by the wire as a rope (a tendon
+            length limit): the wire pulls and goes slack, it cannot push. Without this option (the default, the
+            registered -v0 envs) the rotor inertia is the actuator's armature, rigidly coupled to the wire: a wire
+            that shortens faster than its rotor would follow is pushed by the rotor (negative delivered tension,
+            hundreds of N in hard landings). Call ``tighten_wires`` after changing qpos (the envs' reset does).
     """
     spec = mujoco.MjSpec.from_file(model_path(variant))
     if timestep is not None:
@@ -80,6 +100,8 @@ def build_spec(variant: str = "planar", *, command_delay: float = 0.0, belts: fl
     if start_posture is not None:
         qpos = standing_qpos(mujoco.MjModel.from_xml_path(model_path(variant)), start_posture)
         spec.key("home").qpos = qpos
+    if slack_wires:
+        _add_spools(spec, variant, None if start_posture is None else qpos)
     if belts is not None or fixed_torso:
         home = _home_site_positions(variant, None if start_posture is None else qpos)
     if belts is not None:
@@ -101,6 +123,98 @@ def build_spec(variant: str = "planar", *, command_delay: float = 0.0, belts: fl
         for key in list(spec.keys):
             spec.delete(key)
     return spec
+
+
+def _add_spools(spec: mujoco.MjSpec, variant: str, qpos: np.ndarray | None) -> None:
+    """The slack-wire option of ``build_spec``: a spool slide joint per wire, the wire a rope from it.
+
+    Each wire's path gains a first site on a new torso child body whose slide joint (axis u, the direction from the
+    wire's second site to its module's exit site in the home pose) moves it along the straight extension of the
+    wire's first segment, ``SPOOL_STORE`` m behind the exit site: the tendon's length is then ``store + s + path``,
+    exactly linear in the spool coordinate s. Pulling the spool along +u winds the wire in; the tendon's upper
+    length limit, its length at home with s = 0, is the rope: it holds any tension and none in compression. The
+    module's dcmotor moves from the tendon to the spool joint (gear +1/r: + torque winds in, as before), and the
+    relay friction from the tendon (whose length no longer changes while the wire is taut) to the spool joint (the
+    wire's travel through the relays). New joints come after all others in qpos, so the keyframes only grow.
+    """
+    model = mujoco.MjModel.from_xml_path(model_path(variant))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    if qpos is not None:
+        data.qpos[:] = qpos
+    mujoco.mj_forward(model, data)
+    torso = model.body("torso").id
+    R_torso, p_torso = data.xmat[torso].reshape(3, 3), data.xpos[torso]
+    torso_spec = spec.body("torso")
+    for name in WIRE_NAMES:
+        t = model.tendon(name).id
+        adr, num = model.tendon_adr[t], model.tendon_num[t]
+        sites = [int(model.wrap_objid[adr + k]) for k in range(num)]
+        if any(model.wrap_type[adr + k] != mujoco.mjtWrap.mjWRAP_SITE for k in range(num)):
+            raise ValueError(f"wire {name}: slack_wires needs a path of sites only")
+        exit_site, second = sites[0], sites[1]
+        if model.body_weldid[model.site_bodyid[exit_site]] != torso:
+            raise ValueError(f"wire {name}: its first site must be on the torso")
+        u = data.site_xpos[exit_site] - data.site_xpos[second]
+        u /= np.linalg.norm(u)
+        u_local = R_torso.T @ u
+        pos_local = R_torso.T @ (data.site_xpos[exit_site] - p_torso) + SPOOL_STORE * u_local
+        body = torso_spec.add_body(name=f"{name}_spool_carrier", pos=pos_local, mass=SPOOL_BODY_MASS,
+                                   inertia=[1e-8, 1e-8, 1e-8], explicitinertial=True)
+        joint = body.add_joint(name=f"{name}_spool", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=u_local,
+                               actfrclimited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                               actfrcrange=[0.0, wire_module.MAX_TENSION + 1e-3])
+        joint.frictionloss = float(model.tendon_frictionloss[t])
+        body.add_site(name=f"{name}_spool_point", pos=[0.0, 0.0, 0.0], size=[0.004])
+        # The tendon again, the spool point first, as a rope: limited to its length at home (s = 0).
+        old = spec.tendon(name)
+        width, rgba = float(old.width), np.array(old.rgba)
+        spec.delete(old)
+        rope = spec.add_tendon(name=name, limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+                               range=[0.0, float(data.ten_length[t]) + SPOOL_STORE], width=width, rgba=rgba,
+                               frictionloss=0.0, solref_limit=list(WIRE_SOLREF))
+        rope.wrap_site(f"{name}_spool_point")
+        for site in sites:
+            rope.wrap_site(model.site(site).name)
+        act = spec.actuator(f"{name}_module")
+        act.trntype = mujoco.mjtTrn.mjTRN_JOINT
+        act.target = f"{name}_spool"
+        act.gear[0] = abs(float(act.gear[0]))
+    for key in spec.keys:
+        key.qpos = np.concatenate([np.asarray(key.qpos, float), np.zeros(len(WIRE_NAMES))])
+        if len(key.qvel):
+            key.qvel = np.concatenate([np.asarray(key.qvel, float), np.zeros(len(WIRE_NAMES))])
+
+
+def spool_indices(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray] | None:
+    """(qpos addresses, dof addresses) of the wires' spool joints (``WIRE_NAMES`` order), None without them."""
+    if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"{WIRE_NAMES[0]}_spool") < 0:
+        return None
+    joints = [model.joint(f"{name}_spool").id for name in WIRE_NAMES]
+    return model.jnt_qposadr[joints].copy(), model.jnt_dofadr[joints].copy()
+
+
+def tighten_wires(model: mujoco.MjModel, data: mujoco.MjData) -> None:
+    """Set every spool (slack-wire models) so that its wire is just taut and not stretching, for the current
+    qpos and qvel of everything else: after a reset or any change of the joint state. No-op without spools."""
+    spools = spool_indices(model)
+    if spools is None:
+        return
+    qadr, dadr = spools
+    tendons = np.array([model.tendon(name).id for name in WIRE_NAMES])
+    data.qpos[qadr] = 0.0
+    data.qvel[dadr] = 0.0
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    mujoco.mj_tendon(model, data)
+    # Tendon length = store + s + path (d length / d s = 1): s that brings each rope to its limit.
+    data.qpos[qadr] = model.tendon_range[tendons, 1] - data.ten_length[tendons]
+    G = np.zeros((model.ntendon, model.nv))
+    mujoco.mju_sparse2dense(G, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind)
+    data.qvel[dadr] = -(G[tendons] @ data.qvel)  # the spool follows the wire: the rope's length stays put
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    mujoco.mj_tendon(model, data)
 
 
 def build_model(variant: str = "planar", **options) -> mujoco.MjModel:

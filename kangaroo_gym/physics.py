@@ -21,6 +21,7 @@ import numpy as np
 
 from . import robot, wire_module
 from .assets import model_path
+from .model import spool_indices, tighten_wires
 
 
 class KangarooPhysics:
@@ -58,6 +59,7 @@ class KangarooPhysics:
         self._reflected_mass = m.actuator_armature * self._gear**2
         self._G = np.zeros((m.ntendon, m.nv))
         self._friction_rows = int(mujoco.mjtConstraint.mjCNSTR_FRICTION_TENDON)
+        self.slack_wires = spool_indices(m) is not None  # build_model(..., slack_wires=True)
 
     # -- stepping ------------------------------------------------------------------------------------------------
 
@@ -74,6 +76,7 @@ class KangarooPhysics:
             mujoco.mj_resetData(self.model, self.data)
         else:
             mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(keyframe).id)
+        tighten_wires(self.model, self.data)  # slack-wire models: every wire just taut (no-op otherwise)
         self.forward()
 
     @property
@@ -216,8 +219,15 @@ class KangarooPhysics:
         term is exactly the one in MuJoCo's dynamics: the actuator armature adds ``m_r G^T G`` to the mass matrix,
         so the rotor takes ``m_r * (G @ qacc)`` along the wire, with ``qacc`` and ``G`` of the last step. Because
         that armature couples the rotor rigidly to the wire, a wire whose spool overruns can show a small negative
-        value here: the real wire would go slack for that instant.
+        value here: the real wire would go slack for that instant. With slack wires (``build_model(...,
+        slack_wires=True)``) it is the rope's constraint force instead: >= 0, and 0 while the wire is slack.
         """
+        if self.slack_wires:
+            d = self.data
+            rows = np.flatnonzero(d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON)
+            tension = np.zeros(self.model.ntendon)
+            tension[d.efc_id[rows]] = d.efc_force[rows]
+            return tension[self._tendon]
         wire_acceleration = self.moment_arm_matrix() @ self.data.qacc
         return self.measured_tension() + self._reflected_mass * wire_acceleration - self.relay_friction()
 

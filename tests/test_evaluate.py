@@ -47,6 +47,22 @@ def test_hop_metrics_of_a_synthetic_episode():
     assert m["cost_of_transport"] == pytest.approx(0.7)
 
 
+def test_wire_push_impulse_counts_only_negative_delivered_tension():
+    dt = 0.01
+    rec = EpisodeRecorder(dt)
+    for k in range(10):  # one wire at -200 N for 3 steps, another at -50 N for 1; the rest pull (ignored)
+        tension = np.full(10, 150.0)
+        if k < 3:
+            tension[3] = -200.0
+        if k == 5:
+            tension[7] = -50.0
+        rec.add(0.0, _hop_info(1.0, 0.0, 0) | {"wire_tension": tension})
+    assert rec.metrics()["wire_push_impulse_Ns"] == pytest.approx((3 * 200.0 + 50.0) * dt)
+    rec = EpisodeRecorder(dt)
+    rec.add(0.0, _hop_info(1.0, 0.0, 0, tension=0.0))
+    assert rec.metrics()["wire_push_impulse_Ns"] == 0.0
+
+
 def test_jump_and_tailsit_metrics():
     dt = 0.01
     rec = EpisodeRecorder(dt)

@@ -35,7 +35,7 @@ except ImportError:  # numpy < 2
     from numpy.core.umath import clip as _clip
 
 from .. import robot, wire_module
-from ..model import build_model
+from ..model import SPOOL_STORE, build_model, spool_indices, tighten_wires
 
 #: Default control period: 10 physics steps of 1 ms = 100 Hz ([P] does not give the controller rate; physics.md §5
 #: re-solves the QP at a few hundred Hz, an RL policy at about 100 Hz is the usual choice for legged robots).
@@ -44,6 +44,7 @@ DEFAULT_MIN_TENSION = 10.0  # N, the paper's pretension on every leg wire ([P] �
 DEFAULT_MAX_TENSION = 500.0  # N, the wire module's maximum ([P] §V-A)
 DEFAULT_CAMERA = "track"  # envs_assets/parts/torso.xml: follows the robot's centre of mass, side view
 _TENDON_FRICTION = int(mujoco.mjtConstraint.mjCNSTR_FRICTION_TENDON)
+_TENDON_LIMIT = int(mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON)
 
 
 class KangarooEnv(gym.Env):
@@ -62,6 +63,11 @@ class KangarooEnv(gym.Env):
         tension_noise_std: standard deviation (N) of Gaussian noise on the measured tensions (observation and
             ``info["wire_tension_measured"]``), drawn from ``self.np_random``; 0 = none.
         contact_threshold: touch-sensor force (N) above which a foot or the tail counts as touching the ground.
+        slack_wires: model each rotor as its own degree of freedom tied to its wire as a rope, so that a wire goes
+            slack instead of pushing (``kangaroo_gym.model.build_spec``). Off by default (the -v0 dynamics, where
+            the rotor inertia is rigidly coupled to the wire and pushes it in hard landings; info["wire_tension"]
+            shows it as negative delivered tension). With it, ``wire_length`` / ``wire_velocity`` are the module
+            encoder's (wire paid out), equal to the path length while the wire is taut.
         render_mode: None, ``"human"``, ``"rgb_array"`` or ``"depth_array"``.
         width, height: render size (pixels).
         camera_name: MJCF camera to render from (``"track"`` follows the robot), or None for a free camera.
@@ -81,7 +87,7 @@ class KangarooEnv(gym.Env):
                  physics_timestep: float | None = None, min_tension: float = DEFAULT_MIN_TENSION,
                  max_tension: float = DEFAULT_MAX_TENSION, reset_noise_scale: float = 0.01,
                  command_delay: float = 0.0, tension_noise_std: float = 0.0, contact_threshold: float = 5.0,
-                 render_mode: str | None = None, width: int = 640, height: int = 480,
+                 slack_wires: bool = False, render_mode: str | None = None, width: int = 640, height: int = 480,
                  camera_name: str | None = DEFAULT_CAMERA, default_camera_config: dict | None = None):
         if variant not in ("planar", "3d"):
             raise ValueError(f"variant must be 'planar' or '3d', got {variant!r}")
@@ -94,7 +100,8 @@ class KangarooEnv(gym.Env):
             if not (np.isfinite(value) and value >= 0.0):
                 raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
 
-        self.model = build_model(variant, command_delay=command_delay, timestep=physics_timestep)
+        self.model = build_model(variant, command_delay=command_delay, timestep=physics_timestep,
+                                 slack_wires=bool(slack_wires))
         self.model.vis.global_.offwidth = max(self.model.vis.global_.offwidth, int(width))
         self.model.vis.global_.offheight = max(self.model.vis.global_.offheight, int(height))
         self.data = mujoco.MjData(self.model)
@@ -115,6 +122,7 @@ class KangarooEnv(gym.Env):
         self._tension_noise_std = float(tension_noise_std)
         self._contact_threshold = float(contact_threshold)
         self.command_delay = float(command_delay)
+        self.slack_wires = bool(slack_wires)
         self.wire_names = robot.WIRE_NAMES
         self.render_mode = render_mode
         self.metadata = {**self.metadata, "render_fps": int(round(1.0 / self.dt))}
@@ -181,6 +189,17 @@ class KangarooEnv(gym.Env):
         x_axis = home.xmat[self._torso].reshape(3, 3)[:, 0]
         self.standing_pitch = float(math.atan2(x_axis[2], math.hypot(x_axis[0], x_axis[1])))  # rad
         self._home_foot_bottom = self._lowest_foot_point(home)
+        # Slack wires: the spools' qpos / dof slices (contiguous, appended after every other joint by
+        # model._add_spools) and what the encoder reads: wire paid out = rope length - store - spool position.
+        self._spool = None
+        spools = spool_indices(m)
+        if spools is not None:
+            qadr, dadr = spools
+            if not (np.array_equal(np.diff(qadr), np.ones(len(qadr) - 1))
+                    and np.array_equal(np.diff(dadr), np.ones(len(dadr) - 1))):
+                raise ValueError("the spool joints must be contiguous in qpos and qvel")
+            self._spool = (slice(int(qadr[0]), int(qadr[-1]) + 1), slice(int(dadr[0]), int(dadr[-1]) + 1))
+            self._paid_out_at_zero = m.tendon_range[self._tendon, 1] - SPOOL_STORE
 
     def _lowest_foot_point(self, data: mujoco.MjData) -> float:
         """Height (m) of the lowest point of the foot geoms (capsule end caps and toe spheres)."""
@@ -343,6 +362,7 @@ class KangarooEnv(gym.Env):
             # foot point that the joint noise caused.
             mujoco.mj_kinematics(m, d)
             d.qpos[self._z_qpos] += self._home_foot_bottom - self._lowest_foot_point(d)
+        tighten_wires(m, d)  # slack wires: every wire just taut for the noisy posture (no-op otherwise)
         self._action[:] = -1.0  # the robot starts with every wire at min_tension
         np.multiply(self._action, self._ctrl_scale, out=self._ctrl)
         self._ctrl += self._ctrl_offset
@@ -506,7 +526,10 @@ class KangarooEnv(gym.Env):
             o[self._i_pitch_rate] = (wwx * r10 - wwy * r00) / max(horizontal, 1e-9)
             o[self._s_quat] = qpos[3:7]
             o[self._s_gyro] = qvel[3:6]
-        if self._wire_tendon is None:
+        if self._spool is not None:  # slack wires: the encoder's paid-out length and its rate
+            np.subtract(self._paid_out_at_zero, qpos[self._spool[0]], out=o[self._s_len])
+            np.negative(qvel[self._spool[1]], out=o[self._s_wvel])
+        elif self._wire_tendon is None:
             o[self._s_len] = self._ten_length
             o[self._s_wvel] = self._ten_velocity
         else:
@@ -520,6 +543,15 @@ class KangarooEnv(gym.Env):
         """(10,) N delivered to the leg or tail: measured, less the force that accelerates the rotor, less the
         relay friction (the definition of ``KangarooPhysics.actual_tension``, without its allocations)."""
         d = self.data
+        if self._spool is not None:
+            # Slack wires: the rope's force is the tendon-limit constraint force, present only while taut (the
+            # relay friction acts between spool and rope, on the spool joint, so it is already taken off).
+            tension = np.zeros(self._n_wires)
+            nefc = d.nefc
+            rows = np.flatnonzero(d.efc_type[:nefc] == _TENDON_LIMIT)
+            if rows.size:
+                tension[d.efc_id[rows]] = d.efc_force[rows]
+            return tension if self._wire_tendon is None else tension[self._wire_tendon]
         # Rotor term as in MuJoCo's dynamics (the actuator armature adds m_r G^T G to the mass matrix): the rotor
         # takes m_r (G qacc) along the wire, G and qacc of the last physics step.
         G = self._G

@@ -125,8 +125,9 @@ def main():
                     help="comma-separated SPACE names searched; the others are held at --init (or the defaults)")
     ap.add_argument("--eval", default=None)
     ap.add_argument("--out", default=None)
+    ap.add_argument("--env-kwargs", default="{}", help='JSON: KangarooHop-v0 kwargs, e.g. \'{"slack_wires": true}\'')
     a = ap.parse_args()
-    env = gym.make("kangaroo_gym/KangarooHop-v0")
+    env = gym.make("kangaroo_gym/KangarooHop-v0", **json.loads(a.env_kwargs))
     seeds = list(range(a.seed_offset, a.seed_offset + a.seeds))
     fixed = json.loads(a.fixed)
     opts = dict(speed_weight=a.speed_weight, survival_power=a.survival_power, min_hop_rate=a.min_hop_rate,
