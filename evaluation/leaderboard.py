@@ -5,7 +5,8 @@
 
 For each task it runs ``evaluation.evaluate`` (the same episodes, seeds ``seed .. seed + episodes - 1``, the env's
 defaults) on the task's baseline controllers and on every published run ``results/{algo}/{env name}/seed*/``
-(``training.publish``). A learned entry pools the episodes of all its seeds: success rate and the task metric are
+(``training.publish``); a run trained with a keyword that changes the dynamics (``DYNAMICS_KWARGS``:
+``slack_wires``) is evaluated with it, and its entry says so (``env_kwargs``). A learned entry pools the episodes of all its seeds: success rate and the task metric are
 mean ± std over seeds x episodes, and the success rate of each seed is listed too. The best seed per task and
 algorithm (highest success rate, then highest mean return) is named in the JSON and, with ``--write-best``, linked
 as ``results/{algo}/{env name}/best`` (a relative symlink to the seed directory), which the README's main job runs.
@@ -25,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 
 from evaluation.evaluate import _json_default, evaluate
 from evaluation.metrics import summarize
@@ -42,6 +44,18 @@ TASKS: dict[str, dict[str, Any]] = {
 #: Extra columns of the table: (metric key, label).
 EXTRA = (("duration_s", "time up (s)"),)
 MARK_START, MARK_END = "<!-- leaderboard:start -->", "<!-- leaderboard:end -->"
+#: Env keyword arguments that change the robot's dynamics rather than the reward: a run trained with one is
+#: evaluated with it too (its entry records them as ``env_kwargs``); every other keyword (reward weights) is not.
+DYNAMICS_KWARGS = ("slack_wires",)
+
+
+def run_dynamics(run_dir: Path) -> dict[str, Any]:
+    """The dynamics keyword arguments (``DYNAMICS_KWARGS``) a published run was trained with, from its config.yml."""
+    path = Path(run_dir) / "config.yml"
+    if not path.exists():
+        return {}
+    kwargs = (yaml.safe_load(path.read_text()) or {}).get("env_kwargs") or {}
+    return {k: kwargs[k] for k in DYNAMICS_KWARGS if k in kwargs}
 
 
 def published_runs(results: Path, env_id: str) -> dict[str, list[Path]]:
@@ -81,11 +95,15 @@ def run_task(task: str, results: Path, episodes: int, seed: int, progress: bool 
             entries[name] = {"kind": "baseline", **_entry([e for e in res["episodes"] if e["policy"] == name])}
     for algo, seed_dirs in published_runs(results, env_id).items():
         per_seed: dict[str, list[dict[str, float]]] = {}
+        dynamics = run_dynamics(seed_dirs[0])  # one label = one training setup (training.publish.run_label)
         for d in seed_dirs:
-            res = evaluate(env_id, [str(d / "final_model.zip")], episodes, seed, progress=progress)
+            res = evaluate(env_id, [str(d / "final_model.zip")], episodes, seed, env_kwargs=dynamics,
+                           progress=progress)
             per_seed[d.name] = [{**e, "run": d.name} for e in res["episodes"]]
         pooled = [e for eps in per_seed.values() for e in eps]
         entries[algo] = {"kind": "learned", "runs": [str(d) for d in seed_dirs], **_entry(pooled, per_seed)}
+        if dynamics:
+            entries[algo]["env_kwargs"] = dynamics
     return {"env": env_id, "episodes": episodes, "seed": seed, "entries": entries}
 
 

@@ -159,3 +159,18 @@ def test_video_is_filmed_in_real_time_at_the_video_rate_and_ends_on_the_last_ste
     assert len(frames) == 1 + steps // 4 + (1 if steps % 4 else 0)
     assert frames[-1].shape == (48, 64, 3)
     env.close()
+
+
+def test_leaderboard_evaluates_a_run_with_its_dynamics_keywords_only(tmp_path):
+    """A run trained on slack wires is scored on slack wires; a reward keyword does not change the scoring env."""
+    import yaml
+
+    from evaluation.leaderboard import run_dynamics
+
+    run = tmp_path / "seed1"
+    run.mkdir()
+    (run / "config.yml").write_text(yaml.safe_dump({"env_kwargs": {"slack_wires": True, "impact_cost_weight": 4.0}}))
+    assert run_dynamics(run) == {"slack_wires": True}
+    (run / "config.yml").write_text(yaml.safe_dump({"env_kwargs": {}}))
+    assert run_dynamics(run) == {}
+    assert run_dynamics(tmp_path / "missing") == {}

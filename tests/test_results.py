@@ -39,7 +39,9 @@ def test_published_run_is_complete_and_fits_the_env(run):
         sessions = list(csv.DictReader(f))
     assert sessions[-1]["status"] == "finished"
     assert int(sessions[-1]["end_step"]) >= int(float(config["hyperparams"]["n_timesteps"]))
-    env = wrap_for_model(gym.make(config["env"]), run / "final_model.zip")  # its env_wrapper, if any
+    from evaluation.leaderboard import run_dynamics
+
+    env = wrap_for_model(gym.make(config["env"], **run_dynamics(run)), run / "final_model.zip")  # its env_wrapper
     policy = SB3Policy(str(run / "final_model.zip"), env)  # finds vecnormalize.pkl next to it
     # the policy was trained on the observation and action layout the env has today
     assert policy.model.observation_space == env.observation_space
@@ -76,7 +78,8 @@ def test_leaderboard_reproduces_one_episode_per_learned_entry():
             best = entry["best_seed"]
             recorded = next(e for e in entry["episodes"] if e["run"] == best and e["episode"] == 0)
             path = RESULTS / algo / tb["env"].split("/")[-1] / best / "final_model.zip"
-            again = evaluate(tb["env"], [str(path)], episodes=1, seed=recorded["seed"], progress=False)["episodes"][0]
+            again = evaluate(tb["env"], [str(path)], episodes=1, seed=recorded["seed"],
+                             env_kwargs=entry.get("env_kwargs"), progress=False)["episodes"][0]
             spread = max(entry["summary"]["return"]["std"], 1e-6 * abs(recorded["return"]))
             assert again["success"] == recorded["success"], (task, algo)
             assert abs(again["return"] - recorded["return"]) <= spread, (task, algo, again["return"], recorded)

@@ -130,6 +130,7 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
     | `command_delay`           | float | 0.0      | transport delay of the tension commands (s)                |
     | `tension_noise_std`       | float | 0.0      | std of the measured-tension noise (N)                      |
     | `contact_threshold`       | float | 5.0      | touch force (N) that counts as contact                     |
+    | `slack_wires`             | bool  | False    | rotors as spool joints, wires as ropes: no pushing wires   |
     | `render_mode`, `width`, `height`, `camera_name`, `default_camera_config` | | | rendering (camera "track" follows the robot) |
 
     ## Version History

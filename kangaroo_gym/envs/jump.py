@@ -83,7 +83,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
     | `min_torso_height`   | float | 0.30        | fall below this torso height (m)                         |
     | `pitch_range`        | tuple | (-0.4, 1.2) | allowed torso pitch (rad)                                |
     | `max_roll`           | float | 0.6         | allowed |roll| in 3D (rad)                                |
-    | common arguments     |       |             | `frame_skip` (10: 100 Hz), `physics_timestep`, `min_tension`, `max_tension`, `reset_noise_scale`, `command_delay`, `tension_noise_std`, `contact_threshold`, rendering: see `KangarooHopEnv` |
+    | common arguments     |       |             | `frame_skip` (10: 100 Hz), `physics_timestep`, `min_tension`, `max_tension`, `reset_noise_scale`, `command_delay`, `tension_noise_std`, `contact_threshold`, `slack_wires`, rendering: see `KangarooHopEnv` |
 
     ## Version History
     - v0: initial release (kangaroo_gym 0.1). Before the release the `jump` term was changed twice: height paid
