@@ -67,7 +67,11 @@ class RaibertHopper(KangarooController):
     0.0085 / 0.044 m) made safe by ``tail_cocontraction`` 90 N (was 30) and ``touchdown_length_speed`` -0.03
     (0.80 m/s); then run v (round 4): the integral on the hop's mean speed (``speed_integral_hop_mean``) and a
     search of 15 of these arguments with a success bonus, its final mean rounded to 4 digits (0.92 m/s at a
-    1.0 m/s target, the task's success on 76 of 80 held-out seeds). docs/baseline.md gives what they achieve.
+    1.0 m/s target, the task's success on 76 of 80 held-out seeds); then round 5's searches on slack wires
+    (``slack_wires=True``, where run v's gait fell within 6 s), slack a-c: 17 arguments, the integral gain held at
+    0.016; slack c's best (a stiffer stance, T_s* 0.128 s, and a softer pitch servo, 14 N m/rad) is the default
+    set: the task's success at 1.0 m/s on 90 of 90 seeds on the default model (0.91 m/s) and 77 of 90 on slack
+    wires. docs/baseline.md gives what they achieve.
 
     Args:
         env: a KangarooHop env (reads ``target_speed`` from the observation; other envs: ``target_speed`` arg).
@@ -180,34 +184,34 @@ class RaibertHopper(KangarooController):
 
     PHASES = ("flight", "stance", "launch")
 
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.154,
-                 rest_length: float = 0.5249, damping: float = 137.8115, apex_height: float = 0.0792,
-                 energy_gain: float = 41.0211, energy_force_max: float = 337.1852, pitch_target: float | None = 0.5132,
-                 pitch_kp: float = 35.7653, pitch_kd: float = 10.4393, speed_gain: float = 0.0334,
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.1282,
+                 rest_length: float = 0.509, damping: float = 144.1443, apex_height: float = 0.0761,
+                 energy_gain: float = 41.0211, energy_force_max: float = 337.1852, pitch_target: float | None = 0.5648,
+                 pitch_kp: float = 14.1179, pitch_kd: float = 10.986, speed_gain: float = 0.0556,
                  swing_kp=(96.8564, 64.5709, 11.045), swing_kd=(4.8428, 3.2285, 0.5438),
-                 touchdown_length: float = 0.4773, tail_kp: float = 2.6993, tail_kd: float = 0.133,
-                 tail_cocontraction: float = 94.5415, contact_along: float = 0.0258, touchdown_force: float = 20.0,
+                 touchdown_length: float = 0.4668, tail_kp: float = 2.6993, tail_kd: float = 0.133,
+                 tail_cocontraction: float = 85.829, contact_along: float = 0.0258, touchdown_force: float = 20.0,
                  min_stance_time: float = 0.051, min_flight_time: float = 0.05,
                  swing_torque_limit=(30.0, 30.0, 8.0), launch_torques=(16.1, 32.2, 2.35),
-                 launch_time: float = 0.1549, touchdown_foot_pitch: float = 0.0428, launch_pitch_gain: float = 0.3,
-                 max_tension: float = 450.0, launch_force: float | None = 2.3897, touchdown_descending: bool = True,
-                 liftoff_extending: bool = True, axial_force_max: float | None = 3.3606,
+                 launch_time: float = 0.1438, touchdown_foot_pitch: float = 0.0428, launch_pitch_gain: float = 0.3,
+                 max_tension: float = 450.0, launch_force: float | None = 2.3381, touchdown_descending: bool = True,
+                 liftoff_extending: bool = True, axial_force_max: float | None = 3.4704,
                  force_priority: str | None = "pitch", liftoff_at_rest_length: bool = True,
-                 liftoff_pitch_rate: float = 1.1771, retraction_length: float | None = None,
+                 liftoff_pitch_rate: float = 1.2703, retraction_length: float | None = None,
                  retraction_time: float = 0.0, speed_command_limit: float | None = 1.0,
                  tail_stance_tension: float = 0.0, tail_swing_feedforward: float = 0.0,
                  pitch_speed_gain: float = 0.0, pitch_speed_limit: float = 0.15,
                  energy_measured_speed: bool = True, placement_pitch_gain: float = 0.0,
                  touchdown_pitch_prediction: float = 0.0541, swing_lead: float = 0.0017,
-                 liftoff_pitch_rate_speed: float = 1.0435, touchdown_speed_matching: float = 0.0317,
+                 liftoff_pitch_rate_speed: float = 1.0097, touchdown_speed_matching: float = 0.0317,
                  touchdown_descent_matching: float = 0.0319, matching_window: float = 0.0753,
-                 decompression_after_bottom: bool = False, speed_integral_gain: float = 0.0193,
-                 speed_integral_limit: float = 0.0574, speed_integral_hop_mean: bool = True,
+                 decompression_after_bottom: bool = False, speed_integral_gain: float = 0.016,
+                 speed_integral_limit: float = 0.0546, speed_integral_hop_mean: bool = True,
                  liftoff_rate_touchdown_speed: bool = False,
                  liftoff_rate_speed_cap: bool = False, overspeed_placement_gain: float = 0.0,
                  overspeed_speed: float = 0.8, stance_push_impulse_max: float | None = None,
                  placement_offset: float = 0.0, apex_height_speed: float = 0.0,
-                 touchdown_length_speed: float = -0.027, speed_reference: float = 0.75):
+                 touchdown_length_speed: float = -0.0262, speed_reference: float = 0.75):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
