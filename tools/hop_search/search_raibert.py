@@ -70,6 +70,8 @@ SPACE = {
     "speed_integral_limit": (0.0, 0.08),
     "tail_cocontraction": (30.0, 150.0),
     "touchdown_length_speed": (-0.1, 0.05),
+    "speed_command_limit": (1.0, 1.7),
+    "apex_height_speed": (0.0, 0.08),
 }
 
 #: The flight joint PD that ``swing_scale`` multiplies (the cycle hopper's swing gains, cycle_hopper.py).
