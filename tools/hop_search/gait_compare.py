@@ -58,9 +58,10 @@ def make_policy(name: str, env: gym.Env, kwargs: dict):
     return env, load_policy(name, env)
 
 
-def record(policy_name: str, speed: float, seed: int, seconds: float, kwargs: dict, along: float) -> dict:
-    """Per-step arrays of one episode."""
-    env, policy = make_policy(policy_name, gym.make(ENV_ID), kwargs)
+def record(policy_name: str, speed: float, seed: int, seconds: float, kwargs: dict, along: float,
+           env_kwargs: dict | None = None) -> dict:
+    """Per-step arrays of one episode (``env_kwargs``: of ``gym.make``, e.g. slack_wires)."""
+    env, policy = make_policy(policy_name, gym.make(ENV_ID, **(env_kwargs or {})), kwargs)
     base = env.unwrapped
     reader = ObservationReader(base.observation_layout)
     kin = Kinematics(base.variant, reader)
@@ -260,6 +261,7 @@ def main() -> None:
     ap.add_argument("--episodes", type=int, default=1)
     ap.add_argument("--seconds", type=float, default=10.0)
     ap.add_argument("--kwargs", default="{}", help="JSON RaibertHopper kwargs (raibert only)")
+    ap.add_argument("--env-kwargs", default="{}", help='JSON gym.make kwargs, e.g. \'{"slack_wires": true}\'')
     ap.add_argument("--contact", type=float, default=5.0)
     ap.add_argument("--along", type=float, default=0.0258, help="contact point on the sole (m ahead of the ankle)")
     ap.add_argument("--quiet", action="store_true", help="summary only")
@@ -267,7 +269,7 @@ def main() -> None:
     a = ap.parse_args()
     all_hops = []
     for seed in range(a.seed, a.seed + a.episodes):
-        r = record(a.policy, a.speed, seed, a.seconds, json.loads(a.kwargs), a.along)
+        r = record(a.policy, a.speed, seed, a.seconds, json.loads(a.kwargs), a.along, json.loads(a.env_kwargs))
         hops = hop_rows(r, a.contact)
         print(f"# seed {seed}: up {r['t_end']:.2f} s ({'fell' if r['fell'] else 'no fall'}), {r['hops_env']} hops, "
               f"mean speed {r['mean_speed']:.3f} m/s")
