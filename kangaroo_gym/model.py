@@ -137,12 +137,7 @@ def _add_spools(spec: mujoco.MjSpec, variant: str, qpos: np.ndarray | None) -> N
     relay friction from the tendon (whose length no longer changes while the wire is taut) to the spool joint (the
     wire's travel through the relays). New joints come after all others in qpos, so the keyframes only grow.
     """
-    model = mujoco.MjModel.from_xml_path(model_path(variant))
-    data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
-    if qpos is not None:
-        data.qpos[:] = qpos
-    mujoco.mj_forward(model, data)
+    model, data = _home_data(variant, qpos)
     torso = model.body("torso").id
     R_torso, p_torso = data.xmat[torso].reshape(3, 3), data.xpos[torso]
     torso_spec = spec.body("torso")
@@ -222,13 +217,19 @@ def build_model(variant: str = "planar", **options) -> mujoco.MjModel:
     return build_spec(variant, **options).compile()
 
 
-def _home_site_positions(variant: str, qpos: np.ndarray | None = None) -> dict[str, np.ndarray]:
+def _home_data(variant: str, qpos: np.ndarray | None = None) -> tuple[mujoco.MjModel, mujoco.MjData]:
+    """The variant's MJCF model (no options) and its data posed at the home keyframe (or ``qpos``), forward done."""
     model = mujoco.MjModel.from_xml_path(model_path(variant))
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
     if qpos is not None:
         data.qpos[:] = qpos
-    mujoco.mj_kinematics(model, data)
+    mujoco.mj_forward(model, data)
+    return model, data
+
+
+def _home_site_positions(variant: str, qpos: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    _, data = _home_data(variant, qpos)
     out = {site: data.site(site).xpos.copy() for site in BELT_SITES}
     out["torso_pos"] = data.body("torso").xpos.copy()
     out["torso_quat"] = data.body("torso").xquat.copy()
