@@ -191,7 +191,8 @@ def spool_indices(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray] | None
 
 def tighten_wires(model: mujoco.MjModel, data: mujoco.MjData) -> None:
     """Set every spool (slack-wire models) so that its wire is just taut and not stretching, for the current
-    qpos and qvel of everything else: after a reset or any change of the joint state. No-op without spools."""
+    qpos and qvel of everything else: after a reset or any change of the joint state. No-op without spools.
+    Only qpos and qvel are set: call ``mj_forward`` afterwards, as the envs' and ``KangarooPhysics``' resets do."""
     spools = spool_indices(model)
     if spools is None:
         return
@@ -207,9 +208,15 @@ def tighten_wires(model: mujoco.MjModel, data: mujoco.MjData) -> None:
     G = np.zeros((model.ntendon, model.nv))
     mujoco.mju_sparse2dense(G, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind)
     data.qvel[dadr] = -(G[tendons] @ data.qvel)  # the spool follows the wire: the rope's length stays put
-    mujoco.mj_kinematics(model, data)
-    mujoco.mj_comPos(model, data)
-    mujoco.mj_tendon(model, data)
+
+
+def rope_tension(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+    """(ntendon,) N: the length-limit force of every tendon (a slack-able wire's rope, or a belt) at the last
+    step, 0 where the tendon is slack; the tension such a wire delivers to the leg or tail."""
+    tension = np.zeros(model.ntendon)
+    rows = np.flatnonzero(data.efc_type[:data.nefc] == mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON)
+    tension[data.efc_id[rows]] = data.efc_force[rows]
+    return tension
 
 
 def build_model(variant: str = "planar", **options) -> mujoco.MjModel:

@@ -21,7 +21,7 @@ import numpy as np
 
 from . import robot, wire_module
 from .assets import model_path
-from .model import spool_indices, tighten_wires
+from .model import rope_tension, spool_indices, tighten_wires
 
 
 class KangarooPhysics:
@@ -223,11 +223,7 @@ class KangarooPhysics:
         slack_wires=True)``) it is the rope's constraint force instead: >= 0, and 0 while the wire is slack.
         """
         if self.slack_wires:
-            d = self.data
-            rows = np.flatnonzero(d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON)
-            tension = np.zeros(self.model.ntendon)
-            tension[d.efc_id[rows]] = d.efc_force[rows]
-            return tension[self._tendon]
+            return rope_tension(self.model, self.data)[self._tendon]
         wire_acceleration = self.moment_arm_matrix() @ self.data.qacc
         return self.measured_tension() + self._reflected_mass * wire_acceleration - self.relay_friction()
 

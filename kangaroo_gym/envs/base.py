@@ -35,7 +35,7 @@ except ImportError:  # numpy < 2
     from numpy.core.umath import clip as _clip
 
 from .. import robot, wire_module
-from ..model import SPOOL_STORE, build_model, spool_indices, tighten_wires
+from ..model import SPOOL_STORE, build_model, rope_tension, spool_indices, tighten_wires
 
 #: Default control period: 10 physics steps of 1 ms = 100 Hz ([P] does not give the controller rate; physics.md §5
 #: re-solves the QP at a few hundred Hz, an RL policy at about 100 Hz is the usual choice for legged robots).
@@ -44,7 +44,6 @@ DEFAULT_MIN_TENSION = 10.0  # N, the paper's pretension on every leg wire ([P] �
 DEFAULT_MAX_TENSION = 500.0  # N, the wire module's maximum ([P] §V-A)
 DEFAULT_CAMERA = "track"  # envs_assets/parts/torso.xml: follows the robot's centre of mass, side view
 _TENDON_FRICTION = int(mujoco.mjtConstraint.mjCNSTR_FRICTION_TENDON)
-_TENDON_LIMIT = int(mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON)
 
 
 class KangarooEnv(gym.Env):
@@ -546,11 +545,7 @@ class KangarooEnv(gym.Env):
         if self._spool is not None:
             # Slack wires: the rope's force is the tendon-limit constraint force, present only while taut (the
             # relay friction acts between spool and rope, on the spool joint, so it is already taken off).
-            tension = np.zeros(self._n_wires)
-            nefc = d.nefc
-            rows = np.flatnonzero(d.efc_type[:nefc] == _TENDON_LIMIT)
-            if rows.size:
-                tension[d.efc_id[rows]] = d.efc_force[rows]
+            tension = rope_tension(self.model, d)
             return tension if self._wire_tendon is None else tension[self._wire_tendon]
         # Rotor term as in MuJoCo's dynamics (the actuator armature adds m_r G^T G to the mass matrix): the rotor
         # takes m_r (G qacc) along the wire, G and qacc of the last physics step.
