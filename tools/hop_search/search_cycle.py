@@ -97,19 +97,27 @@ def to_kwargs(x: dict[str, float]) -> dict[str, float]:
     return kw
 
 
-def episode(env, controller, speed: float, seed: int, seconds: float) -> dict[str, float]:
+def episode(env, controller, speed: float, seed: int, seconds: float, per_second: bool = False) -> dict:
+    """One seeded episode: time up ``t``, mean speed ``v`` since reset (the task's), hops, fell, the env's success;
+    with ``per_second``, also the COM's advance (m) in each whole second (``per_second``, speed_profile.py)."""
     obs, _ = env.reset(seed=seed, options={"target_speed": speed})
     base = env.unwrapped
-    x0, state, t, info, fell = base.com_x, None, 0.0, {}, False
-    for _ in range(int(round(seconds / base.dt))):
+    steps_per_second = int(round(1.0 / base.dt))
+    x0, state, t, info, fell, marks = base.com_x, None, 0.0, {}, False, [base.com_x]
+    for step in range(1, int(round(seconds / base.dt)) + 1):
         action, state = controller.predict(obs, state)
         obs, _, term, trunc, info = env.step(action)
         t += base.dt
+        if per_second and step % steps_per_second == 0:
+            marks.append(base.com_x)
         if term or trunc:
             fell = bool(term)
             break
-    return dict(t=t, v=(base.com_x - x0) / max(t, 1e-9), hops=int(info.get("hop_count", 0)), fell=fell,
-                success=bool(info.get("is_success", False)))
+    out = dict(t=t, v=(base.com_x - x0) / max(t, 1e-9), hops=int(info.get("hop_count", 0)), fell=fell,
+               success=bool(info.get("is_success", False)))
+    if per_second:
+        out["per_second"] = [b - a for a, b in zip(marks, marks[1:])]
+    return out
 
 
 def score(env, kwargs: dict, speed: float, seeds, seconds: float, detail: bool = False, cls=CycleHopper,

@@ -16,24 +16,13 @@ import gymnasium as gym
 
 import kangaroo_gym  # noqa: F401
 from kangaroo_gym.controllers import RaibertHopper
+from tools.hop_search.search_cycle import episode
 from tools.hop_search.search_raibert import to_kwargs
 
 
 def profile(env, controller, speed: float, seed: int, seconds: float = 10.0) -> dict:
-    obs, _ = env.reset(seed=seed, options={"target_speed": speed})
-    base = env.unwrapped
-    steps_per_second = int(round(1.0 / base.dt))
-    x0, marks, state, info, steps = base.com_x, [base.com_x], None, {}, 0
-    for steps in range(1, int(round(seconds / base.dt)) + 1):
-        action, state = controller.predict(obs, state)
-        obs, _, terminated, truncated, info = env.step(action)
-        if steps % steps_per_second == 0:
-            marks.append(base.com_x)
-        if terminated or truncated:
-            break
-    t = steps * base.dt
-    return dict(t=t, mean_speed=(base.com_x - x0) / t, per_second=[b - a for a, b in zip(marks, marks[1:])],
-                success=bool(info.get("is_success", False)))
+    r = episode(env, controller, speed, seed, seconds, per_second=True)
+    return dict(t=r["t"], mean_speed=r["v"], per_second=r["per_second"], success=r["success"])
 
 
 def main():

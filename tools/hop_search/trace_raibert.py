@@ -1,7 +1,7 @@
 """Per-step diagnostics of one RaibertHopper episode on KangarooHop-v0 (what fails at a landing).
 
     MUJOCO_GL=egl OMP_NUM_THREADS=1 .venv/bin/python -m tools.hop_search.trace_raibert --speed 1.0 --seed 100 \
-        [--seconds 2] [--kwargs '{"stance_time": 0.2}']
+        [--seconds 2] [--kwargs '{"stance_time": 0.2}'] [--env-kwargs '{"slack_wires": true}']
 
 Per control step: phase, COM height and forward speed, torso pitch, virtual leg length l and its rate, the
 stance's commanded axial force (spring + damping + u_E) and u_E, the mechanical energy E against E*, QP
@@ -60,8 +60,8 @@ def axial_capacity(c: RaibertHopper) -> float:
     return lo / (c.mass * c.gravity)
 
 
-def run(speed: float, seed: int, kwargs: dict, seconds: float, every: int = 1) -> dict:
-    env = gym.make("kangaroo_gym/KangarooHop-v0")
+def run(speed: float, seed: int, kwargs: dict, seconds: float, every: int = 1, env_kwargs: dict | None = None) -> dict:
+    env = gym.make("kangaroo_gym/KangarooHop-v0", **(env_kwargs or {}))
     base = env.unwrapped
     c = RaibertHopper(env, **kwargs)
     obs, info = env.reset(seed=seed, options={"target_speed": speed})
@@ -104,5 +104,6 @@ if __name__ == "__main__":
     ap.add_argument("--seconds", type=float, default=3.0)
     ap.add_argument("--every", type=int, default=1)
     ap.add_argument("--kwargs", default="{}")
+    ap.add_argument("--env-kwargs", default="{}", help='JSON: KangarooHop-v0 kwargs, e.g. \'{"slack_wires": true}\'')
     a = ap.parse_args()
-    print(run(a.speed, a.seed, json.loads(a.kwargs), a.seconds, a.every))
+    print(run(a.speed, a.seed, json.loads(a.kwargs), a.seconds, a.every, json.loads(a.env_kwargs)))
