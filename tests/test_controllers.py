@@ -201,39 +201,6 @@ def test_raibert_speed_integral_uses_the_lift_off_or_the_hop_mean_speed(envs, ho
     assert state["hop_distance"] == 0.0 and state["hop_start"] == pytest.approx(0.4 + c.dt)  # the next hop's mean
 
 
-def test_raibert_fast_gait_switches_at_lift_off_on_the_hop_mean_speed(envs):
-    """With ``fast_gait``, the gait is chosen one step after each lift-off: fast when v* and the hop's mean speed
-    are above ``fast_speed``, slow again below ``fast_speed - fast_hysteresis`` (or for a slow target); the fast
-    gait then runs with its own parameters (here a shorter touchdown leg) and its own integral term."""
-    env = envs["kangaroo_gym/KangarooHop-v0"]
-    c = RaibertHopper(env, launch_time=0.0, touchdown_descending=False, liftoff_extending=False,
-                      liftoff_at_rest_length=False, touchdown_length_speed=0.0,
-                      fast_gait={"touchdown_length": 0.40}, fast_speed=1.1, fast_hysteresis=0.1)
-
-    def after_lift_off(target, hop_speed, gait):
-        air = _obs(env, foot_contact=[0.0, 0.0], target_speed=target)
-        state = dict(c.initial_state(), phase="stance", phase_id=1, phase_time=0.2, hops=3, gait_hops=3, t=0.4,
-                     hop_distance=hop_speed * 0.4, hop_start=0.0, gait=gait, placement_integral=0.03)
-        _, state = c.predict(air, state)  # the lift-off: the hop's mean speed ~0.98 x hop_speed (the COM at rest)
-        assert state["phase"] == "flight" and state["hops"] == 4
-        assert state["hop_speed"] == pytest.approx(hop_speed * 0.4 / (0.4 + c.dt), abs=0.01)
-        _, state = c.predict(air, state)  # the next step chooses the gait
-        return state
-
-    fast = after_lift_off(1.5, 1.3, "slow")
-    assert fast["gait"] == "fast" and fast["placement_integral"] == 0.0
-    assert np.hypot(*fast["foot_target"]) == pytest.approx(0.40)  # the fast gait's touchdown length
-    slow = after_lift_off(1.0, 1.3, "slow")  # a slow target: no switch
-    assert slow["gait"] == "slow" and slow["placement_integral"] != 0.0
-    assert np.hypot(*slow["foot_target"]) == pytest.approx(c.touchdown_length)
-    assert after_lift_off(1.5, 1.05, "slow")["gait"] == "slow"  # not fast enough yet
-    assert after_lift_off(1.5, 1.05, "fast")["gait"] == "fast"  # within the hysteresis
-    assert after_lift_off(1.5, 0.95, "fast")["gait"] == "slow"
-    assert after_lift_off(1.0, 1.3, "fast")["gait"] == "slow"  # the target dropped
-    with pytest.raises(ValueError, match="unknown RaibertHopper arguments.*stance_tme"):
-        RaibertHopper(env, fast_gait={"stance_tme": 0.1})
-
-
 def test_cycle_hopper_phases(envs):
     env = envs["kangaroo_gym/KangarooHop-v0"]
     c = CycleHopper(env, balance_time=0.05, push_time=0.1)

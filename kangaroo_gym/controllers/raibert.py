@@ -180,14 +180,6 @@ class RaibertHopper(KangarooController):
             height target grows by ``apex_height_speed max(v_x - speed_reference, 0)`` (a longer flight for the
             swing when faster), the touchdown length by ``touchdown_length_speed (v_x - speed_reference)`` (at
             most 0.98 l0). 0 = off.
-        fast_gait, fast_speed, fast_hysteresis, fast_approach_speed: a second gait for fast targets: a dict of
-            these arguments (the rest as given here) run by a second RaibertHopper on the same state. At a lift-off,
-            with v* above ``fast_speed`` (m/s) and the hop's mean speed (lift-off to lift-off) at least
-            ``fast_speed``, the fast gait takes over; it hands back when v* is at most ``fast_speed`` or the hop's
-            mean speed falls below ``fast_speed - fast_hysteresis``. At each switch the integral placement term
-            restarts from 0. Towards a fast target the slow gait follows ``fast_approach_speed`` instead of its
-            ``speed_command_limit``, to reach the switch. ``state["gait"]``: ``"slow"`` or ``"fast"``. None = one
-            gait.
     """
 
     PHASES = ("flight", "stance", "launch")
@@ -219,10 +211,7 @@ class RaibertHopper(KangarooController):
                  liftoff_rate_speed_cap: bool = False, overspeed_placement_gain: float = 0.0,
                  overspeed_speed: float = 0.8, stance_push_impulse_max: float | None = None,
                  placement_offset: float = 0.0, apex_height_speed: float = 0.0,
-                 touchdown_length_speed: float = -0.0262, speed_reference: float = 0.75,
-                 fast_gait: dict[str, Any] | None = None, fast_speed: float = 1.2, fast_hysteresis: float = 0.1,
-                 fast_approach_speed: float = 1.3, pitch_saturation: bool = False):
-        self._arguments = {name: value for name, value in locals().items() if name not in ("self", "__class__")}
+                 touchdown_length_speed: float = -0.0262, speed_reference: float = 0.75):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -288,23 +277,6 @@ class RaibertHopper(KangarooController):
         self.speed_reference = float(speed_reference)
         self.stance_push_impulse_max = None if stance_push_impulse_max is None else float(stance_push_impulse_max)
         self._has_target = "target_speed" in self.reader.layout
-        # The fast gait: a second parameter set, run by a second controller on the same per-episode state.
-        self.pitch_saturation = bool(pitch_saturation)
-        self.fast_speed, self.fast_hysteresis = float(fast_speed), float(fast_hysteresis)
-        self.fast_approach_speed = float(fast_approach_speed)
-        self._fast: RaibertHopper | None = None
-        if fast_gait:
-            fast_gait = dict(fast_gait)
-            if "fast_gait" in fast_gait:
-                raise ValueError("fast_gait cannot hold another fast_gait")
-            # Every argument but the fast ones, as given to this controller: the fast gait changes only what it names.
-            arguments = {name: value for name, value in self._arguments.items()
-                         if name not in ("env", "fast_gait", "fast_speed", "fast_hysteresis", "fast_approach_speed")}
-            unknown = sorted(set(fast_gait) - set(arguments))
-            if unknown:
-                raise ValueError(f"fast_gait: unknown RaibertHopper arguments {unknown}")
-            self._fast = RaibertHopper(env, **{**arguments, **fast_gait})
-            self._fast.kin = self.kin  # one posed model for both (posed at every step by the gait that runs)
 
     def initial_state(self) -> dict[str, Any]:
         state = super().initial_state()
@@ -314,37 +286,17 @@ class RaibertHopper(KangarooController):
         else:
             state.update(phase="stance", phase_id=1)
         state.update(stance_time=self.stance_time, hops=0, energy=0.0, placement_integral=0.0, hop_distance=0.0,
-                     hop_start=0.0, hop_speed=0.0, gait="slow", gait_hops=0)
+                     hop_start=0.0)
         return state
 
     # -- control law ---------------------------------------------------------------------------------------------------
 
     def _act(self, obs: np.ndarray, state: dict[str, Any]) -> np.ndarray:
-        if self._fast is None:
-            return self._control(obs, state, self.speed_command_limit)
-        # Two gaits: switch at a lift-off, on the mean speed of the hop that just ended.
-        v_star = self.reader.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
-        wants_fast = v_star > self.fast_speed
-        if state["hops"] != state["gait_hops"]:
-            state["gait_hops"] = state["hops"]
-            if state["gait"] == "slow":
-                switch = wants_fast and state["hop_speed"] >= self.fast_speed
-            else:
-                switch = not wants_fast or state["hop_speed"] < self.fast_speed - self.fast_hysteresis
-            if switch:
-                state["gait"] = "fast" if state["gait"] == "slow" else "slow"
-                state["placement_integral"] = 0.0  # each gait's integral term is about its own placement
-        if state["gait"] == "fast":
-            return self._fast._control(obs, state, self._fast.speed_command_limit)
-        # The slow gait towards a fast target: as fast as it goes (fast_approach_speed), to reach the switch.
-        return self._control(obs, state, self.fast_approach_speed if wants_fast else self.speed_command_limit)
-
-    def _control(self, obs: np.ndarray, state: dict[str, Any], command_limit: float | None) -> np.ndarray:
         kin, r = self.kin, self.reader
         kin.pose(obs)
         v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
-        if command_limit is not None:
-            v_target = min(v_target, command_limit)
+        if self.speed_command_limit is not None:
+            v_target = min(v_target, self.speed_command_limit)
         com = kin.com()
         com_vel = kin.com_velocity()
         pitch = r.scalar(obs, "torso_pitch")
@@ -380,8 +332,6 @@ class RaibertHopper(KangarooController):
                     (foot_force < self.touchdown_force and extending) or at_rest):
                 state["stance_time"] = state["phase_time"]
                 state["hops"] += 1
-                # the COM's mean forward speed over the hop (lift-off to lift-off; the first includes the launch)
-                state["hop_speed"] = state["hop_distance"] / (state["t"] + self.dt - state["hop_start"])
                 if self.speed_integral_gain and state["phase"] == "stance":
                     # Integral action on the foot placement, once per hop on the lift-off (or hop-mean) speed error.
                     v_hop = float(com_vel[0])
@@ -580,17 +530,7 @@ class RaibertHopper(KangarooController):
             return tau, axial
         lo, hi = 0.0, axial
         if not self._feasible(tau_pitch):
-            if not self.pitch_saturation or not self._feasible(0.0 * tau_pitch):
-                return tau_pitch, 0.0  # not even the pitch servo alone: the QP's least squares does what it can
-            # The pitch servo alone is beyond the wires at this posture: saturate it at the largest fraction the
-            # wires give (bisection), then the largest axial force on top (without this the stance dropped its
-            # whole support in these steps, 16 % of the stance steps at 1.5 m/s, tools/hop_search/README.md).
-            s_lo, s_hi = 0.0, 1.0
-            for _ in range(6):
-                mid = 0.5 * (s_lo + s_hi)
-                s_lo, s_hi = (mid, s_hi) if self._feasible(mid * tau_pitch) else (s_lo, mid)
-            tau_pitch = s_lo * tau_pitch
-            state["pitch_fraction"] = s_lo
+            return tau_pitch, 0.0  # not even the pitch servo alone: the QP's least squares does what it can
         for _ in range(6):
             mid = 0.5 * (lo + hi)
             if self._feasible(mid * tau_axial + tau_pitch):

@@ -13,7 +13,8 @@ one scale of the cycle hopper's). Seeds 100.. (``--seed-offset``), so the harnes
     MUJOCO_GL=egl OMP_NUM_THREADS=1 .venv/bin/python -m tools.hop_search.search_raibert --speed 1.0 \
         --iterations 10 --population 16 --seeds 3 --seconds 5 --out tools/hop_search/results/raibert_g.json
 
-``--free a,b`` searches only those SPACE names (the others held at ``--init`` or the defaults).
+``--free a,b`` searches only those SPACE names (the others held at ``--init`` or the defaults); ``--box
+'{"stance_time": [0.07, 0.35]}'`` widens (or narrows) the box of searched names for one run.
 ``--eval '{...}'`` scores one parameter set (a dict of SPACE names, or any RaibertHopper kwargs) and prints the
 per-seed results.
 """
@@ -79,36 +80,13 @@ SWING_KP = (57.0, 38.0, 6.5)
 SWING_KD = (2.85, 1.9, 0.32)
 
 
-#: Prefix of the names that set the fast gait's parameters (``fast.stance_time``: RaibertHopper's ``fast_gait``).
-FAST = "fast."
-
-
 def to_kwargs(x: dict[str, float]) -> dict:
-    kw = {n: v for n, v in x.items() if not n.startswith(FAST)}
+    kw = dict(x)
     if "swing_scale" in kw:
         k = kw.pop("swing_scale")
         kw["swing_kp"] = tuple(k * g for g in SWING_KP)
         kw["swing_kd"] = tuple(k * g for g in SWING_KD)
-    fast = {n[len(FAST):]: v for n, v in x.items() if n.startswith(FAST)}
-    if fast:
-        kw["fast_gait"] = {**kw.get("fast_gait", {}), **to_kwargs(fast)}
     return kw
-
-
-def merge(*kwargs: dict) -> dict:
-    """RaibertHopper kwargs, later ones winning; their ``fast_gait`` dicts merged the same way."""
-    out: dict = {}
-    for kw in kwargs:
-        fast = {**out.get("fast_gait", {}), **kw.get("fast_gait", {})}
-        out.update(kw)
-        if fast:
-            out["fast_gait"] = fast
-    return out
-
-
-def bounds(name: str) -> tuple[float, float]:
-    """The SPACE box of a name (``fast.`` names: that of the parameter)."""
-    return SPACE[name[len(FAST):] if name.startswith(FAST) else name]
 
 
 def score(env, kwargs: dict, speed: float, seeds, seconds: float, speed_weight: float = 2.0,
@@ -160,25 +138,25 @@ def main():
     opts = dict(speed_weight=a.speed_weight, survival_power=a.survival_power, min_hop_rate=a.min_hop_rate,
                 success_weight=a.success_weight)
     if a.eval is not None:
-        s, runs = score(env, merge(fixed, to_kwargs(json.loads(a.eval))), a.speed, seeds, a.seconds, detail=True,
+        s, runs = score(env, {**fixed, **to_kwargs(json.loads(a.eval))}, a.speed, seeds, a.seconds, detail=True,
                         **opts)
         print(f"score {s:.3f}")
         for seed, r in zip(seeds, runs):
             print(seed, r)
         return
     names = a.free.split(",") if a.free else list(SPACE)
-    init = json.loads(a.init)
-    try:
-        space = {n: bounds(n) for n in names}
-    except KeyError as err:
-        raise SystemExit(f"--free: {err.args[0]!r} is not a SPACE name (or fast. + one)") from None
+    unknown = [n for n in names if n not in SPACE]
+    if unknown:
+        raise SystemExit(f"--free: not SPACE names: {unknown}")
+    space = {n: SPACE[n] for n in names}
     for name, box in json.loads(a.box).items():
         if name not in space or len(box) != 2 or not box[0] < box[1]:
             raise SystemExit(f"--box: {name!r} must be a searched name with [low, high], low < high; got {box!r}")
         space[name] = (float(box[0]), float(box[1]))
+    init = json.loads(a.init)
     if a.free:
-        fixed = merge(to_kwargs({n: v for n, v in init.items() if n not in names}), fixed)
-    cross_entropy(lambda params: score(env, merge(fixed, to_kwargs(params)), a.speed, seeds, a.seconds, **opts),
+        fixed = {**to_kwargs({n: v for n, v in init.items() if n not in names}), **fixed}
+    cross_entropy(lambda params: score(env, {**fixed, **to_kwargs(params)}, a.speed, seeds, a.seconds, **opts),
                   space, init, a)
 
 
