@@ -28,7 +28,7 @@ def run(speed: float, seed: int, kwargs: dict, seconds: float, env_kwargs: dict 
     c = RaibertHopper(env, **to_kwargs(kwargs))  # SPACE names (swing_scale) or kwargs
     obs, info = env.reset(seed=seed, options={"target_speed": speed})
     state, x0, t, last_phase, t_phase, target = None, base.com_x, 0.0, None, 0.0, (np.nan, np.nan)
-    print("    t  enter   prev_dur   vx     h     pitch  rate   foot_x  foot_z  tgt_x  tgt_z   hip   knee  tail0 gait")
+    print("    t  enter   prev_dur   vx     h     pitch  rate   foot_x  foot_z  tgt_x  tgt_z   hip   knee  tail0")
     for _ in range(int(round(seconds / base.dt))):
         action, state = c.predict(obs, state)
         if state["phase"] == "flight" and "foot_target" in state:
@@ -38,7 +38,7 @@ def run(speed: float, seed: int, kwargs: dict, seconds: float, env_kwargs: dict 
             p = 0.5 * (kin.foot_point(0, c.contact_along) + kin.foot_point(1, c.contact_along)) - kin.com()
             print(f"{t:5.2f} {state['phase']:7s} {t - t_phase:6.3f} {kin.com_velocity()[0]:+6.2f} {kin.com()[2]:.3f} "
                   f"{obs[29]:+.3f} {obs[32]:+6.2f}  {p[0]:+.3f} {p[2]:+.3f}  {target[0]:+.3f} {target[1]:+.3f} "
-                  f"{obs[0]:+.2f} {obs[1]:+.2f} {obs[6]:+.2f} {state.get('gait', '')}")
+                  f"{obs[0]:+.2f} {obs[1]:+.2f} {obs[6]:+.2f}")
             last_phase, t_phase = state["phase"], t
         obs, reward, term, trunc, info = env.step(action)
         t += base.dt
