@@ -8,7 +8,9 @@ dense dual active-set solver: ~14 us for one leg's 4 wires on this project's mac
 When ``tau`` cannot be produced within the bounds, no backend returns a usable answer (qpsolvers gives None, some
 backends leave a meaningless x behind), so the allocator checks every answer itself and falls back to the bounded
 least-squares problem ``min ||G^T f + tau||^2 + eps ||f||^2, f_min <= f <= f_max``, which always has one, and says
-so in ``Allocation.feasible``. It never returns a tension outside the bounds.
+so in ``Allocation.feasible``. It never returns a tension outside the bounds. ``solve(..., metric=M)`` measures that
+fallback's torque error through ``M`` instead, ``min ||M (G^T f + tau)||^2 + eps ||f||^2``: which torque errors
+matter more (e.g. the joint torques written as the forces they put on the ground, RaibertHopper's "cone" priority).
 
 Optionally (``reference``, off by default) the objective becomes ``||f - f_ref||^2``: the tensions closest to a
 reference tension that produce ``tau``. Why it exists: for wires that positively span joint space (a strictly
@@ -81,8 +83,9 @@ class TensionAllocator:
         self._q = np.zeros(self.n_wires) if self.reference is None else -self.reference
         self._problems: dict[int, qpsolvers.Problem] = {}
 
-    def solve(self, G: np.ndarray, tau: np.ndarray) -> Allocation:
-        """Tensions for joint torques ``tau`` (n_joints,) given ``G = dL/dq`` (n_wires x n_joints)."""
+    def solve(self, G: np.ndarray, tau: np.ndarray, metric: np.ndarray | None = None) -> Allocation:
+        """Tensions for joint torques ``tau`` (n_joints,) given ``G = dL/dq`` (n_wires x n_joints); ``metric``
+        (m x n_joints), if given, weighs the least-squares fallback's torque error (module docstring)."""
         G = np.asarray(G, dtype=float)
         tau = np.asarray(tau, dtype=float)
         if G.ndim != 2 or G.shape[0] != self.n_wires:
@@ -116,7 +119,15 @@ class TensionAllocator:
         g = G.ravel()
         if not math.isfinite(float(g @ g)):
             raise ValueError("G must be finite (got NaN or inf)")
-        return self._least_squares(A.copy(), tau.copy())
+        if metric is None:
+            return self._least_squares(A.copy(), tau.copy())
+        M = np.asarray(metric, dtype=float)
+        if M.ndim != 2 or M.shape[1] != tau.shape[0]:
+            raise ValueError(f"metric must have shape (m, {tau.shape[0]}) to match tau, got {M.shape}")
+        if not np.all(np.isfinite(M)):
+            raise ValueError("metric must be finite (got NaN or inf)")
+        f = self._least_squares(M @ A, M @ tau).tensions
+        return Allocation(f, False, float(np.linalg.norm(A @ f - tau)))
 
     def _least_squares(self, A: np.ndarray, tau: np.ndarray) -> Allocation:
         P = A.T @ A + self.regularization * self._eye

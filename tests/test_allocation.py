@@ -97,6 +97,31 @@ def test_unreachable_torque_returns_bounded_least_squares_and_says_so(leg_G):
     assert alloc.residual > 1.0
 
 
+def test_a_metric_weighs_the_least_squares_fallback_and_leaves_exact_answers_alone(leg_G):
+    """``metric`` M: the fallback minimises ||M (-G^T f - tau)|| (lsq_linear on M A, M tau as the reference); a
+    heavy weight on the first torque makes its error smaller than the unweighted answer's; an exact answer is the
+    QP's whatever the metric."""
+    allocator = TensionAllocator(4, 10.0, 145.0)
+    tau = np.array([60.0, 80.0, 30.0])
+    M = np.diag([20.0, 1.0, 1.0])
+    plain, weighted = allocator.solve(leg_G, tau), allocator.solve(leg_G, tau, metric=M)
+    assert not weighted.feasible
+    assert np.all(weighted.tensions >= 10.0 - 1e-12) and np.all(weighted.tensions <= 145.0 + 1e-12)
+    ref = lsq_linear(M @ -leg_G.T, M @ tau, bounds=(10.0, 145.0))
+    np.testing.assert_allclose(-leg_G.T @ weighted.tensions, -leg_G.T @ ref.x, atol=1e-3)
+    assert weighted.residual == pytest.approx(np.linalg.norm(-leg_G.T @ weighted.tensions - tau))
+    error = lambda a: abs(float(-leg_G.T[0] @ a.tensions) - tau[0])  # noqa: E731
+    assert error(weighted) < error(plain) - 1.0  # the heavily weighted torque is nearer its target...
+    assert weighted.residual > plain.residual + 1.0  # ...at the cost of the others (plain minimises the sum)
+    easy = np.array([9.6, 19.2, 1.4])
+    np.testing.assert_array_equal(allocator.solve(leg_G, easy, metric=M).tensions,
+                                  allocator.solve(leg_G, easy).tensions)
+    with pytest.raises(ValueError, match="metric must have shape"):
+        allocator.solve(leg_G, tau, metric=np.eye(2))
+    with pytest.raises(ValueError, match="metric must be finite"):
+        allocator.solve(leg_G, tau, metric=np.full((3, 3), np.nan))
+
+
 def test_never_out_of_bounds_on_random_problems(leg_G):
     rng = np.random.default_rng(3)
     allocator = TensionAllocator(4, 5.0, 145.0)

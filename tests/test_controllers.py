@@ -201,6 +201,47 @@ def test_raibert_speed_integral_uses_the_lift_off_or_the_hop_mean_speed(envs, ho
     assert state["hop_distance"] == 0.0 and state["hop_start"] == pytest.approx(0.4 + c.dt)  # the next hop's mean
 
 
+def test_raibert_cone_priority_keeps_the_support_when_the_wires_cannot_give_the_stance_force(envs):
+    """A stance that asks for more than the wires give (a hand-made nose-down pitch rate: a large pitch servo
+    moment): ``force_priority="cone"`` gives the axial force and no contact moment exactly and gives up force across
+    the leg; the plain least squares (None) misses the axial force by > 10 N, and ``"pitch"`` drops it entirely (the
+    cliff of tools/hop_search/README.md round 6). A stance the wires can give gets the same tensions either way."""
+    env = envs["kangaroo_gym/KangarooHop-v0"]
+    ground = _obs(env, foot_contact=[90.0, 90.0])
+
+    def stance(priority, pitch_rate):
+        c = RaibertHopper(env, launch_time=0.0, force_priority=priority, liftoff_extending=False,
+                          liftoff_at_rest_length=False, cone_weights=(3.0, 1.0, 10.0))
+        obs = ground.copy()
+        obs[env.unwrapped.obs_index("torso_pitch_rate")] = pitch_rate
+        state = dict(c.initial_state(), phase="stance", phase_id=1, phase_time=0.02, hops=3)
+        _, state = c.predict(obs, state)
+        assert state["phase"] == "stance"
+        kin, unit = c.kin, RaibertHopper(env, cone_weights=(1.0, 1.0, 1.0))
+        points = [kin.foot_point(s, c.contact_along) for s in range(2)]
+        leg = kin.com() - 0.5 * (points[0] + points[1])
+        leg[1] = 0.0
+        e = leg / np.linalg.norm(leg)
+        e_perp = np.array([e[2], 0.0, -e[0]])
+        M = unit._cone_metric(kin.point_jacobian(0, points[0]), e, e_perp)  # left leg: (along, across, moment)
+        produced = -kin.leg_moment_arm_matrix(0).T @ state["tensions"][:4]
+        error = M @ (produced - state["torques"][:3])
+        assert np.all(state["tensions"] >= c.env_min_tension - 1e-9) and np.all(state["tensions"] <= 450.0 + 1e-9)
+        return state, error
+
+    for priority in (None, "pitch"):  # within the wires: the QP's exact answer whatever the priority
+        np.testing.assert_array_equal(stance(priority, 0.0)[0]["tensions"], stance("cone", 0.0)[0]["tensions"])
+    cone, error = stance("cone", -3.0)
+    assert not cone["qp_feasible"]
+    assert abs(error[0]) < 1.0 and abs(error[2]) < 0.5 and error[1] < -10.0  # support kept, pitch servo given up
+    assert abs(stance(None, -3.0)[1][0]) > 10.0
+    assert stance("pitch", -3.0)[0]["axial"] == 0.0
+    with pytest.raises(ValueError, match="'cone'"):
+        RaibertHopper(env, force_priority="cones")
+    with pytest.raises(ValueError, match="cone_weights"):
+        RaibertHopper(env, cone_weights=(1.0, 0.0, 1.0))
+
+
 def test_cycle_hopper_phases(envs):
     env = envs["kangaroo_gym/KangarooHop-v0"]
     c = CycleHopper(env, balance_time=0.05, push_time=0.1)

@@ -99,13 +99,16 @@ class KangarooController:
         state["t"] += self.dt
         state["phase_time"] += self.dt
 
-    def leg_tensions(self, torques: np.ndarray, allocator: TensionAllocator | None = None) -> tuple[np.ndarray, bool]:
-        """Wire tensions (8,) N for the six leg joint torques (N m, ``robot.LEG_JOINT_NAMES``) at the posed state."""
+    def leg_tensions(self, torques: np.ndarray, allocator: TensionAllocator | None = None,
+                     metrics=None) -> tuple[np.ndarray, bool]:
+        """Wire tensions (8,) N for the six leg joint torques (N m, ``robot.LEG_JOINT_NAMES``) at the posed state;
+        ``metrics``: per leg, the metric of the allocator's least-squares fallback (``TensionAllocator.solve``)."""
         allocator = allocator or self.allocator
         out = np.zeros(8)
         feasible = True
         for side in range(2):
-            result = allocator.solve(self.kin.leg_moment_arm_matrix(side), torques[3 * side:3 * side + 3])
+            result = allocator.solve(self.kin.leg_moment_arm_matrix(side), torques[3 * side:3 * side + 3],
+                                     None if metrics is None else metrics[side])
             out[4 * side:4 * side + 4] = result.tensions
             feasible &= result.feasible
         return out, bool(feasible)

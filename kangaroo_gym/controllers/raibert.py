@@ -32,8 +32,8 @@ the toe, so the centre of pressure is kept near the ankle, docs/analysis.md).
   tail.xml; pulling the upper wire pitches the torso nose-up, measured in free fall):
   ``M_tail = -k_tail (phi - phi*) - d_tail dphi/dt``, on top of a co-contraction of both wires.
 - Tensions: the QP per leg (``max_tension``, 450 N by default, the paper's simulation cap).
-- v* is the observation's ``target_speed``, capped at ``speed_command_limit`` (1.0 m/s by default: the gait was
-  searched at 1.0 m/s, tools/hop_search/README.md).
+- v* is the observation's ``target_speed``, capped at ``speed_command_limit`` (1.5 m/s by default: the gait was
+  searched at 1.5 m/s and falls when asked for 2.0, tools/hop_search/README.md round 6).
 
 Why the earlier version fell at the first landing (tools/hop_search/trace_raibert.py, tools/hop_search/README.md):
 it touched down on a nearly straight leg (l_td 0.573 m) toe-first (ankle extended to 0.8 rad, the swing QP
@@ -70,8 +70,12 @@ class RaibertHopper(KangarooController):
     1.0 m/s target, the task's success on 76 of 80 held-out seeds); then round 5's searches on slack wires
     (``slack_wires=True``, where run v's gait fell within 6 s), slack a-c: 17 arguments, the integral gain held at
     0.016; slack c's best (a stiffer stance, T_s* 0.128 s, and a softer pitch servo, 14 N m/rad) is the default
-    set: the task's success at 1.0 m/s on 90 of 90 seeds on the default model (0.91 m/s) and 77 of 90 on slack
-    wires. docs/baseline.md gives what they achieve.
+    set (0.91 m/s at 1.0 m/s); then round 6: the stance tensions by the ``"cone"`` priority (the nearest ground
+    force the wires give instead of bisection on the axial force) and searches at 1.5 m/s, uncapped, in a wider
+    box: search g2 (without the cone priority, 1.10 m/s) and cone b from g2's final mean; cone b's best
+    (4 digits) with ``placement_offset`` -0.015 m (hand-set: cone b's best stayed up at 1.34-1.36 m/s, on the
+    1.35 m/s bound) is the default set: the task's success on 10/10 harness seeds at 1.5 m/s (1.37-1.39 m/s) and
+    at 1.0 m/s (0.95-0.96 m/s). docs/baseline.md gives what they achieve.
 
     Args:
         env: a KangarooHop env (reads ``target_speed`` from the observation; other envs: ``target_speed`` arg).
@@ -111,7 +115,15 @@ class RaibertHopper(KangarooController):
         force_priority: what the stance gives up when the QP cannot produce the axial force and the pitch servo
             together (the least-squares fallback then gives up an arbitrary mix, mostly the ankle and the pitch
             moment): ``"pitch"`` keeps the pitch servo and lowers the axial force (bisection, 6 QP solves),
-            ``"axial"`` keeps the axial force and scales the pitch servo down; None = the fallback's answer.
+            ``"axial"`` keeps the axial force and scales the pitch servo down; ``"cone"``: the fallback's torque
+            error is measured as the ground force it costs, in the basis of the torques of a unit force along the
+            leg, a unit force across it and a moment at the contact, weighted by ``cone_weights`` (N, N, N m): the
+            nearest force the wires give, with no cliff (with ``"pitch"``, when the pitch servo alone is beyond the
+            wires, 16 % of the stance steps at 1.5 m/s, the whole axial force is dropped; tools/hop_search/README.md
+            round 6); None = the fallback's answer.
+        cone_weights: (axial N, across N, contact moment N m) weights of ``force_priority="cone"``: support first
+            (3x the pitch servo's force), a contact moment of 1 N m costing as much as 10 N of force (the centre of
+            pressure must stay on the sole, which holds little moment).
         liftoff_at_rest_length: also end the stance when the leg reaches l0 while extending (physics.md §5's second
             lift-off rule). Without it the legs, 4 kg of rotor inertia per wire, keep pressing on the floor until
             straight after the thrust has ended and the robot falls back into a stance that collapses.
@@ -184,34 +196,35 @@ class RaibertHopper(KangarooController):
 
     PHASES = ("flight", "stance", "launch")
 
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.1282,
-                 rest_length: float = 0.509, damping: float = 144.1443, apex_height: float = 0.0761,
-                 energy_gain: float = 41.0211, energy_force_max: float = 337.1852, pitch_target: float | None = 0.5648,
-                 pitch_kp: float = 14.1179, pitch_kd: float = 10.986, speed_gain: float = 0.0556,
-                 swing_kp=(96.8564, 64.5709, 11.045), swing_kd=(4.8428, 3.2285, 0.5438),
-                 touchdown_length: float = 0.4668, tail_kp: float = 2.6993, tail_kd: float = 0.133,
-                 tail_cocontraction: float = 85.829, contact_along: float = 0.0258, touchdown_force: float = 20.0,
+    def __init__(self, env: gym.Env, target_speed: float = 1.0, stance_time: float = 0.1089,
+                 rest_length: float = 0.5037, damping: float = 143.5402, apex_height: float = 0.0632,
+                 energy_gain: float = 41.0211, energy_force_max: float = 337.1852, pitch_target: float | None = 0.5659,
+                 pitch_kp: float = 9.9691, pitch_kd: float = 11.7667, speed_gain: float = 0.051,
+                 swing_kp=(104.8116, 69.8744, 11.9522), swing_kd=(5.24058, 3.49372, 0.588416),
+                 touchdown_length: float = 0.4508, tail_kp: float = 2.6993, tail_kd: float = 0.133,
+                 tail_cocontraction: float = 106.1327, contact_along: float = 0.0258, touchdown_force: float = 20.0,
                  min_stance_time: float = 0.051, min_flight_time: float = 0.05,
                  swing_torque_limit=(30.0, 30.0, 8.0), launch_torques=(16.1, 32.2, 2.35),
-                 launch_time: float = 0.1438, touchdown_foot_pitch: float = 0.0428, launch_pitch_gain: float = 0.3,
-                 max_tension: float = 450.0, launch_force: float | None = 2.3381, touchdown_descending: bool = True,
-                 liftoff_extending: bool = True, axial_force_max: float | None = 3.4704,
-                 force_priority: str | None = "pitch", liftoff_at_rest_length: bool = True,
-                 liftoff_pitch_rate: float = 1.2703, retraction_length: float | None = None,
-                 retraction_time: float = 0.0, speed_command_limit: float | None = 1.0,
+                 launch_time: float = 0.1343, touchdown_foot_pitch: float = 0.0582, launch_pitch_gain: float = 0.3,
+                 max_tension: float = 450.0, launch_force: float | None = 2.393, touchdown_descending: bool = True,
+                 liftoff_extending: bool = True, axial_force_max: float | None = 3.9003,
+                 force_priority: str | None = "cone", cone_weights=(3.0, 1.0, 10.0),
+                 liftoff_at_rest_length: bool = True,
+                 liftoff_pitch_rate: float = 0.98, retraction_length: float | None = None,
+                 retraction_time: float = 0.0, speed_command_limit: float | None = 1.5,
                  tail_stance_tension: float = 0.0, tail_swing_feedforward: float = 0.0,
                  pitch_speed_gain: float = 0.0, pitch_speed_limit: float = 0.15,
                  energy_measured_speed: bool = True, placement_pitch_gain: float = 0.0,
                  touchdown_pitch_prediction: float = 0.0541, swing_lead: float = 0.0017,
-                 liftoff_pitch_rate_speed: float = 1.0097, touchdown_speed_matching: float = 0.0317,
+                 liftoff_pitch_rate_speed: float = 1.1401, touchdown_speed_matching: float = 0.0317,
                  touchdown_descent_matching: float = 0.0319, matching_window: float = 0.0753,
-                 decompression_after_bottom: bool = False, speed_integral_gain: float = 0.016,
-                 speed_integral_limit: float = 0.0546, speed_integral_hop_mean: bool = True,
+                 decompression_after_bottom: bool = False, speed_integral_gain: float = 0.0166,
+                 speed_integral_limit: float = 0.0563, speed_integral_hop_mean: bool = True,
                  liftoff_rate_touchdown_speed: bool = False,
                  liftoff_rate_speed_cap: bool = False, overspeed_placement_gain: float = 0.0,
                  overspeed_speed: float = 0.8, stance_push_impulse_max: float | None = None,
-                 placement_offset: float = 0.0, apex_height_speed: float = 0.0,
-                 touchdown_length_speed: float = -0.0262, speed_reference: float = 0.75):
+                 placement_offset: float = -0.015, apex_height_speed: float = 0.0077,
+                 touchdown_length_speed: float = -0.0229, speed_reference: float = 0.75):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -243,9 +256,12 @@ class RaibertHopper(KangarooController):
         self.touchdown_descending = bool(touchdown_descending)
         self.liftoff_extending = bool(liftoff_extending)
         self.axial_force_max = None if axial_force_max is None else float(axial_force_max)
-        if force_priority not in (None, "pitch", "axial"):
-            raise ValueError(f"force_priority must be None, 'pitch' or 'axial', got {force_priority!r}")
+        if force_priority not in (None, "pitch", "axial", "cone"):
+            raise ValueError(f"force_priority must be None, 'pitch', 'axial' or 'cone', got {force_priority!r}")
         self.force_priority = force_priority
+        self.cone_weights = np.asarray(cone_weights, float)
+        if self.cone_weights.shape != (3,) or not np.all(self.cone_weights > 0.0):
+            raise ValueError(f"cone_weights must be 3 positive weights, got {cone_weights!r}")
         self.liftoff_at_rest_length = bool(liftoff_at_rest_length)
         self.liftoff_pitch_rate = float(liftoff_pitch_rate)
         self.retraction_length = None if retraction_length is None else float(retraction_length)
@@ -294,6 +310,7 @@ class RaibertHopper(KangarooController):
     def _act(self, obs: np.ndarray, state: dict[str, Any]) -> np.ndarray:
         kin, r = self.kin, self.reader
         kin.pose(obs)
+        metrics = None  # the tension fallback's metric per leg (force_priority="cone", in stance)
         v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
         if self.speed_command_limit is not None:
             v_target = min(v_target, self.speed_command_limit)
@@ -412,6 +429,8 @@ class RaibertHopper(KangarooController):
                 tau, axial = self._pitch_priority(tau_axial, tau_pitch, axial, state)
             elif self.force_priority == "axial":
                 tau, axial = self._axial_priority(tau_axial, tau_pitch, axial)
+            elif self.force_priority == "cone":
+                metrics = [self._cone_metric(jacobians[s], e, e_perp) for s in range(2)]
             state["axial"], state["u_energy"], state["energy_target"] = axial, u_energy, energy_target
         else:
             if state["phase_time"] == 0.0:
@@ -493,7 +512,7 @@ class RaibertHopper(KangarooController):
             tau = np.clip(tau, -self.swing_torque_limit, self.swing_torque_limit)
 
         tensions = np.zeros(10)
-        tensions[:8], state["qp_feasible"] = self.leg_tensions(tau)
+        tensions[:8], state["qp_feasible"] = self.leg_tensions(tau, metrics=metrics)
         tail_moment = 0.0
         if state["phase"] == "flight" and self.tail_swing_feedforward:
             # Against the reaction of the swing's hip torques on the torso (sign and size searched).
@@ -557,6 +576,16 @@ class RaibertHopper(KangarooController):
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if self._feasible(mid * tau_axial) else (lo, mid)
         return lo * tau_axial, lo
+
+    def _cone_metric(self, jacobian: np.ndarray, e: np.ndarray, e_perp: np.ndarray) -> np.ndarray:
+        """Metric (3 x 3) of one leg's joint-torque error for ``force_priority="cone"``: the error written in the
+        basis of the torques of a unit ground force along the leg (e), across it (e_perp) and of a unit moment at
+        the contact (the torque direction of neither), weighted by ``cone_weights``."""
+        t_axial, t_across = -jacobian.T @ e, -jacobian.T @ e_perp
+        t_moment = np.cross(t_axial, t_across)
+        t_moment /= max(float(np.linalg.norm(t_moment)), 1e-9)
+        basis = np.column_stack([t_axial, t_across, t_moment])
+        return self.cone_weights[:, None] * np.linalg.inv(basis)
 
     def _feasible(self, tau: np.ndarray) -> bool:
         for side in range(2):

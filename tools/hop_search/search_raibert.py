@@ -73,6 +73,7 @@ SPACE = {
     "touchdown_length_speed": (-0.1, 0.05),
     "speed_command_limit": (1.0, 1.7),
     "apex_height_speed": (0.0, 0.08),
+    "placement_offset": (-0.08, 0.04),
 }
 
 #: The flight joint PD that ``swing_scale`` multiplies (the cycle hopper's swing gains, cycle_hopper.py).
