@@ -21,8 +21,9 @@ the toe, so the centre of pressure is kept near the ankle, docs/analysis.md).
   ``M = -k_phi (phi - phi*) - d_phi (dphi/dt - w*)`` as a force perpendicular to the leg, ``F_pitch = M / l``
   (the moment about the COM), w* = ``liftoff_pitch_rate`` during decompression, else 0 (the torso leaves the
   ground pitching up a little, which the flight's forward leg swing undoes). Joint torques ``tau = -J_p^T F``;
-  when the wires cannot give them (QP infeasible), ``force_priority="pitch"`` lowers the axial force until they
-  can, so the pitch servo is kept.
+  when the wires cannot give them (QP infeasible), ``force_priority="cone"`` (the default) takes the tensions of the
+  nearest ground force they can give, keeping the axial force first (``"pitch"`` lowers the axial force until they
+  can give the pitch servo, and drops it entirely when they cannot give even that).
 - Flight (CG-print): foot target relative to the COM ``x_f = v T_s / 2 + k_v (v - v*)``,
   ``z_f = -sqrt(l_td^2 - x_f^2)`` (optionally a shorter leg ``retraction_length`` early in the flight), foot at
   ``touchdown_foot_pitch``; inverse kinematics on the own model gives the joint targets, tracked by a joint PD
@@ -585,7 +586,8 @@ class RaibertHopper(KangarooController):
         t_moment = np.cross(t_axial, t_across)
         t_moment /= max(float(np.linalg.norm(t_moment)), 1e-9)
         basis = np.column_stack([t_axial, t_across, t_moment])
-        return self.cone_weights[:, None] * np.linalg.inv(basis)
+        # pinv: at a singular posture (a straight leg) the basis is degenerate; no crash, the nearest answer
+        return self.cone_weights[:, None] * np.linalg.pinv(basis)
 
     def _feasible(self, tau: np.ndarray) -> bool:
         for side in range(2):
