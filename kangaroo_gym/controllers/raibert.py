@@ -311,7 +311,7 @@ class RaibertHopper(KangarooController):
     def _act(self, obs: np.ndarray, state: dict[str, Any]) -> np.ndarray:
         kin, r = self.kin, self.reader
         kin.pose(obs)
-        metrics = None  # the tension fallback's metric per leg (force_priority="cone", in stance)
+        cone = None  # (leg Jacobians, e, e_perp) of a stance with force_priority="cone": its fallback's metric
         v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
         if self.speed_command_limit is not None:
             v_target = min(v_target, self.speed_command_limit)
@@ -431,7 +431,7 @@ class RaibertHopper(KangarooController):
             elif self.force_priority == "axial":
                 tau, axial = self._axial_priority(tau_axial, tau_pitch, axial)
             elif self.force_priority == "cone":
-                metrics = [self._cone_metric(jacobians[s], e, e_perp) for s in range(2)]
+                cone = (jacobians, e, e_perp)
             state["axial"], state["u_energy"], state["energy_target"] = axial, u_energy, energy_target
         else:
             if state["phase_time"] == 0.0:
@@ -513,7 +513,12 @@ class RaibertHopper(KangarooController):
             tau = np.clip(tau, -self.swing_torque_limit, self.swing_torque_limit)
 
         tensions = np.zeros(10)
-        tensions[:8], state["qp_feasible"] = self.leg_tensions(tau, metrics=metrics)
+        tensions[:8], state["qp_feasible"] = self.leg_tensions(tau)
+        if cone is not None and not state["qp_feasible"]:
+            # Beyond the wires: again with the cone metric (a leg within them gets the same exact answer), built
+            # only here since most stance steps are within the wires.
+            jacobians, e, e_perp = cone
+            tensions[:8], _ = self.leg_tensions(tau, metrics=[self._cone_metric(J, e, e_perp) for J in jacobians])
         tail_moment = 0.0
         if state["phase"] == "flight" and self.tail_swing_feedforward:
             # Against the reaction of the swing's hip torques on the torso (sign and size searched).
