@@ -1,7 +1,9 @@
 """Benchmark of the torque-to-tension QP (kangaroo_gym.allocation), as the baseline controller calls it.
 
 Prints the median time per solve for one leg's 4-wire QP and the 10-wire whole-body QP (feasible and infeasible
-torques separately, and the bare qpsolvers call measured in the same run), and which backend ran.
+torques separately; the same feasible problems through the allocator with ``solver="qpsolvers:daqp"``, through a
+bare ``qpsolvers.solve_qp`` call and through a bare ``daqp.solve`` call, all measured in the same run), and which
+backend ran.
 Target: under 20 us for the 4-wire QP (issue 2). Figures, not assertions: these machines are shared and noisy.
 
     python -m evaluation.benchmark_qp [--n 2000] [--json]
@@ -13,6 +15,9 @@ import argparse
 import json
 import time
 
+from ctypes import c_int
+
+import daqp
 import numpy as np
 import qpsolvers
 
@@ -48,20 +53,31 @@ def main(argv=None):
         eye, zeros = np.eye(n_wires), np.zeros(n_wires)
         lb, ub = np.zeros(n_wires), np.full(n_wires, 450.0)
         raw = _median_us(lambda tau: qpsolvers.solve_qp(eye, zeros, A=-G.T, b=tau, lb=lb, ub=ub,
-                                                        solver=allocator.solver), taus[feasible][: args.n])
+                                                        solver="daqp"), taus[feasible][: args.n])
+        through = TensionAllocator(n_wires, 0.0, 450.0, solver="qpsolvers:daqp")
+        A, sense = np.ascontiguousarray(-G.T), np.zeros(n_wires + G.shape[1], dtype=c_int)
+        sense[n_wires:] = 5
+        upper, lower = np.concatenate([ub, np.zeros(G.shape[1])]), np.concatenate([lb, np.full(G.shape[1], -1e30)])
+
+        def bare_daqp(tau):
+            upper[n_wires:] = tau
+            return daqp.solve(eye, zeros, A, upper, lower, sense)
         out[name] = {
             "backend": allocator.solver,
             "median_us_feasible": _median_us(lambda tau: allocator.solve(G, tau), taus[feasible][: args.n]),
             "median_us_infeasible": _median_us(lambda tau: allocator.solve(G, tau), taus[~feasible][: args.n]),
+            "median_us_via_qpsolvers": _median_us(lambda tau: through.solve(G, tau), taus[feasible][: args.n]),
             "median_us_raw_solve_qp": raw,
+            "median_us_raw_daqp": _median_us(bare_daqp, taus[feasible][: args.n]),
         }
     if args.json:
         print(json.dumps(out))
     else:
         for name, r in out.items():
             print(f"{name:20s} backend {r['backend']}: median {r['median_us_feasible']:5.1f} us per feasible solve, "
-                  f"{r['median_us_infeasible']:5.1f} us when infeasible (least-squares fallback); the bare "
-                  f"qpsolvers.solve_qp call alone: {r['median_us_raw_solve_qp']:5.1f} us")
+                  f"{r['median_us_infeasible']:5.1f} us when infeasible (least-squares fallback); feasible, "
+                  f"through qpsolvers {r['median_us_via_qpsolvers']:5.1f} us; bare calls: qpsolvers.solve_qp "
+                  f"{r['median_us_raw_solve_qp']:5.1f} us, daqp.solve {r['median_us_raw_daqp']:5.1f} us")
     return 0
 
 

@@ -2,8 +2,11 @@
 
     minimize ||f||^2   subject to   tau = -G^T f,   f_min <= f <= f_max
 
-with ``G = dL/dq`` the wire-length Jacobian (wires x joints). Solved through qpsolvers (default backend daqp, a
-dense dual active-set solver: ~14 us for one leg's 4 wires on this project's machines, physics.md §7).
+with ``G = dL/dq`` the wire-length Jacobian (wires x joints). Solved by daqp (a dense dual active-set solver,
+called directly: about 7 us for one leg's 4 wires) or by any other qpsolvers backend (``solver``). daqp goes
+through qpsolvers too when asked for by another name; directly it gets the very arrays qpsolvers would build for
+it (the same answers, bit for bit, tests/test_allocation.py) without qpsolvers' ~25 us of Python per call
+(qpsolvers 4.13; it was ~9 us with the versions of physics.md §7, the baseline controller's hot path).
 
 When ``tau`` cannot be produced within the bounds, no backend returns a usable answer (qpsolvers gives None, some
 backends leave a meaningless x behind), so the allocator checks every answer itself and falls back to the bounded
@@ -26,6 +29,9 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+from ctypes import c_int
+
+import daqp
 import numpy as np
 import qpsolvers
 
@@ -45,7 +51,8 @@ class TensionAllocator:
         n_wires: number of wires (columns of ``-G.T``).
         f_min, f_max: tension bounds (N), scalars or (n_wires,) arrays. The paper uses 0 and the experiment's cap
             (145 N, 190 N, 450 N or the module's 500 N).
-        solver: qpsolvers backend name (``qpsolvers.available_solvers``); daqp by default.
+        solver: qpsolvers backend name (``qpsolvers.available_solvers``); daqp by default, which is called
+            directly (``"qpsolvers:daqp"``: through qpsolvers, the same answers, for comparison).
         tolerance: largest torque residual (N m) for an answer to count as exact.
         regularization: the eps of the least-squares fallback, which makes its answer unique.
         reference: None (the paper's ``min ||f||^2``) or a reference tension f_ref (N, scalar or (n_wires,), within
@@ -55,8 +62,10 @@ class TensionAllocator:
     def __init__(self, n_wires: int, f_min: float | np.ndarray = 0.0, f_max: float | np.ndarray = 500.0,
                  solver: str = "daqp", tolerance: float = 1e-6, regularization: float = 1e-8,
                  reference: float | np.ndarray | None = None):
-        if solver not in qpsolvers.available_solvers:
+        backend = solver.removeprefix("qpsolvers:")
+        if backend not in qpsolvers.available_solvers:
             raise ValueError(f"unknown or uninstalled QP solver {solver!r}; available: {qpsolvers.available_solvers}")
+        self._direct = solver == "daqp"  # daqp's own entry point, without qpsolvers' per-call Python
         self.n_wires = int(n_wires)
         self.f_min = np.broadcast_to(np.asarray(f_min, dtype=float), (self.n_wires,)).copy()
         self.f_max = np.broadcast_to(np.asarray(f_max, dtype=float), (self.n_wires,)).copy()
@@ -65,6 +74,7 @@ class TensionAllocator:
         if np.any(self.f_min < 0.0) or np.any(self.f_min > self.f_max):
             raise ValueError(f"need 0 <= f_min <= f_max, got f_min={self.f_min}, f_max={self.f_max}")
         self.solver = solver
+        self._backend = backend
         self.tolerance = float(tolerance)
         self.regularization = float(regularization)
         if reference is None:
@@ -82,6 +92,11 @@ class TensionAllocator:
         # q of qpsolvers' 1/2 x'Px + q'x: 0 for min ||f||^2, -f_ref for min ||f - f_ref||^2
         self._q = np.zeros(self.n_wires) if self.reference is None else -self.reference
         self._problems: dict[int, qpsolvers.Problem] = {}
+        # daqp's arrays per joint count m: constraint rows (the box's n, then m equality rows, sense 5) and their
+        # upper / lower bounds, as qpsolvers' daqp interface builds them (equality rows' lower bound -1e30)
+        self._daqp: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = {}
+        n = self.n_wires
+        self._box = (np.zeros((0, n)), self.f_max.copy(), self.f_min.copy(), np.zeros(n, dtype=c_int))
 
     def solve(self, G: np.ndarray, tau: np.ndarray, metric: np.ndarray | None = None) -> Allocation:
         """Tensions for joint torques ``tau`` (n_joints,) given ``G = dL/dq`` (n_wires x n_joints); ``metric``
@@ -97,19 +112,35 @@ class TensionAllocator:
             raise ValueError("tau must be finite (got NaN or inf)")
         # A NaN or inf in G makes the answer's residual NaN or inf, never within the tolerance, so G is checked on
         # the fallback path only (2 us saved per call on the fast path).
-        # One qpsolvers Problem per joint count, reused: its equality rows are overwritten in place, which saves
-        # building and checking a new Problem per call (about 1.5 us of the ~13 us; the hot path of the baseline).
-        problem = self._problems.get(tau.shape[0])
-        if problem is None:
-            problem = self._problems[tau.shape[0]] = qpsolvers.Problem(
-                self._eye, self._q, A=np.zeros((tau.shape[0], self.n_wires)), b=np.zeros(tau.shape[0]),
-                lb=self.f_min, ub=self.f_max)
-        A = problem.A
-        np.negative(G.T, out=A)
-        problem.b[:] = tau
-        solution = qpsolvers.solve_problem(problem, solver=self.solver)
-        if solution.found:
-            f = solution.x  # a fresh array per solve: clipped in place
+        if self._direct:
+            buffers = self._daqp.get(tau.shape[0])
+            if buffers is None:
+                m, n = tau.shape[0], self.n_wires
+                upper = np.concatenate([self.f_max, np.zeros(m)])
+                lower = np.concatenate([self.f_min, np.full(m, -1e30)])
+                sense = np.zeros(n + m, dtype=c_int)
+                sense[n:] = 5  # equality rows
+                buffers = self._daqp[m] = (np.zeros((m, n)), upper, lower, sense)
+            A, upper, lower, sense = buffers
+            np.negative(G.T, out=A)
+            upper[self.n_wires:] = tau
+            f, _, exitflag, _ = daqp.solve(self._eye, self._q, A, upper, lower, sense)
+            found = exitflag > 0
+        else:
+            # One qpsolvers Problem per joint count, reused: its equality rows are overwritten in place, which saves
+            # building and checking a new Problem per call.
+            problem = self._problems.get(tau.shape[0])
+            if problem is None:
+                problem = self._problems[tau.shape[0]] = qpsolvers.Problem(
+                    self._eye, self._q, A=np.zeros((tau.shape[0], self.n_wires)), b=np.zeros(tau.shape[0]),
+                    lb=self.f_min, ub=self.f_max)
+            A = problem.A
+            np.negative(G.T, out=A)
+            problem.b[:] = tau
+            solution = qpsolvers.solve_problem(problem, solver=self._backend)
+            f, found = solution.x, solution.found
+        if found:
+            # a fresh array per solve: clipped in place
             np.minimum(np.maximum(f, self.f_min, out=f), self.f_max, out=f)
             r = A @ f
             r -= tau
@@ -132,7 +163,11 @@ class TensionAllocator:
     def _least_squares(self, A: np.ndarray, tau: np.ndarray) -> Allocation:
         P = A.T @ A + self.regularization * self._eye
         q = -A.T @ tau + self.regularization * self._q  # eps ||f||^2 or eps ||f - f_ref||^2
-        f = qpsolvers.solve_qp(P, q, lb=self.f_min, ub=self.f_max, solver=self.solver)
+        if self._direct:  # a box-constrained QP: daqp's arrays as qpsolvers builds them
+            f, _, exitflag, _ = daqp.solve(P, q, *self._box)
+            f = f if exitflag > 0 else None
+        else:
+            f = qpsolvers.solve_qp(P, q, lb=self.f_min, ub=self.f_max, solver=self._backend)
         if f is None:  # cannot happen for a strictly convex box QP; never return out-of-bounds values anyway
             f = np.clip(np.linalg.lstsq(A, tau, rcond=None)[0], self.f_min, self.f_max)
         f = np.clip(f, self.f_min, self.f_max)

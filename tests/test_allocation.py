@@ -189,3 +189,23 @@ def test_answers_do_not_share_memory_with_the_reused_problem():
     np.testing.assert_array_equal(first.tensions, kept)
     assert not np.shares_memory(first.tensions, second.tensions)
     np.testing.assert_allclose(-_G_SPANNING.T @ second.tensions, [3.0, 1.0, 0.1], atol=1e-6)
+
+
+@pytest.mark.parametrize("reference", [None, 60.0])
+def test_daqp_called_directly_gives_the_answers_of_qpsolvers_bit_for_bit(leg_G, reference):
+    # The default backend skips qpsolvers' per-call Python by handing daqp the arrays qpsolvers would build: the
+    # answers (exact, least-squares fallback, weighted fallback) must be the same floats, or every published
+    # baseline episode would drift.
+    direct = TensionAllocator(4, 10.0, 450.0, reference=reference)
+    through = TensionAllocator(4, 10.0, 450.0, solver="qpsolvers:daqp", reference=reference)
+    rng = np.random.default_rng(7)
+    kinds = set()
+    for i in range(600):
+        G = leg_G * (1.0 + 0.3 * rng.normal(size=leg_G.shape))
+        tau = rng.normal(0.0, 12.0, 3)
+        metric = rng.normal(size=(3, 3)) if i % 3 == 0 else None
+        a, b = direct.solve(G, tau, metric=metric), through.solve(G, tau, metric=metric)
+        np.testing.assert_array_equal(a.tensions, b.tensions)
+        assert a.feasible == b.feasible and a.residual == b.residual
+        kinds.add((a.feasible, metric is None))
+    assert kinds == {(True, True), (True, False), (False, True), (False, False)}  # every path was compared

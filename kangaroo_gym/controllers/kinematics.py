@@ -59,6 +59,8 @@ class Kinematics:
         self._foot = [m.body(f"{s}_foot").id for s in robot.SIDES]
         self._toe_site = [m.site(f"{s}_toe").id for s in robot.SIDES]
         self._sole = [m.geom(f"{s}_sole").id for s in robot.SIDES]
+        leg_joints = m.dof_jntid[self._leg_dof]
+        self._leg_range = (m.jnt_range[leg_joints, 0].copy(), m.jnt_range[leg_joints, 1].copy())  # foot_ik's clip
         self.mass = float(m.body_subtreemass[self._torso])
         self.gravity = float(np.linalg.norm(m.opt.gravity))
         self._G = np.zeros((m.ntendon, m.nv))
@@ -164,21 +166,24 @@ class Kinematics:
         (world x, z) with the foot at ``foot_pitch`` (rad), torso as posed; damped Newton steps, clipped to the
         joint ranges. The posed state is restored afterwards."""
         m, d = self.model, self.data
-        cols = self._leg_dof[3 * side:3 * side + 3]
         adr = self._leg_qpos[3 * side:3 * side + 3]
         saved = d.qpos.copy()
-        lo = m.jnt_range[[m.dof_jntid[c] for c in cols], 0]
-        hi = m.jnt_range[[m.dof_jntid[c] for c in cols], 1]
+        lo, hi = self._leg_range[0][3 * side:3 * side + 3], self._leg_range[1][3 * side:3 * side + 3]
         q = d.qpos[adr].copy()
-        # d(foot pitch)/d(hip, knee, ankle): foot pitch = torso pitch - hip + knee - ankle (joint axes of leg.xml)
-        row = np.array([-1.0, 1.0, -1.0])
+        # Rows: the point's world x and z, then d(foot pitch)/d(hip, knee, ankle): foot pitch = torso pitch - hip
+        # + knee - ankle (joint axes of leg.xml). Built in place: the arithmetic of np.vstack / np.eye, without
+        # their per-call cost (this is the flight's hot path, 6 iterations per foot per step).
+        A = np.empty((3, 3))
+        A[2] = (-1.0, 1.0, -1.0)
+        regularizer = damping * np.eye(3)
+        err = np.empty(3)
         for _ in range(iterations):
             point = self.foot_point(side, along)
             J = self.point_jacobian(side, point)
-            A = np.vstack([J[0], J[2], row])
-            err = np.array([target[0] - point[0], target[-1] - point[2], foot_pitch - self.foot_pitch(side)])
-            dq = np.linalg.solve(A.T @ A + damping * np.eye(3), A.T @ err)
-            q = np.clip(q + dq, lo, hi)
+            A[0], A[1] = J[0], J[2]
+            err[0], err[1], err[2] = target[0] - point[0], target[-1] - point[2], foot_pitch - self.foot_pitch(side)
+            dq = np.linalg.solve(A.T @ A + regularizer, A.T @ err)
+            q = np.minimum(np.maximum(q + dq, lo), hi)  # np.clip's answer
             d.qpos[adr] = q
             mujoco.mj_kinematics(m, d)
         d.qpos[:] = saved
