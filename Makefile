@@ -10,7 +10,7 @@ $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 
 setup: $(BIN)/python
-	$(BIN)/python -m pip install -e ".[dev,train]"
+	$(BIN)/python -m pip install -c constraints.txt -e ".[dev,train]"
 
 # The main job on defaults: the paper's single jump replayed on the model (table, plot and video in outputs/), then
 # on KangarooHop-v0 the shipped learned policy (results/sac/KangarooHop-v0/best, the best learned Hop entry of the leaderboard)
