@@ -316,3 +316,92 @@ def test_controller_uses_its_own_model(envs):
 
     G_env = KangarooPhysics(base.model, base.data).leg_moment_arm_matrix()[:4, :3]
     np.testing.assert_allclose(c.kin.leg_moment_arm_matrix(0), G_env, atol=1e-9)
+
+
+def test_raibert_roll_servo_pushes_harder_on_the_low_side_in_3d(envs):
+    """KangarooHop3D: a stance with the torso rolled left side up (+roll about the forward axis) asks the right
+    leg for more force along the leg and the left for less (their difference is the roll moment), and nothing
+    changes without roll or with the gains at 0. The planar env has no roll: its torques do not depend on the gains."""
+    env = envs["kangaroo_gym/KangarooHop3D-v0"]
+    ground = _obs(env, foot_contact=[90.0, 90.0])
+    roll = 0.05
+    rolled = ground.copy()
+    rolled[env.unwrapped.obs_index("torso_orientation")] = [np.cos(roll / 2), np.sin(roll / 2), 0.0, 0.0]
+
+    def stance_torques(obs, **kw):
+        c = RaibertHopper(env, launch_time=0.0, **kw)
+        state = dict(c.initial_state(), phase="stance", phase_id=1, phase_time=0.02, hops=3)
+        _, state = c.predict(obs, state)
+        assert state["phase"] == "stance"
+        return c, state["torques"]
+
+    c, level = stance_torques(ground)
+    _, off = stance_torques(ground, roll_kp=0.0, roll_kd=0.0)
+    np.testing.assert_allclose(level, off, atol=1e-9)  # a level torso: no roll moment
+    c, tilted = stance_torques(rolled)
+    _, tilted_off = stance_torques(rolled, roll_kp=0.0, roll_kd=0.0)
+    kin = c.kin  # posed at the rolled observation by the last predict with c
+    points = [kin.foot_point(s, c.contact_along) for s in range(2)]
+    assert points[0][1] > points[1][1]  # side 0 is the left (+y) foot
+    leg = kin.com() - 0.5 * (points[0] + points[1])
+    leg[1] = 0.0
+    e = leg / np.linalg.norm(leg)
+    extra = tilted - tilted_off
+    push = [float(np.linalg.lstsq(-kin.point_jacobian(s, points[s]).T, extra[3 * s:3 * s + 3], rcond=None)[0] @ e)
+            for s in range(2)]
+    assert push[0] < -1.0 and push[1] > 1.0  # less on the raised left foot, more on the low right one
+    assert push[0] == pytest.approx(-push[1], rel=1e-6)
+    planar = envs["kangaroo_gym/KangarooHop-v0"]
+    grounded = _obs(planar, foot_contact=[90.0, 90.0])
+    torques = []
+    for gains in ((400.0, 40.0), (0.0, 0.0)):
+        p = RaibertHopper(planar, launch_time=0.0, roll_kp=gains[0], roll_kd=gains[1])
+        _, st = p.predict(grounded, dict(p.initial_state(), phase="stance", phase_id=1, phase_time=0.02, hops=3))
+        torques.append(st["torques"])
+    np.testing.assert_array_equal(*torques)
+
+
+def test_raibert_roll_servo_keeps_the_3d_hopper_level(envs):
+    """Behaviour: with the default roll servo the 3D hopper is up and level after 3 s (|roll| < 0.02 rad); without
+    it the roll grows (session 8's defaults fell at about 2 s, rolled over). The env's reset noise starts the roll."""
+    env = gym.make("kangaroo_gym/KangarooHop3D-v0")
+
+    def run(**kw):
+        c = RaibertHopper(env, **kw)
+        obs, _ = env.reset(seed=1, options={"target_speed": 1.0})
+        state, worst = None, 0.0
+        for _ in range(300):
+            action, state = c.predict(obs, state)
+            obs, _, terminated, _, _ = env.step(action)
+            w, x, y, z = obs[env.unwrapped.obs_index("torso_orientation")]
+            worst = max(worst, abs(np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))))
+            if terminated:
+                return False, worst
+        return True, worst
+
+    up, worst = run()
+    assert up and worst < 0.02
+    up_off, worst_off = run(roll_kp=0.0, roll_kd=0.0)
+    env.close()
+    assert worst_off > 0.1 and worst_off > 10 * worst
+
+
+def test_tail_sit_roll_servo_keeps_the_3d_sit_up():
+    """KangarooTailSit3D: the adapted sit with its roll servo (3D only) ends in the task's success on seed 0; with
+    the roll gains at 0 it falls sideways before the 5 s are over (the adapted sit's 3D result before the servo)."""
+    env = gym.make("kangaroo_gym/KangarooTailSit3D-v0")
+
+    def run(**kw):
+        c = ScriptedTailSit.adapted(env, **kw)
+        obs, _ = env.reset(seed=0)
+        state = None
+        while True:
+            action, state = c.predict(obs, state)
+            obs, _, terminated, truncated, info = env.step(action)
+            if terminated or truncated:
+                return terminated, bool(info["is_success"])
+
+    assert run() == (False, True)
+    fell, _ = run(roll_kp=0.0, roll_kd=0.0)
+    env.close()
+    assert fell

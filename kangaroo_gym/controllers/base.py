@@ -16,6 +16,8 @@ from __future__ import annotations
 
 from typing import Any
 
+import math
+
 import gymnasium as gym
 import numpy as np
 
@@ -98,6 +100,28 @@ class KangarooController:
     def _advance(self, state: dict[str, Any]) -> None:
         state["t"] += self.dt
         state["phase_time"] += self.dt
+
+    def roll(self, obs: np.ndarray) -> tuple[float, float]:
+        """(roll rad, roll rate rad/s) of the torso about its forward axis (+ = the left side up), from a 3D
+        observation (orientation quaternion, body angular velocity); (0, 0) on the planar model."""
+        if self.kin.is_planar:
+            return 0.0, 0.0
+        w, x, y, z = self.reader(obs, "torso_orientation")
+        roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+        return float(roll), float(self.reader(obs, "torso_angular_velocity")[0])
+
+    def roll_forces(self, obs: np.ndarray, points, direction: np.ndarray, kp: float, kd: float) -> float:
+        """Roll servo by the two feet pushing unequally (the legs have no abduction joint): the force ``delta``
+        (N) to add along ``direction`` on the left foot and subtract on the right, whose moment about the forward
+        axis, ``delta direction_z (y_left - y_right)``, is ``-kp roll - kd roll_rate``; 0 on the planar model."""
+        if self.kin.is_planar or not (kp or kd):
+            return 0.0
+        roll, rate = self.roll(obs)
+        width = float(points[0][1] - points[1][1])
+        lever = float(direction[2]) * width
+        if abs(lever) < 1e-3:
+            return 0.0
+        return (-kp * roll - kd * rate) / lever
 
     def leg_tensions(self, torques: np.ndarray, allocator: TensionAllocator | None = None,
                      metrics=None) -> tuple[np.ndarray, bool]:

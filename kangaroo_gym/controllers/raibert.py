@@ -24,6 +24,9 @@ the toe, so the centre of pressure is kept near the ankle, docs/analysis.md).
   when the wires cannot give them (QP infeasible), ``force_priority="cone"`` (the default) takes the tensions of the
   nearest ground force they can give, keeping the axial force first (``"pitch"`` lowers the axial force until they
   can give the pitch servo, and drops it entirely when they cannot give even that).
+- 3D (KangarooHop3D): a roll servo in stance, the left and right legs pushing unequally along the leg
+  (``roll_kp``, ``roll_kd``; the legs have no abduction joint); the planar law is otherwise unchanged, in the heading
+  frame.
 - Flight (CG-print): foot target relative to the COM ``x_f = v T_s / 2 + k_v (v - v*)``,
   ``z_f = -sqrt(l_td^2 - x_f^2)`` (optionally a shorter leg ``retraction_length`` early in the flight), foot at
   ``touchdown_foot_pitch``; inverse kinematics on the own model gives the joint targets, tracked by a joint PD
@@ -193,6 +196,11 @@ class RaibertHopper(KangarooController):
             height target grows by ``apex_height_speed max(v_x - speed_reference, 0)`` (a longer flight for the
             swing when faster), the touchdown length by ``touchdown_length_speed (v_x - speed_reference)`` (at
             most 0.98 l0). 0 = off.
+        roll_kp, roll_kd: (N m/rad, N m s/rad) 3D only: roll servo in stance, a moment about the forward axis
+            ``-roll_kp roll - roll_kd roll_rate`` made by the two legs pushing unequally along the leg (the legs have
+            no abduction joint, so nothing else acts on the roll). Without it the roll grows from 0.01 to 0.7 rad in
+            1.2 s and KangarooHop3D falls at about 2 s; with 400 / 40 it hops the 10 s (tools/hop_search/README.md
+            round 7, where 100 / 20 still fell and 200 / 20 held 17 of 20 seeds at 1.5 m/s against 19 of 20).
     """
 
     PHASES = ("flight", "stance", "launch")
@@ -225,7 +233,8 @@ class RaibertHopper(KangarooController):
                  liftoff_rate_speed_cap: bool = False, overspeed_placement_gain: float = 0.0,
                  overspeed_speed: float = 0.8, stance_push_impulse_max: float | None = None,
                  placement_offset: float = -0.015, apex_height_speed: float = 0.0077,
-                 touchdown_length_speed: float = -0.0229, speed_reference: float = 0.75):
+                 touchdown_length_speed: float = -0.0229, speed_reference: float = 0.75,
+                 roll_kp: float = 400.0, roll_kd: float = 40.0):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -293,6 +302,7 @@ class RaibertHopper(KangarooController):
         self.touchdown_length_speed = float(touchdown_length_speed)
         self.speed_reference = float(speed_reference)
         self.stance_push_impulse_max = None if stance_push_impulse_max is None else float(stance_push_impulse_max)
+        self.roll_kp, self.roll_kd = float(roll_kp), float(roll_kd)
         self._has_target = "target_speed" in self.reader.layout
 
     def initial_state(self) -> dict[str, Any]:
@@ -425,6 +435,11 @@ class RaibertHopper(KangarooController):
             for s in range(2):
                 tau_axial[3 * s:3 * s + 3] = -jacobians[s].T @ (0.5 * e)
                 tau_pitch[3 * s:3 * s + 3] = -jacobians[s].T @ (0.5 * (pitch_moment / max(length, 0.2)) * e_perp)
+            # 3D: the roll servo, the left and right legs pushing unequally along the leg (0 on the planar model)
+            delta = self.roll_forces(obs, points, e, self.roll_kp, self.roll_kd)
+            if delta:
+                for s in range(2):
+                    tau_pitch[3 * s:3 * s + 3] += -jacobians[s].T @ ((delta if s == 0 else -delta) * e)
             tau = axial * tau_axial + tau_pitch
             if self.force_priority == "pitch":
                 tau, axial = self._pitch_priority(tau_axial, tau_pitch, axial, state)

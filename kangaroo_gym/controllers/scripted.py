@@ -185,6 +185,13 @@ class ScriptedTailSit(KangarooController):
 
     ``sit_mode``: ``"pretension"`` (the paper: the wires go back to 10 N) or ``"hold"`` (joint PD towards
     ``sit_posture`` plus weight support, the adaptation for a robot that is not hung in belts).
+
+    ``roll_kp``, ``roll_kd`` (N m/rad, N m s/rad; the keyframe crouch, 3D only): a roll servo, the two feet
+    carrying unequal shares of the weight (``KangarooController.roll_forces``). Without it KangarooTailSit3D sits
+    and then falls sideways at 1.7-1.9 s (0/10); the gains are high because the tail carries ~60 % of the weight, so
+    the servo acts through what is left on the feet: 400 / 40 held 2 of 3 seeds, 1500 / 150 7/10, 4000 / 400
+    9/10 on seeds 0-9 and 20/30 on seeds 0-29 (the failures sit still on one foot and the tail, the other foot
+    lifted; bounding the force difference at 0.25 or 0.4 body weights makes every seed fall).
     """
 
     PHASES = ("lean", "leap", "sit", "settle", "crouch", "hold")
@@ -196,7 +203,8 @@ class ScriptedTailSit(KangarooController):
                  sit_kp=(60.0, 60.0, 8.0), sit_kd=(3.0, 3.0, 0.3), sit_support: float = 0.6,
                  keyframes=None, keyframe_times=SIT_KEYFRAME_TIMES, crouch_kp=(80.0, 80.0, 15.0),
                  crouch_kd=(4.0, 4.0, 0.5), crouch_pitch_target: float = SIT_PITCH_TARGET,
-                 crouch_pitch_kp: float = SIT_PITCH_KP, cop_range=(-0.03, 0.06)):
+                 crouch_pitch_kp: float = SIT_PITCH_KP, cop_range=(-0.03, 0.06), roll_kp: float = 4000.0,
+                 roll_kd: float = 400.0):
         super().__init__(env, max_tension=max_tension, min_tension=pretension)
         if sit_mode not in ("pretension", "hold"):
             raise ValueError(f"sit_mode must be 'pretension' or 'hold', got {sit_mode!r}")
@@ -218,6 +226,7 @@ class ScriptedTailSit(KangarooController):
         self.crouch_kp, self.crouch_kd = np.asarray(crouch_kp, float), np.asarray(crouch_kd, float)
         self.crouch_pitch_target, self.crouch_pitch_kp = float(crouch_pitch_target), float(crouch_pitch_kp)
         self.cop_range = (float(cop_range[0]), float(cop_range[1]))
+        self.roll_kp, self.roll_kd = float(roll_kp), float(roll_kd)
         self._start = np.r_[STANDING_POSTURE, pretension, pretension]
 
     @classmethod
@@ -270,7 +279,14 @@ class ScriptedTailSit(KangarooController):
         x = prev + (cur - prev) * a
         self._set_phase(state, "crouch" if t < times[-1] else "hold")
         along = [float(np.clip(cop_under_com(kin, side), *self.cop_range)) for side in range(2)]
-        tau = support_torques(kin, [0.0, 0.0, 0.5 * self.mass * self.gravity], along)
+        support = np.zeros((2, 3))
+        support[:, 2] = 0.5 * self.mass * self.gravity
+        # 3D: roll servo, the feet carrying unequal shares of the weight (0 on the planar model)
+        points = [kin.foot_point(side, along[side]) for side in range(2)]
+        delta = self.roll_forces(obs, points, np.array([0.0, 0.0, 1.0]), self.roll_kp, self.roll_kd)
+        support[0, 2] += delta
+        support[1, 2] -= delta
+        tau = support_torques(kin, support, along)
         tau += joint_pd(kin, x[:3], self.crouch_kp, self.crouch_kd)
         pitch, rate = self.reader.scalar(obs, "torso_pitch"), self.reader.scalar(obs, "torso_pitch_rate")
         tau[[0, 3]] += self.crouch_pitch_kp * (self.crouch_pitch_target - pitch) - 0.1 * self.crouch_pitch_kp * rate
