@@ -192,59 +192,6 @@ class Kinematics:
         mujoco.mj_tendon(m, d)
         return q
 
-    def stance_dynamics(self, points, tail_tensions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Inverse dynamics of a stance on both feet: the leg joint torques (hip, knee, ankle of each leg) that
-        give the ground wrenches ``W`` (per foot: a force at ``points[side]`` and a moment, world frame, 6 each)
-        at the posed state (``pose``: positions and velocities), ``tau = tau0 + B @ W`` with W (12,) = (force,
-        moment) of the left foot then the right. Returns (tau0 (6,), B (6 x 12)).
-
-        The feet are held on the floor (their contact points do not accelerate, nor turn): with the joint-space
-        dynamics ``M qacc + c = tau_passive + tau_tail + S tau + J_c^T W`` (M with the wire modules' rotor inertia,
-        the actuator armature, 4 kg along each wire) and ``J_c qacc + dJ_c qvel = 0``, solved for (qacc, tau).
-        Why: the quasi-static ``tau = -J^T F`` leaves the legs' and rotors' inertia out, and in a decompression
-        the rotors of the shortening wires take ~75 N of their tension (19 m/s^2 x 4 kg) while the lengthening
-        antagonists' rotors resist with ~60-90 N: the ground then gets ~400 N of a 700 N command
-        (tools/hop_search/README.md, round 7). Planar model: 3 rows per foot (x, z, pitch), a square system;
-        3D: 6 rows per foot, solved in the least-squares sense."""
-        m, d = self.model, self.data
-        mujoco.mj_comVel(m, d)
-        mujoco.mj_makeM(m, d)
-        if self._M is None:
-            self._M = np.zeros((m.nv, m.nv))
-        mujoco.mj_fullM(m, d, self._M)
-        bias = np.zeros(m.nv)
-        mujoco.mj_rne(m, d, 0, bias)  # Coriolis, centrifugal and gravity
-        mujoco.mj_passive(m, d)  # joint damping, the tail's springs
-        rhs = d.qfrc_passive - bias
-        # the tail wires' generalized force (their lengths depend on the tail joints only)
-        mujoco.mju_sparse2dense(self._G, d.ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
-        rhs -= self._G[self._tendon[8:]].T @ np.asarray(tail_tensions, float)
-        rows, drift, full = [], [], []
-        jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
-        dp, dr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
-        keep = [0, 2, 4] if self.is_planar else list(range(6))  # planar: x, z, rotation about y
-        for side in range(2):
-            mujoco.mj_jac(m, d, jacp, jacr, points[side], self._foot[side])
-            mujoco.mj_jacDot(m, d, dp, dr, points[side], self._foot[side])
-            Jc, dJc = np.vstack([jacp, jacr]), np.vstack([dp, dr])
-            full.append(Jc)
-            rows.append(Jc[keep])
-            drift.append(dJc[keep] @ self.qvel)
-        Jc, Jfull = np.vstack(rows), np.vstack(full)
-        n, k = m.nv, Jc.shape[0]
-        A = np.zeros((n + k, n + 6))
-        A[:n, :n] = self._M
-        A[np.ix_(self._leg_dof, n + np.arange(6))] = -np.eye(6)
-        A[n:, :n] = Jc
-        b0 = np.concatenate([rhs, -np.concatenate(drift)])
-        Bw = np.zeros((n + k, 12))
-        Bw[:n] = Jfull.T
-        if k == 6:  # planar: square
-            sol = np.linalg.solve(A, np.column_stack([b0, Bw]))
-        else:
-            sol = np.linalg.lstsq(A, np.column_stack([b0, Bw]), rcond=None)[0]
-        return sol[n:, 0].copy(), sol[n:, 1:].copy()
-
     def leg_mass_matrix(self, side: int) -> np.ndarray:
         """(3 x 3) joint-space inertia of one leg's hip, knee, ankle (kg m^2), including the wire modules' rotor
         inertia reflected through the wires (the actuator armature, ``m_r G^T G``): it couples the joints

@@ -196,11 +196,6 @@ class RaibertHopper(KangarooController):
             height target grows by ``apex_height_speed max(v_x - speed_reference, 0)`` (a longer flight for the
             swing when faster), the touchdown length by ``touchdown_length_speed (v_x - speed_reference)`` (at
             most 0.98 l0). 0 = off.
-        stance_inverse_dynamics: (fraction, 0-1) the stance's joint torques are this blend of the quasi-static
-            ``-J^T F`` (0) and the inverse dynamics of the stance (1, ``Kinematics.stance_dynamics``: the torques that
-            give the ground force F with the legs' and the rotors' inertia, the feet held on the floor). 0 = off
-            (the defaults were searched with it off; a blend of 0.25 already makes their gait fall, since it was
-            tuned to the ~60 % of the commanded force that reaches the ground, tools/hop_search/README.md round 7).
         roll_kp, roll_kd: (N m/rad, N m s/rad) 3D only: roll servo in stance, a moment about the forward axis
             ``-roll_kp roll - roll_kd roll_rate`` made by the two legs pushing unequally along the leg (the legs have
             no abduction joint, so nothing else acts on the roll). Without it the roll grows from 0.01 to 0.7 rad in
@@ -239,7 +234,7 @@ class RaibertHopper(KangarooController):
                  overspeed_speed: float = 0.8, stance_push_impulse_max: float | None = None,
                  placement_offset: float = -0.015, apex_height_speed: float = 0.0077,
                  touchdown_length_speed: float = -0.0229, speed_reference: float = 0.75,
-                 stance_inverse_dynamics: float = 0.0, roll_kp: float = 400.0, roll_kd: float = 40.0):
+                 roll_kp: float = 400.0, roll_kd: float = 40.0):
         super().__init__(env, max_tension=max_tension)
         base = env.unwrapped
         self.default_target_speed = float(target_speed)
@@ -307,7 +302,6 @@ class RaibertHopper(KangarooController):
         self.touchdown_length_speed = float(touchdown_length_speed)
         self.speed_reference = float(speed_reference)
         self.stance_push_impulse_max = None if stance_push_impulse_max is None else float(stance_push_impulse_max)
-        self.stance_inverse_dynamics = float(stance_inverse_dynamics)
         self.roll_kp, self.roll_kd = float(roll_kp), float(roll_kd)
         self._has_target = "target_speed" in self.reader.layout
 
@@ -441,22 +435,6 @@ class RaibertHopper(KangarooController):
             for s in range(2):
                 tau_axial[3 * s:3 * s + 3] = -jacobians[s].T @ (0.5 * e)
                 tau_pitch[3 * s:3 * s + 3] = -jacobians[s].T @ (0.5 * (pitch_moment / max(length, 0.2)) * e_perp)
-            if self.stance_inverse_dynamics:
-                # The torques that give this ground force with the legs' and the rotors' inertia (the feet held on
-                # the floor), blended with the quasi-static -J^T F by this fraction: the bias (gravity, velocity
-                # terms, the tail wires' pull) goes with the pitch servo's part, which the priorities keep.
-                tail = self._tail_tensions(pitch, pitch_rate)
-                if self.tail_stance_tension:
-                    wire = 1 if self.tail_stance_tension > 0.0 else 0
-                    tail[wire] = min(tail[wire] + abs(self.tail_stance_tension), self.max_tension)
-                tau0, B = kin.stance_dynamics(points, tail)
-                unit, across = np.zeros(12), np.zeros(12)
-                for s in range(2):
-                    unit[6 * s:6 * s + 3] = 0.5 * e
-                    across[6 * s:6 * s + 3] = 0.5 * (pitch_moment / max(length, 0.2)) * e_perp
-                a = self.stance_inverse_dynamics
-                tau_axial = (1.0 - a) * tau_axial + a * (B @ unit)
-                tau_pitch = (1.0 - a) * tau_pitch + a * (tau0 + B @ across)
             # 3D: the roll servo, the left and right legs pushing unequally along the leg (0 on the planar model)
             delta = self.roll_forces(obs, points, e, self.roll_kp, self.roll_kd)
             if delta:
