@@ -405,3 +405,38 @@ def test_tail_sit_roll_servo_keeps_the_3d_sit_up():
     fell, _ = run(roll_kp=0.0, roll_kd=0.0)
     env.close()
     assert fell
+
+
+def test_cycle_hopper_roll_servo_only_acts_in_3d(envs):
+    """The cycle hopper's roll servo (3D only): a torso rolled left side up, in the standing balance, makes the
+    right foot push down harder and the left less (the commanded joint torques read as foot forces); a level torso
+    and the planar env are untouched."""
+    env = envs["kangaroo_gym/KangarooHop3D-v0"]
+    ground = _obs(env, foot_contact=[90.0, 90.0])
+    rolled = ground.copy()
+    rolled[env.unwrapped.obs_index("torso_orientation")] = [np.cos(0.025), np.sin(0.025), 0.0, 0.0]  # 0.05 rad
+
+    def balance_torques_of(c, obs):
+        state = dict(c.initial_state(), phase="balance", phase_id=0, phase_time=0.0, hops=2)
+        _, state = c.predict(obs, state)
+        assert state["phase"] == "balance"
+        return state["torques"]
+
+    on, off = CycleHopper(env), CycleHopper(env, roll_kp=0.0, roll_kd=0.0)
+    np.testing.assert_allclose(balance_torques_of(on, ground), balance_torques_of(off, ground), atol=1e-6)
+    extra = balance_torques_of(on, rolled) - balance_torques_of(off, rolled)
+    kin = on.kin  # posed at the rolled observation
+    vertical = []
+    for side in range(2):
+        J = kin.point_jacobian(side, kin.foot_point(side, 0.0))
+        force = np.linalg.lstsq(-J.T, extra[3 * side:3 * side + 3], rcond=None)[0]
+        vertical.append(force[2])
+    assert vertical[0] < -1.0 and vertical[1] > 1.0
+    planar = envs["kangaroo_gym/KangarooHop-v0"]
+    grounded = _obs(planar, foot_contact=[90.0, 90.0])
+    out = []
+    for kw in ({}, {"roll_kp": 0.0, "roll_kd": 0.0}):
+        c = CycleHopper(planar, **kw)
+        a, _ = c.predict(grounded, dict(c.initial_state(), phase="balance", phase_id=0, phase_time=0.0, hops=2))
+        out.append(a)
+    np.testing.assert_array_equal(*out)

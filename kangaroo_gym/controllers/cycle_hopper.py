@@ -22,6 +22,9 @@ again from it with a force-controlled push, as ``ScriptedJump.land`` does once:
 Tail, in every phase: both wires at ``tail_tension`` plus a pitch servo ``tail_kp``, ``tail_kd`` (raibert.py's
 tail moment). Tensions: the QP per leg with ``max_tension``.
 
+3D (KangarooHop3D): while the feet are down, a roll servo, the two feet carrying unequal shares of the force
+(``roll_kp``, ``roll_kd``; the legs have no abduction joint).
+
 The target speed v* is the observation's ``target_speed``, capped at ``speed_command_limit``. Parameters may
 depend on it: ``speed_schedule = {name: (speeds, values)}`` replaces the argument ``name`` by the linear
 interpolation of ``values`` over ``speeds`` (m/s) at v*, clamped at the ends.
@@ -37,7 +40,7 @@ import numpy as np
 
 from .. import robot
 from .base import KangarooController
-from .posture import STANDING_POSTURE, balance_torques, cop_under_com, joint_pd
+from .posture import STANDING_POSTURE, balance_torques, cop_under_com, joint_pd, support_torques
 
 #: Parameters that ``speed_schedule`` may set.
 SCHEDULABLE = ("push_force", "push_time", "push_max_time", "push_lean", "lean_speed_gain", "max_lean", "balance_time",
@@ -78,6 +81,11 @@ class CycleHopper(KangarooController):
         speed_command_limit: the fastest target speed (m/s) the controller follows; faster targets are run as
             this one. 1.0 by default: the gait was searched at 1.0 m/s and falls within a few seconds when it
             follows 1.5 m/s (docs/baseline.md, tools/hop_search/README.md).
+        roll_kp, roll_kd: (N m/rad, N m s/rad) 3D only: roll servo while the feet are down (balance, push), the
+            two feet carrying unequal shares of the force (``KangarooController.roll_forces``). Without it
+            KangarooHop3D falls at about 2 s; on seeds 0-9 at 1.0 m/s 400 / 40 gave the env's success on 1 of 5,
+            1000 / 100 5/10, 2000 / 200 8/10 (seeds 10-29: 11/20), 4000 / 400 6/10 (tools/hop_search/README.md,
+            round 7).
     """
 
     PHASES = ("balance", "push", "flight")
@@ -97,8 +105,10 @@ class CycleHopper(KangarooController):
                  tail_tension: float = 19.9943, tail_kp: float = 7.1181, tail_kd: float = -0.2577,
                  contact_threshold: float = 30.0, min_flight_time: float = 0.05, max_tension: float = 500.0,
                  speed_schedule: dict | None = None, speed_command_limit: float = 1.0,
-                 push_max_time: float | None = 0.1271, latch_push_speed: bool = False):
+                 push_max_time: float | None = 0.1271, latch_push_speed: bool = False, roll_kp: float = 2000.0,
+                 roll_kd: float = 200.0):
         super().__init__(env, max_tension=max_tension)
+        self.roll_kp, self.roll_kd = float(roll_kp), float(roll_kd)
         self.default_target_speed = float(target_speed)
         self.params = dict(
             push_force=push_force, push_time=push_time, push_lean=push_lean, lean_speed_gain=lean_speed_gain,
@@ -208,6 +218,14 @@ class CycleHopper(KangarooController):
         else:
             tau = balance_torques(kin, pitch, rate, STANDING_POSTURE, pitch_target=p["pitch_target"],
                                   pitch_kp=p["balance_pitch_kp"], pitch_kd=p["balance_pitch_kd"])
+        if state["phase"] != "flight":
+            # 3D: roll servo, the feet carrying unequal shares of the force (0 on the planar model)
+            along = [cop_under_com(kin, side) for side in range(2)]
+            delta = self.roll_forces(obs, [kin.foot_point(side, along[side]) for side in range(2)],
+                                     np.array([0.0, 0.0, 1.0]), self.roll_kp, self.roll_kd)
+            if delta:
+                tau = tau + support_torques(kin, [[0.0, 0.0, delta], [0.0, 0.0, -delta]], along)
+        state["torques"] = tau  # diagnostics, as the Raibert hopper's
         tensions = np.empty(10)
         tensions[:8], state["qp_feasible"] = self.leg_tensions(tau)
         tensions[8:] = self._tail_tensions(p, pitch, rate)
