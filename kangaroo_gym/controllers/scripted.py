@@ -191,7 +191,8 @@ class ScriptedTailSit(KangarooController):
     and then falls sideways at 1.7-1.9 s (0/10); the gains are high because the tail carries ~60 % of the weight, so
     the servo acts through what is left on the feet: 400 / 40 held 2 of 3 seeds, 1500 / 150 7/10, 4000 / 400
     9/10 on seeds 0-9 and 20/30 on seeds 0-29 (the failures sit still on one foot and the tail, the other foot
-    lifted; bounding the force difference at 0.25 or 0.4 body weights makes every seed fall).
+    lifted, its ankle driven to its -1.2 rad stop; bounding the force difference at 0.25 or 0.4 body weights makes
+    every seed fall, and so does dropping the servo while a foot is off the floor: 9-10/30).
     """
 
     PHASES = ("lean", "leap", "sit", "settle", "crouch", "hold")
