@@ -14,9 +14,8 @@ a list of them for a batch. Pass back the returned ``state`` on the next call; `
 
 from __future__ import annotations
 
-from typing import Any
-
 import math
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
