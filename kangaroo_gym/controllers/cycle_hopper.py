@@ -218,8 +218,8 @@ class CycleHopper(KangarooController):
         else:
             tau = balance_torques(kin, pitch, rate, STANDING_POSTURE, pitch_target=p["pitch_target"],
                                   pitch_kp=p["balance_pitch_kp"], pitch_kd=p["balance_pitch_kd"])
-        if state["phase"] != "flight":
-            # 3D: roll servo, the feet carrying unequal shares of the force (0 on the planar model)
+        if state["phase"] != "flight" and not kin.is_planar:
+            # 3D: roll servo, the feet carrying unequal shares of the force
             along = [cop_under_com(kin, side) for side in range(2)]
             delta = self.roll_forces(obs, [kin.foot_point(side, along[side]) for side in range(2)],
                                      np.array([0.0, 0.0, 1.0]), self.roll_kp, self.roll_kd)
