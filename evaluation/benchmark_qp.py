@@ -15,8 +15,6 @@ import argparse
 import json
 import time
 
-from ctypes import c_int
-
 import daqp
 import numpy as np
 import qpsolvers
@@ -55,9 +53,9 @@ def main(argv=None):
         raw = _median_us(lambda tau: qpsolvers.solve_qp(eye, zeros, A=-G.T, b=tau, lb=lb, ub=ub,
                                                         solver="daqp"), taus[feasible][: args.n])
         through = TensionAllocator(n_wires, 0.0, 450.0, solver="qpsolvers:daqp")
-        A, sense = np.ascontiguousarray(-G.T), np.zeros(n_wires + G.shape[1], dtype=c_int)
-        sense[n_wires:] = 5
-        upper, lower = np.concatenate([ub, np.zeros(G.shape[1])]), np.concatenate([lb, np.full(G.shape[1], -1e30)])
+        bare = TensionAllocator(n_wires, 0.0, 450.0)  # the allocator's own daqp arrays, for the bare call
+        A, upper, lower, sense = bare.daqp_arrays(G.shape[1])
+        np.negative(G.T, out=A)
 
         def bare_daqp(tau):
             upper[n_wires:] = tau

@@ -27,9 +27,8 @@ exactly in both cases.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
-
 from ctypes import c_int
+from typing import NamedTuple
 
 import daqp
 import numpy as np
@@ -92,8 +91,7 @@ class TensionAllocator:
         # q of qpsolvers' 1/2 x'Px + q'x: 0 for min ||f||^2, -f_ref for min ||f - f_ref||^2
         self._q = np.zeros(self.n_wires) if self.reference is None else -self.reference
         self._problems: dict[int, qpsolvers.Problem] = {}
-        # daqp's arrays per joint count m: constraint rows (the box's n, then m equality rows, sense 5) and their
-        # upper / lower bounds, as qpsolvers' daqp interface builds them (equality rows' lower bound -1e30)
+        # daqp's arrays per joint count (daqp_arrays)
         self._daqp: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = {}
         n = self.n_wires
         self._box = (np.zeros((0, n)), self.f_max.copy(), self.f_min.copy(), np.zeros(n, dtype=c_int))
@@ -113,15 +111,7 @@ class TensionAllocator:
         # A NaN or inf in G makes the answer's residual NaN or inf, never within the tolerance, so G is checked on
         # the fallback path only (2 us saved per call on the fast path).
         if self._direct:
-            buffers = self._daqp.get(tau.shape[0])
-            if buffers is None:
-                m, n = tau.shape[0], self.n_wires
-                upper = np.concatenate([self.f_max, np.zeros(m)])
-                lower = np.concatenate([self.f_min, np.full(m, -1e30)])
-                sense = np.zeros(n + m, dtype=c_int)
-                sense[n:] = 5  # equality rows
-                buffers = self._daqp[m] = (np.zeros((m, n)), upper, lower, sense)
-            A, upper, lower, sense = buffers
+            A, upper, lower, sense = self.daqp_arrays(tau.shape[0])
             np.negative(G.T, out=A)
             upper[self.n_wires:] = tau
             f, _, exitflag, _ = daqp.solve(self._eye, self._q, A, upper, lower, sense)
@@ -159,6 +149,19 @@ class TensionAllocator:
             raise ValueError("metric must be finite (got NaN or inf)")
         f = self._least_squares(M @ A, M @ tau).tensions
         return Allocation(f, False, float(np.linalg.norm(A @ f - tau)))
+
+    def daqp_arrays(self, n_joints: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """daqp's (A, upper, lower, sense) for ``n_joints`` equality rows, built once per joint count and reused:
+        the box's rows, then the equality rows (sense 5, lower bound -1e30, their upper bound = tau), as qpsolvers'
+        daqp interface builds them. ``solve`` overwrites A with -G^T and the equality bounds with tau."""
+        arrays = self._daqp.get(n_joints)
+        if arrays is None:
+            n = self.n_wires
+            sense = np.zeros(n + n_joints, dtype=c_int)
+            sense[n:] = 5  # equality rows
+            arrays = self._daqp[n_joints] = (np.zeros((n_joints, n)), np.concatenate([self.f_max, np.zeros(n_joints)]),
+                                             np.concatenate([self.f_min, np.full(n_joints, -1e30)]), sense)
+        return arrays
 
     def _least_squares(self, A: np.ndarray, tau: np.ndarray) -> Allocation:
         P = A.T @ A + self.regularization * self._eye

@@ -282,11 +282,12 @@ class ScriptedTailSit(KangarooController):
         along = [float(np.clip(cop_under_com(kin, side), *self.cop_range)) for side in range(2)]
         support = np.zeros((2, 3))
         support[:, 2] = 0.5 * self.mass * self.gravity
-        # 3D: roll servo, the feet carrying unequal shares of the weight (0 on the planar model)
-        points = [kin.foot_point(side, along[side]) for side in range(2)]
-        delta = self.roll_forces(obs, points, np.array([0.0, 0.0, 1.0]), self.roll_kp, self.roll_kd)
-        support[0, 2] += delta
-        support[1, 2] -= delta
+        if not kin.is_planar:
+            # 3D: roll servo, the feet carrying unequal shares of the weight
+            points = [kin.foot_point(side, along[side]) for side in range(2)]
+            delta = self.roll_forces(obs, points, np.array([0.0, 0.0, 1.0]), self.roll_kp, self.roll_kd)
+            support[0, 2] += delta
+            support[1, 2] -= delta
         tau = support_torques(kin, support, along)
         tau += joint_pd(kin, x[:3], self.crouch_kp, self.crouch_kd)
         pitch, rate = self.reader.scalar(obs, "torso_pitch"), self.reader.scalar(obs, "torso_pitch_rate")
