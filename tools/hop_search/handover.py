@@ -24,7 +24,9 @@ from kangaroo_gym.controllers import RaibertHopper
 from tools.hop_search.trace_raibert import ground_reaction
 
 
-def run(model: str, speed: float, at: float, seed: int, kwargs: dict, env_kwargs: dict, trace: bool) -> dict:
+def run(model: str, speed: float, at: float, seed: int, kwargs: dict, env_kwargs: dict, trace: bool,
+        max_after: float | None = None) -> dict:
+    """One episode (``max_after``: stop this many seconds after the handover)."""
     from evaluation.evaluate import load_policy, wrap_for_model
 
     env = gym.make("kangaroo_gym/KangarooHop-v0", **env_kwargs)
@@ -56,7 +58,8 @@ def run(model: str, speed: float, at: float, seed: int, kwargs: dict, env_kwargs
                       f"F ({force[0]:+5.0f},{force[2]:5.0f}) q {np.round(obs[:3], 2)} "
                       f"tau {np.round(state['torques'][:3], 1)} T {np.round(state['tensions'][:4]).astype(int)}")
         t += base.dt
-        if terminated or truncated:
+        if terminated or truncated or (max_after is not None and handover is not None
+                                       and t >= handover[0] + max_after - 1e-9):
             break
     out = dict(t=round(t, 2), fell=bool(terminated), success=bool(info.get("is_success", False)))
     if handover is not None:

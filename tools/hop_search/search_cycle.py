@@ -133,9 +133,13 @@ def score(env, kwargs: dict, speed: float, seeds, seconds: float, detail: bool =
     return (total, runs) if detail else total
 
 
-def cross_entropy(objective, space: dict[str, tuple[float, float]], init: dict[str, float], a) -> None:
+def cross_entropy(objective, space: dict[str, tuple[float, float]], init: dict[str, float], a, batch=None) -> None:
     """Cross-entropy search (diagonal Gaussian over the box ``space``, elite fraction ``a.elite``) maximizing
-    ``objective(params)``; prints progress and writes ``a.out`` (JSON) when given. Shared by search_raibert.py."""
+    ``objective(params)``; prints progress and writes ``a.out`` (JSON) when given. Shared by search_raibert.py.
+    ``batch``: instead of ``objective``, a function scoring a list of parameter dicts at once (a process pool)."""
+    if batch is None:
+        def batch(list_of_params):
+            return [objective(p) for p in list_of_params]
     names = list(space)
     lo = np.array([space[n][0] for n in names])
     hi = np.array([space[n][1] for n in names])
@@ -150,11 +154,9 @@ def cross_entropy(objective, space: dict[str, tuple[float, float]], init: dict[s
         xs = np.clip(mean + std * rng.standard_normal((a.population, len(names))), 0.0, 1.0)
         if it == 0:
             xs[0] = mean  # the start point itself
-        scores = []
-        for x in xs:
-            params = {n: float(v) for n, v in zip(names, lo + x * (hi - lo))}
-            s = objective(params)
-            scores.append(s)
+        candidates = [{n: float(v) for n, v in zip(names, lo + x * (hi - lo))} for x in xs]
+        scores = batch(candidates)
+        for s, params in zip(scores, candidates):
             if s > best[0]:
                 best = (s, params)
         scores = np.array(scores)
@@ -166,7 +168,7 @@ def cross_entropy(objective, space: dict[str, tuple[float, float]], init: dict[s
               f"({time.time() - t0:.0f} s)", flush=True)
         print("  best so far", json.dumps({k: round(v, 4) for k, v in best[1].items()}), flush=True)
     mean_params = {n: float(v) for n, v in zip(names, lo + mean * (hi - lo))}
-    s_mean = objective(mean_params)
+    s_mean = batch([mean_params])[0]
     print(f"final mean score {s_mean:.3f}", json.dumps({k: round(v, 4) for k, v in mean_params.items()}))
     if a.out:
         Path(a.out).parent.mkdir(parents=True, exist_ok=True)
