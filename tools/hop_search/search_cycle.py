@@ -135,7 +135,8 @@ def score(env, kwargs: dict, speed: float, seeds, seconds: float, detail: bool =
 
 def cross_entropy(objective, space: dict[str, tuple[float, float]], init: dict[str, float], a, batch=None) -> None:
     """Cross-entropy search (diagonal Gaussian over the box ``space``, elite fraction ``a.elite``) maximizing
-    ``objective(params)``; prints progress and writes ``a.out`` (JSON) when given. Shared by search_raibert.py.
+    ``objective(params)``; prints progress and writes ``a.out`` (JSON) when given, after every iteration (with
+    ``"complete": false``) and at the end. Shared by search_raibert.py.
     ``batch``: instead of ``objective``, a function scoring a list of parameter dicts at once (a process pool)."""
     if batch is None:
         def batch(list_of_params):
@@ -167,14 +168,24 @@ def cross_entropy(objective, space: dict[str, tuple[float, float]], init: dict[s
         print(f"it {it:2d} best {scores.max():.3f} mean {scores.mean():.3f} overall {best[0]:.3f} "
               f"({time.time() - t0:.0f} s)", flush=True)
         print("  best so far", json.dumps({k: round(v, 4) for k, v in best[1].items()}), flush=True)
+        if a.out:  # after every iteration, so that an interrupted search keeps what it found
+            _write(a, dict(args=vars(a), complete=False, best_score=best[0], best=best[1], history=history,
+                           mean={n: float(v) for n, v in zip(names, lo + mean * (hi - lo))}))
     mean_params = {n: float(v) for n, v in zip(names, lo + mean * (hi - lo))}
     s_mean = batch([mean_params])[0]
     print(f"final mean score {s_mean:.3f}", json.dumps({k: round(v, 4) for k, v in mean_params.items()}))
     if a.out:
-        Path(a.out).parent.mkdir(parents=True, exist_ok=True)
-        Path(a.out).write_text(json.dumps(dict(args=vars(a), best_score=best[0], best=best[1],
-                                               final_mean_score=s_mean, final_mean=mean_params,
-                                               history=history), indent=1))
+        _write(a, dict(args=vars(a), best_score=best[0], best=best[1], final_mean_score=s_mean,
+                       final_mean=mean_params, history=history))
+
+
+def _write(a, result: dict) -> None:
+    """Write ``result`` to ``a.out`` atomically (a temporary file renamed over it)."""
+    path = Path(a.out)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(result, indent=1))
+    tmp.replace(path)
 
 
 def main():
