@@ -22,8 +22,6 @@ import argparse
 import json
 import multiprocessing as mp
 
-import numpy as np
-
 from tools.hop_search.search_cycle import cross_entropy
 from tools.hop_search.search_raibert import to_kwargs
 

@@ -23,12 +23,8 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
-import time
-from pathlib import Path
 
 import gymnasium as gym
-import numpy as np
 
 import kangaroo_gym  # noqa: F401
 from kangaroo_gym.controllers import RaibertHopper
