@@ -209,6 +209,28 @@ def test_standing_moment_arms_are_the_proposed_design(phys):
     np.testing.assert_allclose(arms, target, atol=0.003)
 
 
+def test_every_designed_arm_keeps_its_sign_over_the_working_range(phys):
+    """route_wires.py's design rule: each (wire, joint) crossing keeps the sign of its physics.md §2 arm, by at least
+    1 cm, over that joint's working range (each joint swept alone, the others standing: a crossing's arm depends on
+    its own joint only). Beyond the working range the arms may change sign (envs_assets/tools/sweep_arms.py)."""
+    m, d = phys.model, phys.data
+    target = np.array([[0.075, 0.075, 0.0], [-0.020, 0.060, 0.0], [0.050, 0.025, 0.035], [-0.065, -0.070, -0.040]])
+    for j, joint in enumerate(robot.LEG_JOINTS):
+        for q in np.linspace(*robot.WORKING_RANGE[joint], 15):
+            phys.reset("home")
+            posture = robot.STANDING_POSTURE.copy()
+            posture[j] = q
+            d.qpos[phys._leg_qpos[:3]] = posture
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
+            mujoco.mj_tendon(m, d)
+            arms = -phys.leg_moment_arm_matrix()[:4, j]
+            designed = target[:, j] != 0.0
+            assert np.all(np.sign(target[designed, j]) * arms[designed] > 0.01), (joint, q, arms)
+            assert np.all(np.abs(arms[~designed]) < 1e-9), (joint, q, arms)  # wires that do not cross the joint
+    phys.reset("home")
+
+
 def test_home_posture_can_be_held_by_pulling(phys):
     """Static balance at home: the COM is over the feet, and the joint torques that hold the pose (gravity, with each
     foot carrying half the weight under the COM) are reachable within 10..200 N per wire."""
