@@ -26,7 +26,6 @@ import argparse
 from ctypes import c_int
 
 import daqp
-
 import gymnasium as gym
 import mujoco
 import numpy as np
