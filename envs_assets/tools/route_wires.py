@@ -28,6 +28,7 @@ from scipy.optimize import least_squares
 
 from kangaroo_gym.assets import model_path
 from kangaroo_gym.robot import LEG_JOINTS, LEG_WIRES, STANDING_POSTURE, WORKING_RANGE
+from sweep_arms import leg_arms  # the arms from MuJoCo (this folder; scipy-free)
 
 # m, + = extension; physics.md §2. Rows: wires (LEG_WIRES order), columns hip, knee, ankle.
 TARGET_ARMS = np.array(
@@ -178,20 +179,6 @@ def refine_jointly(designs: dict, n_grid: int = 7) -> dict:
     sol = least_squares(residual, x0, bounds=(lower, upper), x_scale=0.01, diff_step=1e-3)
     print(f"joint refinement: cost {0.5 * np.sum(residual(x0) ** 2):.1f} -> {sol.cost:.1f}")
     return {k: (v[0], v[1]) for k, v in unpack(sol.x).items()}
-
-
-def leg_arms(model, data, q):
-    """4 x 3 moment arms a = -dL/dq of the left leg at joint angles q (hip, knee, ankle), from MuJoCo."""
-    for name, angle in zip(LEG_JOINTS, q):
-        data.joint(f"left_{name}").qpos = angle
-    mujoco.mj_kinematics(model, data)
-    mujoco.mj_comPos(model, data)
-    mujoco.mj_tendon(model, data)
-    dense = np.zeros((model.ntendon, model.nv))
-    mujoco.mju_sparse2dense(dense, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind)
-    rows = [model.tendon(f"left_{w}").id for w in LEG_WIRES]
-    cols = [model.jnt_dofadr[model.joint(f"left_{j}").id] for j in LEG_JOINTS]
-    return -dense[np.ix_(rows, cols)]
 
 
 def spanning_margin(arms):

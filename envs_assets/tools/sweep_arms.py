@@ -20,28 +20,35 @@ from kangaroo_gym import robot
 from kangaroo_gym.model import build_model
 
 
+def leg_arms(model: mujoco.MjModel, data: mujoco.MjData, q) -> np.ndarray:
+    """4 x 3 moment arms a = -dL/dq of the left leg at joint angles q (hip, knee, ankle), from MuJoCo."""
+    for name, angle in zip(robot.LEG_JOINTS, q):
+        data.joint(f"left_{name}").qpos = angle
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    mujoco.mj_tendon(model, data)
+    dense = np.zeros((model.ntendon, model.nv))
+    mujoco.mju_sparse2dense(dense, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind)
+    rows = [model.tendon(f"left_{w}").id for w in robot.LEG_WIRES]
+    cols = [model.jnt_dofadr[model.joint(f"left_{j}").id] for j in robot.LEG_JOINTS]
+    return -dense[np.ix_(rows, cols)]
+
+
 def sweep(variant: str = "planar", points: int = 521) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]:
     """(wire, joint) -> (angles (rad), arms (m)) over the joint's whole range, the other joints standing."""
     model = build_model(variant)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
-    joints = [model.joint(f"left_{j}") for j in robot.LEG_JOINTS]
-    rows = [model.tendon(f"left_{w}").id for w in robot.LEG_WIRES]
-    dense = np.zeros((model.ntendon, model.nv))
     out = {}
-    for j, joint in enumerate(joints):
-        angles = np.linspace(*model.jnt_range[joint.id], points)
-        arms = np.zeros((points, len(rows)))
-        for k, q in enumerate(angles):
-            for i, other in enumerate(joints):
-                data.qpos[model.jnt_qposadr[other.id]] = q if i == j else robot.STANDING_POSTURE[i]
-            mujoco.mj_kinematics(model, data)
-            mujoco.mj_comPos(model, data)
-            mujoco.mj_tendon(model, data)
-            mujoco.mju_sparse2dense(dense, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind)
-            arms[k] = -dense[rows, model.jnt_dofadr[joint.id]]
+    for j, joint in enumerate(robot.LEG_JOINTS):
+        angles = np.linspace(*model.jnt_range[model.joint(f"left_{joint}").id], points)
+        arms = np.zeros((points, len(robot.LEG_WIRES)))
+        for k, angle in enumerate(angles):
+            q = robot.STANDING_POSTURE.copy()
+            q[j] = angle
+            arms[k] = leg_arms(model, data, q)[:, j]
         for w, wire in enumerate(robot.LEG_WIRES):
-            out[(wire, robot.LEG_JOINTS[j])] = (angles, arms[:, w])
+            out[(wire, joint)] = (angles, arms[:, w])
     return out
 
 
