@@ -22,6 +22,7 @@
 
   <include file="parts/wires.xml"/>
   <include file="parts/sensors.xml"/>
+  <include file="parts/contacts.xml"/>
 
   <!-- Standing on flat feet, torso 20 deg nose-up, tail at rest: envs_assets/tools/make_keyframes.py. -->
   <keyframe>

@@ -83,7 +83,11 @@ def test_the_draw_is_written_into_the_physics():
     assert m.body_subtreemass[m.body("torso").id] == pytest.approx(1.1 * 18.5 + 1e-3, rel=1e-9)
     assert env.mass == pytest.approx(1.1 * 18.5, rel=1e-4) and env.body_weight == pytest.approx(1.1 * 18.5 * 9.81, rel=1e-3)
     assert np.all(m.jnt_stiffness[[m.joint(f"tail_joint{i}").id for i in range(1, 9)]] == pytest.approx(8.0))
-    assert m.geom_friction[m.geom("left_sole").id, 0] == 0.5 and m.geom_friction[m.geom("floor").id, 0] == 0.5
+    # what the robot-floor contacts use (-v1: the explicit pairs): the drawn friction, both tangential directions
+    assert m.npair and np.all(m.pair_friction[:, :2] == 0.5)
+    for _ in range(3):
+        env.step(np.zeros(10, np.float32))
+    assert env.data.ncon and np.all(env.data.contact.friction[: env.data.ncon, :2] == 0.5)
     assert np.all(m.actuator_delay == 0.01) and np.all(m.actuator_history[:, 0] > 0)
     # a 10 ms delay: a step of the command reaches the module only after a control step
     env.reset(seed=0)

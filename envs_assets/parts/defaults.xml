@@ -6,14 +6,19 @@
 <mujoco>
   <default>
     <default class="kangaroo">
-      <!-- Robot geoms collide with the floor only (contype 2 & floor conaffinity 1 = 0, floor contype 1 &
-           robot conaffinity 1 = 1): no self-collision between legs, tail and torso. -->
+      <!-- Robot geoms collide with the floor only, through the explicit pairs of parts/contacts.xml (contype and
+           conaffinity 0: no self-collision between legs, tail and torso, and no broad phase, which the dynamic
+           filter cost on every step: 3-6 % of mj_step, envs_assets/README.md step 9). The pairs' contact
+           parameters are the <pair> default below; a geom's own friction and solref are not used for its contacts. -->
       <!-- Hard contacts and stops: solref time constant 0.5 ms = the physics step, the stiffest the step resolves
            (with the option's refsafe flag off, parts/common.xml). MuJoCo's default 20 ms let a joint run 0.7 rad
            past its stop and a toe sink 50 mm into the floor (envs_assets/README.md, step 8). -->
-      <geom contype="2" conaffinity="1" condim="3" friction="1.0 0.005 0.0001" rgba="0.75 0.72 0.66 1"
+      <geom contype="0" conaffinity="0" condim="3" friction="1.0 0.005 0.0001" rgba="0.75 0.72 0.66 1"
             solref="0.0005 1"/>
       <joint damping="0.1" armature="0.0005" solreflimit="0.0005 1"/>
+      <!-- Robot-floor contact (parts/contacts.xml): what the dynamic contacts of geoms with friction "1.0 0.005
+           0.0001" and solref 0.5 ms gave (MuJoCo mixes two geoms' friction by their maximum), written out. -->
+      <pair condim="3" friction="1.0 1.0 0.005 0.0001 0.0001" solref="0.0005 1"/>
       <site group="4" size="0.006" rgba="1 0.5 0 1"/>
 
       <default class="hip">

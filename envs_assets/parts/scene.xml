@@ -13,9 +13,10 @@
   </asset>
   <worldbody>
     <light name="sun" pos="0 0 4" dir="0 0 -1" directional="true"/>
-    <!-- contype 1 / conaffinity 1: collides with every robot geom (see the "kangaroo" default class); as hard as
-         the robot's geoms (solref 0.5 ms, parts/defaults.xml). -->
-    <geom name="floor" type="plane" size="0 0 0.05" material="grid" contype="1" conaffinity="1" condim="3"
+    <!-- Touches the robot through the explicit pairs of parts/contacts.xml only (contype / conaffinity 0). A geom
+         added to the scene (an obstacle, terrain) touches the robot only once it has pairs of its own with the
+         robot's geoms, listed there. -->
+    <geom name="floor" type="plane" size="0 0 0.05" material="grid" contype="0" conaffinity="0" condim="3"
           friction="1.0 0.005 0.0001" solref="0.0005 1"/>
   </worldbody>
 </mujoco>

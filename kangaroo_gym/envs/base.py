@@ -60,6 +60,10 @@ ACTION_RATE_COST_WEIGHT = 0.1
 OVERLOAD_COST_WEIGHT = 1.0
 DEFAULT_CAMERA = "track"  # envs_assets/parts/torso.xml: follows the robot's centre of mass, side view
 _TENDON_FRICTION = int(mujoco.mjtConstraint.mjCNSTR_FRICTION_TENDON)
+#: Sensors (the torso IMU, the touch sensors) are read once per control step, after its last physics step; the
+#: others run with them off (bit-identical physics: sensors only read the state). The accelerometer needs a second
+#: RNE pass (mj_rnePostConstraint) on every step it is computed: 7 % of a -v1 mj_step (envs_assets/README.md, step 9).
+_SENSORS_OFF = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
 
 
 def _check_display() -> None:
@@ -712,18 +716,29 @@ class KangarooEnv(gym.Env):
             low.fill(0.0)
             track_contact = self._track_substep_contact_peak
             sensordata, weight = self._sensordata, self._touch_weight
-            total = 0.0
-            for _ in range(n):
-                step(m, d)
-                minimum(low, passive, out=low)
-                if track_contact:
-                    total += sensordata @ weight
             if track_contact:
+                total = 0.0
+                for _ in range(n):
+                    step(m, d)
+                    minimum(low, passive, out=low)
+                    total += sensordata @ weight
                 # -v1: the control step's contact force is the mean over its physics steps, what a force sensor
                 # read at the control rate (with its anti-alias filter) reports. On the hard -v1 floor a light
                 # link that taps it peaks for one 0.5 ms step at several hundred N with 0.1-0.3 N s: that peak
                 # measures the contact's time constant, not how hard the robot sat (-v0: the per-step maximum).
                 self.step_contact_peak = float(total) / n
+            else:
+                opt = m.opt
+                flags = opt.disableflags
+                opt.disableflags = flags | _SENSORS_OFF
+                try:
+                    for _ in range(n - 1):
+                        step(m, d)
+                        minimum(low, passive, out=low)
+                finally:
+                    opt.disableflags = flags
+                step(m, d)
+                minimum(low, passive, out=low)
         elif self._track_substep_contact_peak:
             sensordata, weight = self._sensordata, self._touch_weight
             peak = 0.0
@@ -734,7 +749,15 @@ class KangarooEnv(gym.Env):
                     peak = force
             self.step_contact_peak = float(peak)
         else:
-            mujoco.mj_step(m, d, n)
+            opt = m.opt
+            flags = opt.disableflags
+            if n > 1:
+                opt.disableflags = flags | _SENSORS_OFF
+                try:
+                    mujoco.mj_step(m, d, n - 1)
+                finally:
+                    opt.disableflags = flags
+            mujoco.mj_step(m, d)
 
     def _read_sensors(self) -> None:
         """Read the robot's sensors and the state the tasks need from MjData (see the module docstring: timing)."""

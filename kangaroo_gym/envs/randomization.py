@@ -118,7 +118,10 @@ class Randomizer:
         self.cables = cables
         self._bodies = np.array([b for b in range(1, m.nbody) if not m.body(b).name.endswith("_spool")])
         self.body_names = tuple(m.body(int(b)).name for b in self._bodies)
+        # Floor friction lives where the contacts take it from: the explicit robot-floor pairs (-v1,
+        # parts/contacts.xml) and the geoms of dynamic contacts (-v0).
         self._collision_geoms = np.flatnonzero((m.geom_contype != 0) | (m.geom_conaffinity != 0))
+        self._has_pairs = m.npair > 0
         self._tail_joints = np.array([m.joint(n).id for n in robot.TAIL_JOINTS])
         self._spool_dof, self._spool_arm = spool_dof, spool_arm
         self.nominal = {
@@ -151,6 +154,7 @@ class Randomizer:
         m.body_inertia[self._bodies] = n["body_inertia"] * scale[:, None]
         if "floor_friction" in draw:
             m.geom_friction[self._collision_geoms, 0] = draw["floor_friction"]
+            m.pair_friction[:, :2] = draw["floor_friction"]  # both tangential directions: isotropic
         if "motor_resistance" in draw:
             m.actuator_gainprm[:, 0] = draw["motor_resistance"]
         m.actuator_gainprm[:, 1] = n["torque_constant"] * draw.get("torque_constant", 1.0)
@@ -173,7 +177,7 @@ class Randomizer:
 
     def read(self, m: mujoco.MjModel) -> dict[str, Any]:
         """The current values by parameter name, read off the model (nominal or drawn)."""
-        friction = m.geom_friction[self._collision_geoms, 0]
+        friction = m.pair_friction[:, 0] if self._has_pairs else m.geom_friction[self._collision_geoms, 0]
         values = {
             "link_mass": dict(zip(self.body_names, m.body_mass[self._bodies].tolist())),
             "floor_friction": float(friction.max()),
