@@ -131,3 +131,47 @@ def test_tailsit_v1_contact_force_is_the_control_steps_mean():
         forces.append(float(twin._sensordata @ twin._touch_weight))
     assert env.step_contact_peak == pytest.approx(np.mean(forces), rel=1e-12)
     assert env.step_contact_peak < max(forces) or np.ptp(forces) == 0.0
+
+
+def test_jump_lift_shaping_is_potential_based_and_rewards_a_push_up():
+    """Jump-v1's `lift` term: gamma Phi(s') - Phi(s) with Phi the weighted ballistic apex of the centre of mass.
+    With gamma = 1 it telescopes (an episode's sum is Phi(end) - Phi(start), 0 at a fall); a push upwards earns
+    on the step it happens; the scripted jump that lands and rests earns about nothing from it in total."""
+    env = gym.make("kangaroo_gym/KangarooJump-v1", lift_discount=1.0)
+    base = env.unwrapped
+    assert "lift" in base._reward_names
+    g = abs(base.model.opt.gravity[2])
+
+    def phi():
+        vz = float(base._com_velocity[2])
+        return 50.0 * (float(base._com_view[2]) - base.standing_com_height + max(vz, 0.0) ** 2 / (2 * g))
+
+    env.reset(seed=0)
+    start, total = phi(), 0.0
+    extend = np.zeros(10, np.float32)
+    extend[[0, 2, 4, 6]] = 1.0  # gluteal_vastus and gastrocnemius of both legs: hip, knee and ankle extension
+    _, _, terminated, _, info = env.step(extend)
+    assert info["reward_lift"] > 0.1 and base._com_velocity[2] > 0.0  # the push up is paid as it happens
+    total += info["reward_lift"]
+    for _ in range(299):
+        _, _, terminated, truncated, info = env.step(np.zeros(10, np.float32))
+        total += info["reward_lift"]
+        if terminated or truncated:
+            break
+    end = 0.0 if terminated else phi()
+    assert total == pytest.approx(end - start, abs=1e-9)
+
+    from kangaroo_gym.controllers import make_controller
+    env = gym.make("kangaroo_gym/KangarooJump-v1")
+    controller = make_controller("jump-land", env)
+    obs, _ = env.reset(seed=1)
+    state, lift, jump = None, 0.0, 0.0
+    for _ in range(300):
+        action, state = controller.predict(obs, state)
+        obs, _, terminated, truncated, info = env.step(action)
+        lift, jump = lift + info["reward_lift"], jump + info["reward_jump"]
+        if terminated or truncated:
+            break
+    assert info["is_success"] and jump > 3.0 and abs(lift) < 0.1 * jump
+    # -v0 keeps its terms
+    assert "lift" not in gym.make("kangaroo_gym/KangarooJump-v0").unwrapped._reward_names

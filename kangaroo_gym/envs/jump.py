@@ -36,8 +36,8 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
     through `env.unwrapped.obs_index(name)` / `observation_layout`.
 
     ## Rewards
-    `reward = jump + rest + healthy + ctrl + action_rate + overload` (-v0: the first four), each returned signed
-    in `info` as `reward_<term>`:
+    `reward = jump + lift + rest + healthy + ctrl + action_rate + overload` (-v0: `jump + rest + healthy + ctrl`),
+    each returned signed in `info` as `reward_<term>`:
     - `jump = jump_reward_weight * (apex_height - apex already paid)`, paid on the touchdown step that ends a clear
       flight without a fall, where `apex_height` is the highest rise of the torso centre above its standing height
       reached while airborne (no robot-floor contact); on the step of a fall after such a landing it takes back all
@@ -47,6 +47,14 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
       keeps the height's credit close to the push; the take-back makes staying up after a high jump worth its
       height. Without it PPO learnt to jump 0.40 m, land and fall soon after, for more return than the
       scripted landing jump that succeeds: docs/training.md);
+    - `lift = gamma * Phi(s') - Phi(s)` (-v1), potential-based shaping (Ng, Harada and Russell 1999) with
+      `Phi = lift_reward_weight * (z_com - z_com,standing + max(0, v_z)^2 / (2 g))`, the height the centre of mass
+      would reach if it flew from here, and `gamma = lift_discount`; `Phi = 0` on the falling step. It pays a push
+      upwards as it happens and takes it back as the centre of mass comes down, so over an episode it sums to
+      about `Phi(end) - Phi(start)`, nothing for a jump that returns to standing: the optimal policy is unchanged
+      (exactly so for a learner whose discount is `lift_discount`), but a fresh policy, which never leaves the
+      floor, learns that pushing up is the way to the `jump` term. (Without it, PPO on -v1 learnt to stand still:
+      `jump` is 0 until a clear flight, which random tensions around the standing ones never produce.)
     - `rest = rest_reward_weight * exp(-(|v_com| / rest_speed_scale)^2)` on steps after the landing that follows a
       clear flight, with both feet on the floor; 0 before;
     - `healthy = healthy_reward` on every step that does not end in a fall (0 on the falling step);
@@ -85,6 +93,8 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
     | `rest_speed_scale`   | float | 0.2         | speed scale of `rest` (m/s)                              |
     | `healthy_reward`     | float | 0.05        | reward per step without a fall                           |
     | `ctrl_cost_weight`   | float | 0.01        | weight of the tension cost                               |
+    | `lift_reward_weight` | float | 50.0        | weight of the `lift` shaping potential per metre (-v1; the `jump` term's weight) |
+    | `lift_discount`      | float | 0.99        | the shaping's gamma: the learner's discount (SB3's default, training/hyperparams) |
     | `min_flight_time`    | float | 0.1         | shortest flight that counts as a clear flight (s); about 1.2 cm of sole clearance |
     | `rest_speed`         | float | 0.05        | largest centre-of-mass speed at rest (m/s)               |
     | `rest_pitch_rate`    | float | 0.2         | largest |pitch rate| at rest (rad/s)                     |
@@ -96,25 +106,27 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
 
     ## Version History
     - v1: the faithful robot (pull-only wires, rated load, hard stops and floor, action 0 standing: see
-      `KangarooHopEnv`); reward terms `action_rate` and `overload`; success needs no overload.
+      `KangarooHopEnv`); reward terms `lift` (shaping towards the jump), `action_rate` and `overload`; success
+      needs no overload.
     - v0: initial release (kangaroo_gym 0.1). Before the release the `jump` term was changed twice: height paid
       at an upright touchdown instead of while airborne, then taken back by a later fall.
     """
 
     _reward_names_by_version = {"v0": ("jump", "rest", "healthy", "ctrl"),
-                                "v1": ("jump", "rest", "healthy", "ctrl", "action_rate", "overload")}
+                                "v1": ("jump", "lift", "rest", "healthy", "ctrl", "action_rate", "overload")}
 
     def __init__(self, *, jump_reward_weight: float = 50.0, rest_reward_weight: float = 0.02,
                  rest_speed_scale: float = 0.2, healthy_reward: float = 0.05, ctrl_cost_weight: float = 0.01,
                  min_flight_time: float = 0.1, rest_speed: float = 0.05, rest_pitch_rate: float = 0.2,
                  rest_time: float = 0.2, min_torso_height: float = 0.30,
-                 pitch_range: tuple[float, float] = (-0.4, 1.2), max_roll: float = 0.6, **kwargs):
+                 pitch_range: tuple[float, float] = (-0.4, 1.2), max_roll: float = 0.6,
+                 lift_reward_weight: float = 50.0, lift_discount: float = 0.99, **kwargs):
         utils.EzPickle.__init__(self, jump_reward_weight=jump_reward_weight, rest_reward_weight=rest_reward_weight,
                                 rest_speed_scale=rest_speed_scale, healthy_reward=healthy_reward,
                                 ctrl_cost_weight=ctrl_cost_weight, min_flight_time=min_flight_time,
                                 rest_speed=rest_speed, rest_pitch_rate=rest_pitch_rate, rest_time=rest_time,
                                 min_torso_height=min_torso_height, pitch_range=pitch_range, max_roll=max_roll,
-                                **kwargs)
+                                lift_reward_weight=lift_reward_weight, lift_discount=lift_discount, **kwargs)
         self._jump_reward_weight = checks.number("jump_reward_weight", jump_reward_weight)
         self._rest_reward_weight = checks.number("rest_reward_weight", rest_reward_weight)
         self._rest_speed_scale = checks.number("rest_speed_scale", rest_speed_scale, 0.0, lo_open=True)  # m/s
@@ -128,7 +140,10 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
                                                hi_open=True)
         self._pitch_range = checks.interval("pitch_range", pitch_range, -math.pi, math.pi, contains=STANDING_PITCH)
         self._max_roll = checks.number("max_roll", max_roll, 0.0, math.pi / 2, lo_open=True)
+        self._lift_reward_weight = checks.number("lift_reward_weight", lift_reward_weight, 0.0)
+        self._lift_discount = checks.number("lift_discount", lift_discount, 0.0, 1.0)
         super().__init__(**kwargs)
+        self._half_over_g = 0.5 / float(abs(self.model.opt.gravity[2]))
 
     def _task_reset(self, options: dict[str, Any]) -> None:
         self.apex_height = 0.0
@@ -138,6 +153,13 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         self._airborne_time = 0.0
         self._rest_elapsed = 0.0
         self._apex_paid = 0.0
+        self._lift_potential = self._lift_phi()
+
+    def _lift_phi(self) -> float:
+        """The `lift` shaping potential: the centre of mass's ballistic apex over its standing height, weighted."""
+        vz = float(self._com_velocity[2])
+        rise = float(self._com_view[2]) - self.standing_com_height
+        return self._lift_reward_weight * (rise + (vz * vz * self._half_over_g if vz > 0.0 else 0.0))
 
     def _task_step(self, com_x_before: float) -> tuple[dict[str, float], bool]:
         dt = self.dt
@@ -174,12 +196,16 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
             self._rest_elapsed = self._rest_elapsed + dt if still else 0.0
         else:
             self._rest_elapsed = 0.0
-        terms = {
-            "jump": jump,
+        terms = {"jump": jump}
+        if self.version != "v0":
+            phi = 0.0 if fallen else self._lift_phi()
+            terms["lift"] = self._lift_discount * phi - self._lift_potential
+            self._lift_potential = phi
+        terms.update({
             "rest": rest,
             "healthy": 0.0 if fallen else self._healthy_reward,
             "ctrl": -self._ctrl_cost_weight * self._ctrl_cost(),
-        }
+        })
         return self._v1_costs(terms), fallen
 
     def _task_success(self) -> bool:
