@@ -750,6 +750,39 @@ def test_render_rgb_array():
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
 
 
+def test_render_draws_the_wires_as_mujoco_would_without_its_drum_turns():
+    """-v1 renders hide MuJoCo's tendons (60 turns on each drum: 5,209 scene geoms) and draw each wire as capsules
+    along its path: the picture is MuJoCo's own to anti-aliasing, with a few dozen geoms instead of thousands."""
+    code = ("import gymnasium as gym, kangaroo_gym.envs, mujoco, numpy as np\n"
+            "from kangaroo_gym import rendering\n"
+            "env = gym.make('kangaroo_gym/KangarooHop-v1', render_mode='rgb_array', width=160, height=120)\n"
+            "env.reset(seed=0)\n"
+            "env.step(np.zeros(10, np.float32))\n"
+            "ours = env.render().astype(int)\n"
+            "u = env.unwrapped\n"
+            "scene = env.unwrapped.mujoco_renderer.viewer.scn\n"
+            "assert rendering.has_drums(u.model) and scene.ngeom < 200, scene.ngeom\n"
+            "r = mujoco.Renderer(u.model, 120, 160)\n"
+            "cam = env.unwrapped.mujoco_renderer.viewer.cam\n"
+            "r.update_scene(u.data, camera=cam)\n"
+            "assert r.scene.ngeom > 1000, r.scene.ngeom\n"
+            "theirs = r.render().astype(int)\n"
+            "diff = np.abs(ours - theirs).sum(axis=2)\n"
+            "assert diff.mean() < 0.2 and np.mean(diff > 60) < 0.001, (diff.mean(), np.mean(diff > 60))\n"  # no wires: 0.57, 0.0045
+            "segments = list(rendering.wire_segments(u.model, u.data))\n"
+            "assert 40 < len(segments) < 100\n"
+            "end = u.data.site_xpos[u.model.site('left_gastrocnemius_heel_insertion').id]\n"
+            "assert min(np.linalg.norm(p + m.reshape(3, 3)[:, 2] * s[1] - end) for p, m, s, _ in segments) < 1e-9\n"
+            "assert not rendering.has_drums(gym.make('kangaroo_gym/KangarooHop-v0').unwrapped.model)\n"
+            "print('ok')\n")
+    env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    out = subprocess.run([sys.executable, "-W", "ignore", "-c", code], cwd=REPO, env=env, capture_output=True,
+                         text=True, timeout=300)
+    if out.returncode != 0 and ("EGL" in out.stderr or "OpenGL" in out.stderr or "GL" in out.stderr):
+        pytest.skip(f"no headless OpenGL here: {out.stderr.strip().splitlines()[-1]}")
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
+
+
 # -- the 3D variant reads like the planar one -----------------------------------------------------------------------
 
 def test_symmetric_3d_motion_matches_the_planar_model():

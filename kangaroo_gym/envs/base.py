@@ -37,7 +37,7 @@ try:  # the clip ufunc itself: np.clip's Python wrapper costs more than the clip
 except ImportError:  # numpy < 2
     from numpy.core.umath import clip as _clip
 
-from .. import robot, wire_module
+from .. import rendering, robot, wire_module
 from . import checks
 from .randomization import Randomizer, resolve_ranges
 from ..model import (SPOOL_STORE, build_model, is_cable, module_gear, rope_tension, spool_arm, spool_indices,
@@ -246,6 +246,7 @@ class KangarooEnv(gym.Env):
         self._camera_name = camera_name
         self._default_camera_config = default_camera_config
         self.mujoco_renderer = None
+        self._draw_wires = False  # set with the renderer (render)
         self._diverged = False
         self._last_info: dict[str, Any] | None = None  # the last step's (or reset's) info; None before any reset
         self._reward_names = self._reward_names_by_version[version]
@@ -627,8 +628,16 @@ class KangarooEnv(gym.Env):
         if self.mujoco_renderer is None:
             from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer  # imports OpenGL: only when rendering
 
-            self.mujoco_renderer = MujocoRenderer(self.model, self.data, self._default_camera_config, self._width,
-                                                  self._height, camera_name=self._camera_name)
+            # -v1: MuJoCo's tendons hidden and the wires drawn as straight capsules (kangaroo_gym.rendering: the
+            # 60 turns on each drum made a frame 40x slower).
+            self._draw_wires = rendering.has_drums(self.model)
+            self.mujoco_renderer = MujocoRenderer(
+                self.model, self.data, self._default_camera_config, self._width, self._height,
+                camera_name=self._camera_name, visual_options=dict(rendering.HIDE_TENDONS) if self._draw_wires else {})
+        if self._draw_wires:
+            viewer = self.mujoco_renderer._get_viewer(self.render_mode)  # markers are drawn once, then cleared
+            for pos, mat, size, rgba in rendering.wire_segments(self.model, self.data):
+                viewer.add_marker(type=mujoco.mjtGeom.mjGEOM_CAPSULE, pos=pos, mat=mat, size=size, rgba=rgba)
         return self.mujoco_renderer.render(self.render_mode)
 
     def close(self):

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from .. import rendering
 from ..allocation import TensionAllocator
 from ..model import build_model, set_relay_friction, tighten_wires
 from ..physics import KangarooPhysics
@@ -83,6 +84,7 @@ def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
     frames = []
     if cfg.record_video:
         renderer = mujoco.Renderer(model, 480, 640)
+        scene_option, draw = rendering.scene_option(model), rendering.has_drums(model)
     next_frame = 0.0
 
     command = np.zeros(len(WIRE_NAMES))
@@ -113,7 +115,9 @@ def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
             series["measured"].append(phys.measured_tension())
             series["power"].append(phys.electrical_power().sum())
             if renderer is not None and phys.data.time >= next_frame:
-                renderer.update_scene(phys.data, camera="track")
+                renderer.update_scene(phys.data, camera="track", scene_option=scene_option)
+                if draw:  # -v1: the wires as capsules, not MuJoCo's turn-by-turn drums (kangaroo_gym.rendering)
+                    rendering.draw_wires(renderer.scene, model, phys.data)
                 frames.append(renderer.render().copy())
                 next_frame += 1.0 / cfg.video_fps
         if phys.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
