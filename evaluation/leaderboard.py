@@ -11,6 +11,10 @@ mean ± std over seeds x episodes, and the success rate of each seed is listed t
 algorithm (highest success rate, then highest mean return) is named in the JSON and, with ``--write-best``, linked
 as ``results/{algo}/{env name}/best`` (a relative symlink to the seed directory), which the README's main job runs.
 
+``--randomized`` evaluates every entry a second time on the same seeds with ``randomize=True`` (domain
+randomization: a robot drawn per episode from the env's default ranges, kangaroo_gym.envs.randomization) and adds its
+success rate as a column: how much of an entry's success survives the uncertainty of the robot's parameters.
+
 ``--readme FILE`` rewrites the table between the markers ``<!-- leaderboard:start -->`` and
 ``<!-- leaderboard:end -->`` of that file, so the README shows what this command printed.
 """
@@ -82,28 +86,49 @@ def _entry(episodes: list[dict[str, float]], seeds: dict[str, list[dict[str, flo
     return entry
 
 
+#: The keyword of the randomized column (``--randomized``).
+RANDOMIZED = {"randomize": True}
+
+
+def _randomized(episodes: list[dict[str, float]]) -> dict[str, Any]:
+    return {"env_kwargs": RANDOMIZED, "n_episodes": len(episodes), "summary": summarize(episodes),
+            "episodes": episodes}
+
+
 def run_task(task: str, results: Path, episodes: int, seed: int, progress: bool = True,
-             baselines: tuple[str, ...] | None = None) -> dict[str, Any]:
-    """Evaluate the baselines and the published runs of one task; returns ``{"env", "entries"}``."""
+             baselines: tuple[str, ...] | None = None, randomized: bool = False) -> dict[str, Any]:
+    """Evaluate the baselines and the published runs of one task (with ``randomized``, each also under
+    ``randomize=True``, as the entry's ``"randomized"``); returns ``{"env", "entries"}``."""
     spec = TASKS[task]
     env_id = spec["env"]
     entries: dict[str, Any] = {}
     names = spec["baselines"] if baselines is None else baselines
     if names:
         res = evaluate(env_id, list(names), episodes, seed, progress=progress)
+        rand = evaluate(env_id, list(names), episodes, seed, env_kwargs=RANDOMIZED, progress=progress) \
+            if randomized else None
         for name in names:
             entries[name] = {"kind": "baseline", **_entry([e for e in res["episodes"] if e["policy"] == name])}
+            if rand is not None:
+                entries[name]["randomized"] = _randomized([e for e in rand["episodes"] if e["policy"] == name])
     for algo, seed_dirs in published_runs(results, env_id).items():
         per_seed: dict[str, list[dict[str, float]]] = {}
+        rand_episodes: list[dict[str, float]] = []
         dynamics = run_dynamics(seed_dirs[0])  # one label = one training setup (training.publish.run_label)
         for d in seed_dirs:
             res = evaluate(env_id, [str(d / "final_model.zip")], episodes, seed, env_kwargs=dynamics,
                            progress=progress)
             per_seed[d.name] = [{**e, "run": d.name} for e in res["episodes"]]
+            if randomized:
+                res = evaluate(env_id, [str(d / "final_model.zip")], episodes, seed,
+                               env_kwargs={**dynamics, **RANDOMIZED}, progress=progress)
+                rand_episodes += [{**e, "run": d.name} for e in res["episodes"]]
         pooled = [e for eps in per_seed.values() for e in eps]
         entries[algo] = {"kind": "learned", "runs": [str(d) for d in seed_dirs], **_entry(pooled, per_seed)}
         if dynamics:
             entries[algo]["env_kwargs"] = dynamics
+        if randomized:
+            entries[algo]["randomized"] = _randomized(rand_episodes)
     return {"env": env_id, "episodes": episodes, "seed": seed, "entries": entries}
 
 
@@ -114,18 +139,22 @@ def _fmt(s: dict[str, float] | None, digits: int) -> str:
 
 
 def format_markdown(board: dict[str, Any]) -> str:
-    """One markdown table: a row per task and policy."""
-    lines = ["| task | policy | seeds × episodes | success rate | task metric | " + " | ".join(l for _, l in EXTRA)
-             + " | per-seed success |",
-             "|---|---|---|---|---|" + "---|" * len(EXTRA) + "---|"]
+    """One markdown table: a row per task and policy (and a randomized-robot column when the board has one)."""
+    randomized = any("randomized" in e for tb in board["tasks"].values() for e in tb["entries"].values())
+    lines = ["| task | policy | seeds × episodes | success rate | "
+             + ("success, randomized robot | " if randomized else "") + "task metric | "
+             + " | ".join(l for _, l in EXTRA) + " | per-seed success |",
+             "|---|---|---|---|" + ("---|" if randomized else "") + "---|" + "---|" * len(EXTRA) + "---|"]
     for task, tb in board["tasks"].items():
         key, label, better = TASKS[task]["metric"]
         for name, e in tb["entries"].items():
             s = e["summary"]
             seeds = e.get("n_seeds", 1)
             per_seed = ", ".join(f"{v['success']:.1f}" for v in e.get("per_seed", {}).values()) or "—"
+            rand = (_fmt(e["randomized"]["summary"].get("success"), 2) if "randomized" in e else "—") + " | " \
+                if randomized else ""
             lines.append(f"| {task} | {name}{' (learned)' if e['kind'] == 'learned' else ''} | "
-                         f"{seeds} × {tb['episodes']} | {_fmt(s.get('success'), 2)} | "
+                         f"{seeds} × {tb['episodes']} | {_fmt(s.get('success'), 2)} | {rand}"
                          f"{label}: {_fmt(s.get(key), 3)} ({better} is better) | "
                          + " | ".join(_fmt(s.get(k), 2) for k, _ in EXTRA) + f" | {per_seed} |")
     return "\n".join(lines)
@@ -170,6 +199,8 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser.add_argument("--write-best", action="store_true", help="link .../best to each best seed")
     parser.add_argument("--merge", action="store_true",
                         help="keep the other tasks of an existing --json file (re-evaluate only --tasks)")
+    parser.add_argument("--randomized", action="store_true",
+                        help="also evaluate every entry under randomize=True (its own column)")
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args(argv)
     if args.episodes < 1:
@@ -181,13 +212,14 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         parser.error(f"--merge: {args.json} was made with --episodes {board.get('episodes')} --seed "
                      f"{board.get('seed')}; use the same")
     for t in args.tasks:
-        board["tasks"][t] = run_task(t, Path(args.results), args.episodes, args.seed, not args.no_progress)
+        board["tasks"][t] = run_task(t, Path(args.results), args.episodes, args.seed, not args.no_progress,
+                                     randomized=args.randomized)
     board["tasks"] = {t: board["tasks"][t] for t in TASKS if t in board["tasks"]}  # table order
     board["episodes"], board["seed"] = args.episodes, args.seed
     table = format_markdown(board)
     print(table)
     command = (f"python -m evaluation.leaderboard --tasks {' '.join(board['tasks'])} --episodes {args.episodes} "
-               f"--seed {args.seed}")
+               f"--seed {args.seed}" + (" --randomized" if args.randomized else ""))
     board["command"] = command
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)

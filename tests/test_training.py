@@ -141,11 +141,16 @@ def test_smoke_training_saves_loads_and_evaluates(algo, env_id, tmp_path):
     with pytest.raises(ValueError, match="exists"):
         publish(run_dir, tmp_path / "results")
     task = {HOP: "Hop", JUMP: "Jump"}[env_id]
-    board = run_task(task, tmp_path / "results", episodes=2, seed=5, progress=False, baselines=())
+    board = run_task(task, tmp_path / "results", episodes=2, seed=5, progress=False, baselines=(), randomized=True)
     entry = board["entries"][algo]
     assert entry["kind"] == "learned" and entry["n_seeds"] == 1 and entry["n_episodes"] == 2
     assert entry["best_seed"] == "seed3" and set(entry["per_seed"]) == {"seed3"}
-    assert f"| {task} | {algo} (learned) | 1 × 2 |" in format_markdown({"tasks": {task: board}})
+    # the same seeds again on randomized robots (issue 24): other robots, other episodes, their own column
+    rand = entry["randomized"]
+    assert rand["env_kwargs"] == {"randomize": True} and rand["n_episodes"] == 2
+    assert [e["return"] for e in rand["episodes"]] != [e["return"] for e in entry["episodes"]]
+    table = format_markdown({"tasks": {task: board}})
+    assert f"| {task} | {algo} (learned) | 1 × 2 |" in table and "success, randomized robot" in table
 
     from training.plot_curves import main as plot_curves
 
