@@ -2,9 +2,10 @@
 
 Prints the median time per solve for one leg's 4-wire QP and the 10-wire whole-body QP (feasible and infeasible
 torques separately; the same feasible problems through the allocator with ``solver="qpsolvers:daqp"``, through a
-bare ``qpsolvers.solve_qp`` call and through a bare ``daqp.solve`` call, all measured in the same run), and which
-backend ran.
-Target: under 20 us for the 4-wire QP (issue 2). Figures, not assertions: these machines are shared and noisy.
+bare ``qpsolvers.solve_qp`` call and through a bare ``daqp.solve`` call, and for the leg with
+``solver="closed-form"``, the controllers' allocator, all measured in the same run), and which backend ran.
+Targets: under 20 us for the 4-wire QP (issue 2), at most 10 us for the closed form (issue 25). Figures, not
+assertions: these machines are shared and noisy.
 
     python -m evaluation.benchmark_qp [--n 2000] [--json]
 """
@@ -54,6 +55,7 @@ def main(argv=None):
                                                         solver="daqp"), taus[feasible][: args.n])
         through = TensionAllocator(n_wires, 0.0, 450.0, solver="qpsolvers:daqp")
         bare = TensionAllocator(n_wires, 0.0, 450.0)  # the allocator's own daqp arrays, for the bare call
+        closed = TensionAllocator(n_wires, 0.0, 450.0, solver="closed-form")
         A, upper, lower, sense = bare.daqp_arrays(G.shape[1])
         np.negative(G.T, out=A)
 
@@ -62,6 +64,11 @@ def main(argv=None):
             return daqp.solve(eye, zeros, A, upper, lower, sense)
         out[name] = {
             "backend": allocator.solver,
+            **({} if n_wires != 4 else {  # the closed form is for one leg only
+                "median_us_closed_form_feasible": _median_us(lambda tau: closed.solve(G, tau),
+                                                             taus[feasible][: args.n]),
+                "median_us_closed_form_infeasible": _median_us(lambda tau: closed.solve(G, tau),
+                                                               taus[~feasible][: args.n])}),
             "median_us_feasible": _median_us(lambda tau: allocator.solve(G, tau), taus[feasible][: args.n]),
             "median_us_infeasible": _median_us(lambda tau: allocator.solve(G, tau), taus[~feasible][: args.n]),
             "median_us_via_qpsolvers": _median_us(lambda tau: through.solve(G, tau), taus[feasible][: args.n]),
@@ -76,6 +83,9 @@ def main(argv=None):
                   f"{r['median_us_infeasible']:5.1f} us when infeasible (least-squares fallback); feasible, "
                   f"through qpsolvers {r['median_us_via_qpsolvers']:5.1f} us; bare calls: qpsolvers.solve_qp "
                   f"{r['median_us_raw_solve_qp']:5.1f} us, daqp.solve {r['median_us_raw_daqp']:5.1f} us")
+            if "median_us_closed_form_feasible" in r:
+                print(f"{'':20s} closed form: median {r['median_us_closed_form_feasible']:5.1f} us per feasible solve, "
+                      f"{r['median_us_closed_form_infeasible']:5.1f} us when infeasible (the same daqp fallback)")
     return 0
 
 

@@ -209,3 +209,100 @@ def test_daqp_called_directly_gives_the_answers_of_qpsolvers_bit_for_bit(leg_G, 
         assert a.feasible == b.feasible and a.residual == b.residual
         kinds.add((a.feasible, metric is None))
     assert kinds == {(True, True), (True, False), (False, True), (False, False)}  # every path was compared
+
+
+# -- the closed form (solver="closed-form", what the controllers use) -------------------------------------------------
+
+def _random_problems(leg_G, rng, n):
+    """G around the real leg's (each entry scaled by 1 + 0.3 N(0, 1)) and fully random, torques from easy to far
+    out of reach, a weighted fallback for every third."""
+    for i in range(n):
+        G = leg_G * (1.0 + 0.3 * rng.normal(size=leg_G.shape)) if i % 2 else rng.normal(0.0, 0.05, (4, 3))
+        yield G, rng.normal(0.0, (1.0, 3.0, 8.0, 15.0, 30.0)[i % 5], 3), rng.normal(size=(3, 3)) if i % 3 == 0 else None
+
+
+@pytest.mark.parametrize("f_min, f_max, reference", [(0.0, 450.0, None), (10.0, 145.0, None), (51.0, 463.0, None),
+                                                      (10.0, 450.0, 60.0), (51.0, 463.0, 200.0)])
+def test_closed_form_matches_daqp_on_random_problems(leg_G, f_min, f_max, reference):
+    """The closed form gives daqp's answer (to 1e-9 N; daqp's own rounding is ~1e-10 N, the closed form's ~1e-12 N
+    against a 50-digit solve) and daqp's feasibility verdict; out of reach both take the same fallback, bit for
+    bit, with and without a metric (given as a function too: it is called then only)."""
+    closed = TensionAllocator(4, f_min, f_max, solver="closed-form", reference=reference)
+    direct = TensionAllocator(4, f_min, f_max, solver="daqp", reference=reference)
+    rng = np.random.default_rng(11)
+    counts = {True: 0, False: 0}
+    for G, tau, metric in _random_problems(leg_G, rng, 1500):
+        lazy = None if metric is None else (lambda metric=metric: metric)
+        a, b = closed.solve(G, tau, metric=lazy), direct.solve(G, tau, metric=metric)
+        assert a.feasible == b.feasible
+        counts[a.feasible] += 1
+        assert np.all(a.tensions >= f_min) and np.all(a.tensions <= f_max)
+        if a.feasible:
+            np.testing.assert_allclose(a.tensions, b.tensions, rtol=0.0, atol=1e-9)
+            np.testing.assert_allclose(-G.T @ a.tensions, tau, atol=1e-9)
+        else:
+            np.testing.assert_array_equal(a.tensions, b.tensions)
+            assert a.residual == b.residual
+    assert min(counts.values()) >= 150  # both kinds, many times
+
+
+def test_closed_form_degenerate_legs(leg_G):
+    """A wire whose null-space component is 0 (the other three rows coplanar: its tension is fixed by tau alone),
+    within and out of its bounds; a rank-deficient G (a joint no wire acts on, two proportional columns: a 2-D null
+    space, daqp answers); a zero torque; every answer daqp's."""
+    closed = TensionAllocator(4, 10.0, 450.0, solver="closed-form")
+    direct = TensionAllocator(4, 10.0, 450.0, solver="daqp")
+    coplanar = leg_G.copy()
+    coplanar[3] = 0.7 * coplanar[1] - 0.4 * coplanar[2]  # rows 1-3 coplanar: n_0 = det(rows 1-3) ~ 0
+    exact = np.array([[0.03, -0.02, -0.04], [-0.05, 0.0, 0.0], [0.0, -0.04, 0.0], [0.03, 0.06, 0.0]])  # n_0 == 0.0
+    no_joint = leg_G.copy()
+    no_joint[:, 2] = 0.0
+    parallel = leg_G.copy()
+    parallel[:, 1] = 2.0 * parallel[:, 0]
+    # torques in the range of a rank-deficient G^T half of the time (the others are out of reach)
+    in_range = {"coplanar": lambda t: t, "exact": lambda t: t, "no_joint": lambda t: np.array([t[0], t[1], 0.0]),
+                "parallel": lambda t: np.array([t[0], 2.0 * t[0], t[2]])}
+    rng = np.random.default_rng(5)
+    kinds = set()
+    for name, G in (("coplanar", coplanar), ("exact", exact), ("no_joint", no_joint), ("parallel", parallel)):
+        for i, tau in enumerate([np.zeros(3), *rng.normal(0.0, 6.0, (200, 3))]):
+            tau = in_range[name](tau) if i % 2 == 0 else tau
+            a, b = closed.solve(G, tau), direct.solve(G, tau)
+            assert a.feasible == b.feasible, (name, tau)
+            np.testing.assert_allclose(a.tensions, b.tensions, rtol=0.0, atol=1e-9)
+            kinds.add((name, a.feasible))
+    assert kinds == {(name, verdict) for name in in_range for verdict in (True, False)}
+
+
+def test_closed_form_bad_input_and_shapes(leg_G):
+    closed = TensionAllocator(4, solver="closed-form")
+    for bad in (np.where(np.eye(4, 3, dtype=bool), np.nan, _G_SPANNING), np.full((4, 3), np.inf)):
+        with pytest.raises(ValueError, match="G must be finite"):
+            closed.solve(bad, np.array([1.0, 0.5, 0.2]))
+    with pytest.raises(ValueError, match="tau must be finite"):
+        closed.solve(leg_G, np.array([np.nan, 0.0, 0.0]))
+    # another joint count or wire count: daqp, the same answers as solver="daqp"
+    G2 = leg_G[:, :2]
+    np.testing.assert_array_equal(closed.solve(G2, np.array([3.0, 5.0])).tensions,
+                                  TensionAllocator(4).solve(G2, np.array([3.0, 5.0])).tensions)
+    p = KangarooPhysics(variant="planar")
+    p.reset("home")
+    cols = np.concatenate([p._leg_dof, p._tail_dof[:1]])
+    G10 = p.moment_arm_matrix()[:, cols]
+    tau = np.array([9.6, 19.2, 1.4, 9.6, 19.2, 1.4, 2.0])
+    np.testing.assert_array_equal(TensionAllocator(10, 0.0, 450.0, solver="closed-form").solve(G10, tau).tensions,
+                                  TensionAllocator(10, 0.0, 450.0).solve(G10, tau).tensions)
+
+
+def test_a_metric_function_is_called_only_for_the_fallback(leg_G):
+    calls = []
+
+    def metric():
+        calls.append(1)
+        return np.diag([20.0, 1.0, 1.0])
+    allocator = TensionAllocator(4, 10.0, 145.0, solver="closed-form")
+    assert allocator.solve(leg_G, np.array([9.6, 19.2, 1.4]), metric=metric).feasible and not calls
+    far = np.array([60.0, 80.0, 30.0])
+    np.testing.assert_array_equal(allocator.solve(leg_G, far, metric=metric).tensions,
+                                  allocator.solve(leg_G, far, metric=np.diag([20.0, 1.0, 1.0])).tensions)
+    assert len(calls) == 1

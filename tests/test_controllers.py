@@ -441,3 +441,112 @@ def test_cycle_hopper_roll_servo_only_acts_in_3d(envs):
         a, _ = c.predict(grounded, dict(c.initial_state(), phase="balance", phase_id=0, phase_time=0.0, hops=2))
         out.append(a)
     np.testing.assert_array_equal(*out)
+
+
+# -- the hot path's shortcuts (issue 25): each gives what the plain numpy / MuJoCo way gives -------------------------
+
+def _posed(env, seed=3, steps=25):
+    """A controller on ``env`` posed at an observation a few random steps after a reset (legs bent, moving)."""
+    obs, _ = env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    for _ in range(steps):
+        obs, *_ = env.step(rng.uniform(-0.3, 0.3, 10).astype(np.float32))
+    c = RaibertHopper(env)
+    c.kin.pose(np.asarray(obs, np.float64))
+    return c
+
+
+def _reference_foot_ik(kin, side, target, along, foot_pitch, iterations=6, damping=1e-3):
+    """The damped Newton steps of Kinematics.foot_ik in plain numpy on a copy of the posed MjData: mj_jac at the
+    sole point, np.linalg.solve, np.clip, mj_kinematics (which leaves cdof and the subtree COM as posed)."""
+    import mujoco
+
+    d = mujoco.MjData(kin.model)
+    d.qpos[:], d.xpos[:], d.xmat[:] = kin.data.qpos, kin.data.xpos, kin.data.xmat
+    d.cdof[:], d.subtree_com[:] = kin.data.cdof, kin.data.subtree_com
+    adr, dofs = kin._leg_qpos[3 * side:3 * side + 3], kin._leg_dof[3 * side:3 * side + 3]
+    lo, hi = kin._leg_range[0][3 * side:3 * side + 3], kin._leg_range[1][3 * side:3 * side + 3]
+    foot = kin._foot[side]
+    q = d.qpos[adr].copy()
+    jacp = np.zeros((3, kin.model.nv))
+    for _ in range(iterations):
+        point = d.xpos[foot] + d.xmat[foot].reshape(3, 3) @ np.array([along, 0.0, -0.035])
+        mujoco.mj_jac(kin.model, d, jacp, None, point, foot)
+        xm = d.xmat[foot].reshape(3, 3)
+        A = np.vstack([jacp[0, dofs], jacp[2, dofs], [-1.0, 1.0, -1.0]])
+        err = [target[0] - point[0], target[-1] - point[2], foot_pitch - np.arctan2(xm[2, 0], np.hypot(xm[0, 0],
+                                                                                                          xm[1, 0]))]
+        q = np.clip(q + np.linalg.solve(A.T @ A + damping * np.eye(3), A.T @ np.array(err)), lo, hi)
+        d.qpos[adr] = q
+        mujoco.mj_kinematics(kin.model, d)
+    return q
+
+
+@pytest.mark.parametrize("env_id", ["kangaroo_gym/KangarooHop-v1", "kangaroo_gym/KangarooHop3D-v1"])
+def test_kinematics_shortcuts_match_numpy_and_mujoco(envs, env_id):
+    import mujoco
+
+    kin = _posed(envs[env_id]).kin
+    m, d = kin.model, kin.data
+    # leg G from the sparse ten_J directly: the dense copy's entries, bit for bit
+    dense = np.zeros((m.ntendon, m.nv))
+    mujoco.mju_sparse2dense(dense, d.ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
+    for side in range(2):
+        rows, cols = kin._tendon[4 * side:4 * side + 4], kin._leg_dof[3 * side:3 * side + 3]
+        np.testing.assert_array_equal(kin.leg_moment_arm_matrix(side), dense[np.ix_(rows, cols)])
+        for along in (0.0, 0.03, 0.17):
+            np.testing.assert_allclose(kin.foot_point(side, along), d.xpos[kin._foot[side]]
+                                       + d.xmat[kin._foot[side]].reshape(3, 3) @ [along, 0.0, -0.035], atol=1e-15)
+    # inverse kinematics: the scratch-data, float version against the numpy one; the posed state untouched
+    posed = {name: getattr(d, name).copy() for name in ("qpos", "xpos", "xmat", "cdof", "subtree_com", "ten_J")}
+    com = kin.com()
+    for dx, dz, pitch in ((0.05, -0.45, 0.02), (-0.1, -0.38, 0.3), (0.3, -0.5, -0.2)):
+        target = (com[0] + dx, com[2] + dz)
+        both = kin.legs_ik(target, 0.02, pitch)
+        for side in range(2):
+            reference = _reference_foot_ik(kin, side, target, 0.02, pitch)
+            np.testing.assert_allclose(both[3 * side:3 * side + 3], reference, rtol=0.0, atol=1e-10)  # rad
+            np.testing.assert_array_equal(kin.foot_ik(side, target, 0.02, pitch), both[3 * side:3 * side + 3])
+    for name, value in posed.items():
+        np.testing.assert_array_equal(getattr(d, name), value, err_msg=name)
+    # joint rates of a foot velocity: the damped least squares of np.linalg.solve
+    for side in range(2):
+        J = kin.point_jacobian(side, kin.foot_point(side, 0.02))
+        A = np.vstack([J[0], J[2], [-1.0, 1.0, -1.0]])
+        rate = np.array([-0.1, 0.2, 0.0])
+        np.testing.assert_allclose(kin.leg_rates(side, 0.02, rate),
+                                   np.linalg.solve(A.T @ A + 1e-3 * np.eye(3), A.T @ rate), rtol=1e-12, atol=1e-14)
+
+
+def test_tension_to_action_is_the_envs_mapping():
+    """The controllers map tensions to actions from the env's constants read at construction: the same floats as
+    the env's own ``tension_to_action``, below, within and above the range, -v0 (midpoint) and -v1 (standing)."""
+    rng = np.random.default_rng(2)
+    for env_id, options in (("kangaroo_gym/KangarooHop-v1", {}), ("kangaroo_gym/KangarooJump-v0", {}),
+                            ("kangaroo_gym/KangarooTailSit3D-v1", {}),
+                            ("kangaroo_gym/KangarooJump-v1", {"neutral_tension": "midpoint"})):
+        env = gym.make(env_id, **options)
+        base, c = env.unwrapped, ScriptedJump.paper(env)
+        edges = [base.neutral_tension, np.full(10, base.min_tension), np.full(10, base.max_tension)]
+        tensions = np.concatenate([rng.uniform(base.min_tension - 50.0, base.max_tension + 50.0, (500, 10)), edges])
+        for t in tensions:
+            np.testing.assert_array_equal(c.tension_to_action(t), base.tension_to_action(t))
+        env.close()
+
+
+def test_raibert_cone_metric_is_the_pseudo_inverse(envs):
+    c = RaibertHopper(envs["kangaroo_gym/KangarooHop-v1"])
+    rng = np.random.default_rng(4)
+    for i in range(300):
+        J = rng.normal(0.0, 0.2, (3, 3))
+        if i % 10 == 0:
+            J[:, 1] = 0.5 * J[:, 0]  # the force torques parallel: a degenerate basis
+        a = rng.uniform(0.0, 2.0 * np.pi)
+        e = np.array([np.sin(a), 0.0, np.cos(a)])
+        e_perp = np.array([e[2], 0.0, -e[0]])
+        t_axial, t_across = -J.T @ e, -J.T @ e_perp
+        t_moment = np.cross(t_axial, t_across)
+        t_moment /= max(np.linalg.norm(t_moment), 1e-9)
+        reference = c.cone_weights[:, None] * np.linalg.pinv(np.column_stack([t_axial, t_across, t_moment]))
+        np.testing.assert_allclose(c._cone_metric(J, e, e_perp), reference, rtol=0.0,
+                                   atol=1e-12 * np.abs(reference).max())

@@ -1,7 +1,7 @@
 """The policy interface shared by the analytic controllers: stable-baselines3's ``predict`` on one or many envs.
 
-A controller is built from an env (only its model variant, observation layout, control period and tension range
-are read, at construction) and then maps observations to actions like a trained policy:
+A controller is built from an env (only its model variant, observation layout, control period, tension range and
+neutral tensions are read, at construction) and then maps observations to actions like a trained policy:
 
     action, state = controller.predict(obs, state=None, episode_start=None, deterministic=True)
 
@@ -51,9 +51,17 @@ class KangarooController:
             raise ValueError(f"need min_tension < max_tension (after the env's cap {self.env_max_tension} N), "
                              f"got {lo} and {hi}")
         self.min_tension, self.max_tension = lo, hi
-        self.allocator = TensionAllocator(len(robot.LEG_WIRES), lo, hi)
+        self.allocator = self.make_allocator(lo, hi)
         self.mass = self.kin.mass
         self.gravity = self.kin.gravity
+        # tension_to_action: the env's mapping (KangarooEnv.tension_to_action) from its constants, read here
+        f0 = np.asarray(base.neutral_tension, float)
+        self._neutral = f0
+        self._range_up = np.maximum(self.env_max_tension - f0, 1e-12)  # N per unit of action above 0
+        self._range_down = np.maximum(f0 - self.env_min_tension, 1e-12)  # ... below 0
+        # the env's np.where: a wire whose neutral tension is at a bound maps that side to 0 (None: no such wire)
+        up_ok, down_ok = self.env_max_tension > f0, f0 > self.env_min_tension
+        self._live_sides = None if up_ok.all() and down_ok.all() else (up_ok, down_ok)
 
     # -- SB3 interface ------------------------------------------------------------------------------------------------
 
@@ -91,6 +99,12 @@ class KangarooController:
 
     # -- helpers -------------------------------------------------------------------------------------------------------
 
+    @staticmethod
+    def make_allocator(min_tension: float, max_tension: float) -> TensionAllocator:
+        """One leg's QP (4 wires, 3 joints) as the controllers solve it: in closed form (``solver="closed-form"``,
+        ~4 us against daqp's ~10 us per call, twice or more per control step; the same answers to ~1e-10 N)."""
+        return TensionAllocator(len(robot.LEG_WIRES), min_tension, max_tension, solver="closed-form")
+
     def _set_phase(self, state: dict[str, Any], phase: str) -> None:
         if state["phase"] != phase:
             state["phase"] = phase
@@ -126,7 +140,8 @@ class KangarooController:
     def leg_tensions(self, torques: np.ndarray, allocator: TensionAllocator | None = None,
                      metrics=None) -> tuple[np.ndarray, bool]:
         """Wire tensions (8,) N for the six leg joint torques (N m, ``robot.LEG_JOINT_NAMES``) at the posed state;
-        ``metrics``: per leg, the metric of the allocator's least-squares fallback (``TensionAllocator.solve``)."""
+        ``metrics``: per leg, the metric of the allocator's least-squares fallback (``TensionAllocator.solve``), or
+        a function building it, called only when that leg's torques are beyond the wires."""
         allocator = allocator or self.allocator
         out = np.zeros(8)
         feasible = True
@@ -138,5 +153,13 @@ class KangarooController:
         return out, bool(feasible)
 
     def tension_to_action(self, tensions: np.ndarray) -> np.ndarray:
-        """Commanded tensions (10,) N -> env action in [-1, 1] (the env's own mapping, ``tension_to_action``)."""
-        return self._base_env.tension_to_action(tensions)
+        """Commanded tensions (10,) N -> env action in [-1, 1]: the env's own mapping (``tension_to_action``, the
+        same floats: tests/test_controllers.py), from the constants read at construction, in 8 numpy calls
+        instead of the env's ~20 (a tenth of a control step's ``predict``)."""
+        f = np.minimum(np.maximum(tensions, self.env_min_tension), self.env_max_tension)  # np.clip's answer
+        offset = f - self._neutral
+        up = offset >= 0.0
+        action = offset / np.where(up, self._range_up, self._range_down)
+        if self._live_sides is not None:
+            action = np.where(np.where(up, *self._live_sides), action, 0.0)
+        return np.minimum(np.maximum(action, -1.0), 1.0)

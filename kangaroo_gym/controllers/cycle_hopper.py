@@ -33,6 +33,7 @@ interpolation of ``values`` over ``speeds`` (m/s) at v*, clamped at the ends.
 from __future__ import annotations
 
 import inspect
+import math
 from typing import Any
 
 import gymnasium as gym
@@ -169,11 +170,11 @@ class CycleHopper(KangarooController):
             point = kin.foot_point(side, along)
             leg = com - point
             leg[1] = 0.0
-            length = float(np.linalg.norm(leg))
+            length = math.sqrt(leg @ leg)  # np.linalg.norm's answer, as below
             e = leg / max(length, 1e-6)
             if lean:
                 e[0] += lean
-                e /= np.linalg.norm(e)
+                e /= math.sqrt(e @ e)
             e_perp = np.array([e[2], 0.0, -e[0]])  # a force along it pitches nose-up (raibert.py)
             force = 0.5 * (p["push_force"] * self.mass * self.gravity * e + moment / max(length, 0.2) * e_perp)
             tau[3 * side:3 * side + 3] = -kin.point_jacobian(side, point).T @ force
@@ -185,7 +186,7 @@ class CycleHopper(KangarooController):
         v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
         v_target = min(v_target, self.speed_command_limit)
         p = self.parameters_at(v_target)
-        feet = float(np.sum(r(obs, "foot_contact")))
+        feet = float(sum(r(obs, "foot_contact").tolist()))  # np.sum's answer for two
         pitch, rate = r.scalar(obs, "torso_pitch"), r.scalar(obs, "torso_pitch_rate")
         phase, elapsed = state["phase"], state["phase_time"]
         if phase == "balance" and elapsed >= p["balance_time"] - 1e-9:
@@ -206,15 +207,16 @@ class CycleHopper(KangarooController):
             if state["phase_time"] == 0.0 or "push_speed" not in state:
                 state["push_speed"] = v  # the COM's forward speed as the push starts
             v_lean = state["push_speed"] if self.latch_push_speed else v
-            lean = float(np.clip(p["push_lean"] + p["lean_speed_gain"] * (v_target - v_lean), 0.0, p["max_lean"]))
+            lean = min(max(p["push_lean"] + p["lean_speed_gain"] * (v_target - v_lean), 0.0), p["max_lean"])
             tau = self._push_torques(p, lean, pitch, rate)
         elif state["phase"] == "flight":
             com = kin.com()
             x_f = p["placement_time"] * v + p["placement_gain"] * (v - v_target) + p["placement_offset"]
-            x_f = float(np.clip(x_f, -0.3, 0.3))
+            x_f = min(max(x_f, -0.3), 0.3)
             z_f = -float(np.sqrt(max(p["leg_length"] ** 2 - x_f ** 2, 0.01)))
-            target = np.concatenate([kin.foot_ik(s, com + np.array([x_f, 0.0, z_f]), 0.03, 0.0) for s in range(2)])
-            tau = np.clip(joint_pd(kin, target, self.swing_kp, self.swing_kd), -self._swing_limit, self._swing_limit)
+            target = kin.legs_ik((com[0] + x_f, com[2] + z_f), 0.03, 0.0)
+            tau = np.minimum(np.maximum(joint_pd(kin, target, self.swing_kp, self.swing_kd), -self._swing_limit),
+                             self._swing_limit)
         else:
             tau = balance_torques(kin, pitch, rate, STANDING_POSTURE, pitch_target=p["pitch_target"],
                                   pitch_kp=p["balance_pitch_kp"], pitch_kd=p["balance_pitch_kd"])
@@ -241,4 +243,5 @@ class CycleHopper(KangarooController):
         difference = moment / 0.035
         upper = p["tail_tension"] + max(difference, 0.0)
         lower = p["tail_tension"] + max(-difference, 0.0)
-        return np.clip([upper, lower], self.env_min_tension, self.max_tension)
+        lo, hi = self.env_min_tension, self.max_tension
+        return np.array([min(max(upper, lo), hi), min(max(lower, lo), hi)])  # np.clip's answer, on floats

@@ -13,12 +13,26 @@ heading frame too (the own model is posed with the yaw removed), so a planar and
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
 
 from .. import robot
 from ..model import build_model
+
+
+class _Leg(NamedTuple):
+    """What ``Kinematics._ik`` reads of one leg, looked up once."""
+
+    xmat: np.ndarray  #: view of the foot's row of the scratch MjData's xmat (MjData's arrays stay where they are)
+    xpos: np.ndarray  #: ... and of its xpos
+    dofs: slice | np.ndarray  #: hip, knee, ankle dofs (a slice where consecutive: indexing gives a view)
+    root: int  #: the root body, whose subtree COM mj_jac measures from
+    angles: slice | np.ndarray  #: hip, knee, ankle qpos addresses
+    qpos_adr: list[int]  #: the same as Python ints
+    lower: list[float]  #: joint ranges
+    upper: list[float]
 
 
 class ObservationReader:
@@ -72,34 +86,64 @@ class Kinematics:
         self._home = mujoco.MjData(m)
         mujoco.mj_resetDataKeyframe(m, self._home, m.key("home").id)
         self.data.qpos[:] = self._home.qpos
+        # pose: the observation's entries that are copied as they are, and where to (qpos, qvel), in one indexing
+        # each (a dozen slice assignments cost ~10 us a step)
+        part = lambda name: np.arange(reader.layout[name].start, reader.layout[name].stop)  # noqa: E731
+        if self.is_planar:  # root: x (unobserved, 0), z, pitch; velocities x, z, pitch rate
+            root_q, root_q_obs = [1, 2], ["torso_height", "torso_pitch"]
+            root_v, root_v_obs = [0, 1, 2], ["torso_velocity", "torso_pitch_rate"]
+        else:  # free joint: position (0, 0, z), the quaternion from the orientation (pose); velocities 6
+            root_q, root_q_obs = [2], ["torso_height"]
+            root_v, root_v_obs = [0, 1, 2, 3, 4, 5], ["torso_velocity", "torso_angular_velocity"]
+        self._qpos_to = np.concatenate([self._leg_qpos, self._tail_qpos, root_q])
+        self._qpos_from = np.concatenate([part(n) for n in ["leg_joint_angle", "tail_joint_angle", *root_q_obs]])
+        self._qvel_to = np.concatenate([self._leg_dof, self._tail_dof, root_v])
+        self._qvel_from = np.concatenate([part(n) for n in ["leg_joint_velocity", "tail_joint_velocity", *root_v_obs]])
+        # leg_moment_arm_matrix: where each leg's 4 x 3 block of G sits in the sparse d.ten_J (its layout is the
+        # model's), so that the block is one indexing instead of a dense 10 x nv copy and np.ix_ (~15 us)
+        self._leg_G_at, self._leg_G_from = [], []
+        for side in range(2):
+            at, src = [], []
+            for i, tendon in enumerate(self._tendon[4 * side:4 * side + 4]):
+                adr, nnz = m.ten_J_rowadr[tendon], m.ten_J_rownnz[tendon]
+                columns = list(m.ten_J_colind[adr:adr + nnz])
+                for j, dof in enumerate(self._leg_dof[3 * side:3 * side + 3]):
+                    if dof in columns:
+                        at.append(3 * i + j)
+                        src.append(adr + columns.index(dof))
+            self._leg_G_at.append(np.array(at, dtype=int))
+            self._leg_G_from.append(np.array(src, dtype=int))
+        # foot_ik's Newton steps run on a scratch copy, so the posed state needs no restoring afterwards
+        self._scratch = mujoco.MjData(m)
+        self._legs = []
+        for side in range(2):
+            foot, leg = self._foot[side], slice(3 * side, 3 * side + 3)
+            self._legs.append(_Leg(self._scratch.xmat[foot], self._scratch.xpos[foot], _as_slice(self._leg_dof[leg]),
+                                   int(m.body_rootid[foot]), _as_slice(self._leg_qpos[leg]),
+                                   self._leg_qpos[leg].tolist(), self._leg_range[0][leg].tolist(),
+                                   self._leg_range[1][leg].tolist()))
 
     # -- posing ------------------------------------------------------------------------------------------------------
 
     def pose(self, obs: np.ndarray) -> None:
         """Set the own model's state from one observation and compute positions, COM and tendon Jacobians."""
         r, m, d = self.reader, self.model, self.data
-        d.qpos[self._leg_qpos] = r(obs, "leg_joint_angle")
-        d.qpos[self._tail_qpos] = r(obs, "tail_joint_angle")
+        # joint angles, torso height (and planar pitch), and every velocity: copied (the 3D torso velocity is in the
+        # heading frame = the un-yawed world frame, its angular velocity in the body frame, unchanged by the yaw)
+        d.qpos[self._qpos_to] = obs[self._qpos_from]
         v = np.zeros(m.nv)
-        v[self._leg_dof] = r(obs, "leg_joint_velocity")
-        v[self._tail_dof] = r(obs, "tail_joint_velocity")
+        v[self._qvel_to] = obs[self._qvel_from]
         if self.is_planar:
             d.qpos[0] = 0.0
-            d.qpos[1] = r.scalar(obs, "torso_height")
-            d.qpos[2] = r.scalar(obs, "torso_pitch")
-            v[0:2] = r(obs, "torso_velocity")
-            v[2] = r.scalar(obs, "torso_pitch_rate")
         else:
             quat = np.asarray(r(obs, "torso_orientation"), dtype=float)
-            w, x, y, z = quat / max(np.linalg.norm(quat), 1e-9)
+            w, x, y, z = (quat / max(math.sqrt(quat @ quat), 1e-9)).tolist()  # np.linalg.norm's answer
             yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
             unyaw = np.array([math.cos(-yaw / 2), 0.0, 0.0, math.sin(-yaw / 2)])
             q = np.zeros(4)
             mujoco.mju_mulQuat(q, unyaw, np.array([w, x, y, z]))
-            d.qpos[0:3] = (0.0, 0.0, r.scalar(obs, "torso_height"))
+            d.qpos[0:2] = 0.0
             d.qpos[3:7] = q
-            v[0:3] = r(obs, "torso_velocity")  # heading frame = the un-yawed world frame
-            v[3:6] = r(obs, "torso_angular_velocity")  # body frame, unchanged by removing the yaw
         self.qvel = v
         d.qvel[:] = v
         mujoco.mj_kinematics(m, d)
@@ -110,11 +154,9 @@ class Kinematics:
 
     def leg_moment_arm_matrix(self, side: int) -> np.ndarray:
         """G = dL/dq (4 x 3) of one leg's wires (``robot.LEG_WIRES``) on its hip, knee, ankle."""
-        m, d = self.model, self.data
-        mujoco.mju_sparse2dense(self._G, d.ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
-        rows = self._tendon[4 * side:4 * side + 4]
-        cols = self._leg_dof[3 * side:3 * side + 3]
-        return self._G[np.ix_(rows, cols)].copy()
+        G = np.zeros((4, 3))
+        G.flat[self._leg_G_at[side]] = self.data.ten_J[self._leg_G_from[side]]
+        return G
 
     def tail_moment_arm_matrix(self) -> np.ndarray:
         """G (2 x 8) of the tail wires on the tail joints."""
@@ -133,15 +175,24 @@ class Kinematics:
 
     def foot_point(self, side: int, along: float) -> np.ndarray:
         """(3,) m, world point on the sole line of a foot, ``along`` m from the ankle towards the toe."""
+        # xpos + xmat @ (along, 0, -0.035), in floats (4 numpy calls otherwise); sole bottom: sole axis at z=-0.02,
+        # radius 0.015 (leg.xml)
         d = self.data
         body = self._foot[side]
-        local = np.array([along, 0.0, -0.035])  # sole bottom: sole axis at z=-0.02, radius 0.015 (leg.xml)
-        return d.xpos[body] + d.xmat[body].reshape(3, 3) @ local
+        x, y, z = d.xpos[body].tolist()
+        r00, _, r02, r10, _, r12, r20, _, r22 = d.xmat[body].tolist()
+        return np.array([x + r00 * along - 0.035 * r02, y + r10 * along - 0.035 * r12, z + r20 * along - 0.035 * r22])
+
+    def foot_point_x(self, side: int, along: float) -> float:
+        """``foot_point(side, along)[0]`` (the same float), without building the point."""
+        body = self._foot[side]
+        x, r00, r02 = float(self.data.xpos[body, 0]), float(self.data.xmat[body, 0]), float(self.data.xmat[body, 2])
+        return x + r00 * along - 0.035 * r02
 
     def point_jacobian(self, side: int, point: np.ndarray) -> np.ndarray:
         """(3 x 3) d(point)/d(hip, knee, ankle) of a point fixed in a foot (world frame)."""
         mujoco.mj_jac(self.model, self.data, self._jacp, self._jacr, point, self._foot[side])
-        return self._jacp[:, self._leg_dof[3 * side:3 * side + 3]].copy()
+        return self._jacp[:, self._legs[side].dofs].copy()
 
     def point_velocity(self, side: int, point: np.ndarray) -> np.ndarray:
         mujoco.mj_jac(self.model, self.data, self._jacp, self._jacr, point, self._foot[side])
@@ -165,33 +216,72 @@ class Kinematics:
                 iterations: int = 6, damping: float = 1e-3) -> np.ndarray:
         """Leg angles (hip, knee, ankle) that put the sole point ``along`` m ahead of the ankle at ``target``
         (world x, z) with the foot at ``foot_pitch`` (rad), torso as posed; damped Newton steps, clipped to the
-        joint ranges. The posed state is restored afterwards."""
-        m, d = self.model, self.data
-        adr = self._leg_qpos[3 * side:3 * side + 3]
-        saved = d.qpos.copy()
-        lo, hi = self._leg_range[0][3 * side:3 * side + 3], self._leg_range[1][3 * side:3 * side + 3]
-        q = d.qpos[adr].copy()
-        # Rows: the point's world x and z, then d(foot pitch)/d(hip, knee, ankle): foot pitch = torso pitch - hip
-        # + knee - ankle (joint axes of leg.xml). Built in place: the arithmetic of np.vstack / np.eye, without
-        # their per-call cost (this is the flight's hot path, 6 iterations per foot per step).
-        A = np.empty((3, 3))
-        A[2] = (-1.0, 1.0, -1.0)
-        regularizer = damping * np.eye(3)
-        err = np.empty(3)
-        for _ in range(iterations):
-            point = self.foot_point(side, along)
-            J = self.point_jacobian(side, point)
-            A[0], A[1] = J[0], J[2]
-            err[0], err[1], err[2] = target[0] - point[0], target[-1] - point[2], foot_pitch - self.foot_pitch(side)
-            dq = np.linalg.solve(A.T @ A + regularizer, A.T @ err)
-            q = np.minimum(np.maximum(q + dq, lo), hi)  # np.clip's answer
-            d.qpos[adr] = q
-            mujoco.mj_kinematics(m, d)
-        d.qpos[:] = saved
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)
-        mujoco.mj_tendon(m, d)
-        return q
+        joint ranges. The posed state is left as it is (``legs_ik``, which this is for one leg)."""
+        return np.array(self._ik((side,), target, along, foot_pitch, iterations, damping))
+
+    def legs_ik(self, target: np.ndarray, along: float, foot_pitch: float = 0.0, iterations: int = 6,
+                damping: float = 1e-3) -> np.ndarray:
+        """(6,) ``foot_ik`` of both legs for the same target (world x, z), in one pass: the legs are independent
+        chains from the torso, so each leg's answer is the one ``foot_ik`` gives it, with one forward kinematics
+        per Newton step for both."""
+        return np.array(self._ik((0, 1), target, along, foot_pitch, iterations, damping))
+
+    def _ik(self, sides: tuple[int, ...], target, along: float, foot_pitch: float, iterations: int,
+            damping: float) -> list[float]:
+        """The damped Newton steps of ``foot_ik``, on the scratch MjData: the posed state is never changed, so it
+        needs no restoring (mj_kinematics, mj_comPos and mj_tendon, ~15 us per call).
+
+        Each step, per leg: the residual (x, z of the sole point; foot pitch = torso pitch - hip + knee - ankle by
+        the joint axes of leg.xml, so that row of the Jacobian is (-1, 1, -1)), then dq = (A^T A + damping I)^-1
+        A^T err with A the 3 x 3 Jacobian, q clipped to the joint ranges, then forward kinematics. The Jacobian is
+        mj_jac's (``point_jacobian``) with the posed state's cdof and subtree COM throughout: mj_kinematics alone
+        does not update them, so the Newton steps always were those. For a dof mj_jac's column is
+        ``cdof_lin + cdof_ang x (point - subtree_com[root])``, written out here for the leg's three hinges. The 3 x 3 algebra is in floats
+        too: numpy's per-call cost on 3-vectors is larger than the arithmetic (this was the flight's hot path,
+        ~0.2 ms a step)."""
+        m, d, s = self.model, self.data, self._scratch
+        s.qpos[:] = d.qpos
+        s.xpos[:] = d.xpos
+        s.xmat[:] = d.xmat
+        qpos = s.qpos
+        q, jac = {}, {}
+        for side in sides:
+            leg = self._legs[side]
+            q[side] = d.qpos[leg.angles].tolist()
+            jac[side] = (d.cdof[leg.dofs].tolist(), d.subtree_com[leg.root].tolist())
+        tx, tz = float(target[0]), float(target[-1])
+        for step in range(iterations):
+            for side in sides:
+                xmat, xpos, _, _, _, adr, lo, hi = self._legs[side]
+                r00, r01, r02, r10, r11, r12, r20, r21, r22 = xmat.tolist()
+                x, y, z = xpos.tolist()
+                # the sole point (foot_point): xpos + xmat @ (along, 0, -0.035)
+                x, y, z = x + r00 * along - 0.035 * r02, y + r10 * along - 0.035 * r12, z + r20 * along - 0.035 * r22
+                # the x and z rows of the Jacobian at it: a (hip, knee, ankle), b
+                (hip, knee, ankle), (cx, cy, cz) = jac[side]
+                ox, oy, oz = x - cx, y - cy, z - cz
+                a0, b0 = hip[3] + (hip[1] * oz - hip[2] * oy), hip[5] + (hip[0] * oy - hip[1] * ox)
+                a1, b1 = knee[3] + (knee[1] * oz - knee[2] * oy), knee[5] + (knee[0] * oy - knee[1] * ox)
+                a2, b2 = ankle[3] + (ankle[1] * oz - ankle[2] * oy), ankle[5] + (ankle[0] * oy - ankle[1] * ox)
+                d0, d1, d2 = _damped_step((a0, a1, a2), (b0, b1, b2), tx - x, tz - z,
+                                          foot_pitch - math.atan2(r20, math.hypot(r00, r10)), damping)  # foot_pitch()
+                q0, q1, q2 = q[side]
+                q0, q1, q2 = q0 + d0, q1 + d1, q2 + d2
+                # np.clip's answer, on floats
+                q0 = lo[0] if q0 < lo[0] else hi[0] if q0 > hi[0] else q0
+                q1 = lo[1] if q1 < lo[1] else hi[1] if q1 > hi[1] else q1
+                q2 = lo[2] if q2 < lo[2] else hi[2] if q2 > hi[2] else q2
+                q[side] = qpos[adr[0]], qpos[adr[1]], qpos[adr[2]] = q0, q1, q2
+            if step < iterations - 1:  # the last step's posture is the answer: no kinematics needed after it
+                mujoco.mj_kinematics(m, s)
+        return [angle for side in sides for angle in q[side]]
+
+    def leg_rates(self, side: int, along: float, foot_rate, damping: float = 1e-3) -> np.ndarray:
+        """(3,) rad/s, hip, knee, ankle rates that move the sole point ``along`` m ahead of the ankle at
+        ``foot_rate[:2]`` (world x, z; m/s) and turn the foot at ``foot_rate[2]`` (rad/s), at the posed state: the
+        damped least-squares step of ``foot_ik`` (the same Jacobian rows and damping)."""
+        (a0, a1, a2), _, (b0, b1, b2) = self.point_jacobian(side, self.foot_point(side, along)).tolist()
+        return np.array(_damped_step((a0, a1, a2), (b0, b1, b2), *map(float, foot_rate), damping))
 
     def leg_mass_matrix(self, side: int) -> np.ndarray:
         """(3 x 3) joint-space inertia of one leg's hip, knee, ankle (kg m^2), including the wire modules' rotor
@@ -205,3 +295,28 @@ class Kinematics:
         mujoco.mj_fullM(m, d, self._M)
         cols = self._leg_dof[3 * side:3 * side + 3]
         return self._M[np.ix_(cols, cols)].copy()
+
+
+def _as_slice(indices: np.ndarray) -> slice | np.ndarray:
+    """Consecutive indices as a slice (indexing with it is a view, several times cheaper than with an array)."""
+    if len(indices) and np.all(np.diff(indices) == 1):
+        return slice(int(indices[0]), int(indices[-1]) + 1)
+    return indices
+
+
+def _damped_step(a, b, e0: float, e1: float, e2: float, damping: float) -> tuple[float, float, float]:
+    """dq = (A^T A + damping I)^-1 A^T e for A = [a; b; (-1, 1, -1)] (the x and z rows of a sole point's Jacobian
+    on hip, knee, ankle, then the foot pitch's: foot pitch = torso pitch - hip + knee - ankle by the joint axes of
+    leg.xml). Written out in floats (Cramer's rule: the matrix is symmetric positive definite, well conditioned by
+    the damping), several times cheaper than np.linalg.solve on 3 x 3."""
+    a0, a1, a2 = a
+    b0, b1, b2 = b
+    n00, n11, n22 = a0 * a0 + b0 * b0 + 1.0 + damping, a1 * a1 + b1 * b1 + 1.0 + damping, \
+        a2 * a2 + b2 * b2 + 1.0 + damping
+    n01, n02, n12 = a0 * a1 + b0 * b1 - 1.0, a0 * a2 + b0 * b2 + 1.0, a1 * a2 + b1 * b2 - 1.0
+    r0, r1, r2 = a0 * e0 + b0 * e1 - e2, a1 * e0 + b1 * e1 + e2, a2 * e0 + b2 * e1 - e2
+    c00, c01, c02 = n11 * n22 - n12 * n12, n02 * n12 - n01 * n22, n01 * n12 - n02 * n11  # adjugate, symmetric
+    c11, c12, c22 = n00 * n22 - n02 * n02, n01 * n02 - n00 * n12, n00 * n11 - n01 * n01
+    det = n00 * c00 + n01 * c01 + n02 * c02
+    return ((c00 * r0 + c01 * r1 + c02 * r2) / det, (c01 * r0 + c11 * r1 + c12 * r2) / det,
+            (c02 * r0 + c12 * r1 + c22 * r2) / det)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .. import robot
@@ -16,24 +18,24 @@ STANDING_POSTURE = robot.STANDING_POSTURE  # rad, hip, knee, ankle (robot.py)
 def support_torques(kin: Kinematics, force: np.ndarray, along: float | np.ndarray) -> np.ndarray:
     """Joint torques (6,) N m that make each foot push the ground reaction ``force`` (3,) or (2, 3) N (world frame,
     force ON the robot) with its centre of pressure ``along`` m from the ankle: ``tau = -J_c^T F``."""
-    force = np.broadcast_to(np.asarray(force, float), (2, 3))
-    along = np.broadcast_to(np.asarray(along, float), (2,))
+    force = np.asarray(force, float)
+    forces = (force, force) if force.ndim == 1 else force  # (np.broadcast_to costs more than the rest of a step)
+    per_foot = isinstance(along, (list, tuple)) or (isinstance(along, np.ndarray) and along.ndim > 0)
+    alongs = along if per_foot else (along, along)
     tau = np.zeros(6)
     for side in range(2):
-        point = kin.foot_point(side, float(along[side]))
+        point = kin.foot_point(side, float(alongs[side]))
         J = kin.point_jacobian(side, point)
-        tau[3 * side:3 * side + 3] = -J.T @ force[side]
+        tau[3 * side:3 * side + 3] = -J.T @ forces[side]
     return tau
 
 
 def cop_under_com(kin: Kinematics, side: int, offset: float = 0.0) -> float:
     """Position along the foot (m from the ankle) of the point below the centre of mass (+ ``offset``), clipped to
     the sole; assumes a flat foot."""
-    ankle = kin.foot_point(side, 0.0)
-    toe = kin.foot_point(side, 1.0)
-    axis = toe - ankle
-    along = (kin.com()[0] + offset - ankle[0]) / max(axis[0], 1e-6)
-    return float(np.clip(along, *SOLE_RANGE))
+    ankle, toe = kin.foot_point_x(side, 0.0), kin.foot_point_x(side, 1.0)
+    along = (kin.com()[0] + offset - ankle) / max(toe - ankle, 1e-6)
+    return float(min(max(along, SOLE_RANGE[0]), SOLE_RANGE[1]))  # np.clip's answer, on floats
 
 
 def push_through_com_torques(kin: Kinematics, weight_force: float, lean: float = 0.0) -> np.ndarray:
@@ -45,20 +47,26 @@ def push_through_com_torques(kin: Kinematics, weight_force: float, lean: float =
         point = kin.foot_point(side, cop_under_com(kin, side))
         e = com - point
         e[1] = 0.0
-        e /= np.linalg.norm(e)
+        e /= math.sqrt(e @ e)  # np.linalg.norm's answer
         if lean:
             e[0] += lean
-            e /= np.linalg.norm(e)
+            e /= math.sqrt(e @ e)
         tau[3 * side:3 * side + 3] = -kin.point_jacobian(side, point).T @ (0.5 * weight_force * e)
     return tau
 
 
 def joint_pd(kin: Kinematics, target: np.ndarray, kp: np.ndarray, kd: np.ndarray) -> np.ndarray:
     """PD torques (6,) N m towards ``target`` (3,) or (6,) rad with gains per joint (3,) or (6,)."""
-    target = np.resize(np.asarray(target, float), 6)
-    kp = np.resize(np.asarray(kp, float), 6)
-    kd = np.resize(np.asarray(kd, float), 6)
-    return kp * (target - kin.leg_angles()) - kd * kin.leg_velocities()
+    return _per_joint(kp) * (_per_joint(target) - kin.leg_angles()) - _per_joint(kd) * kin.leg_velocities()
+
+
+def _per_joint(x) -> np.ndarray:
+    """(6,) values for both legs' hip, knee, ankle from (6,) or one leg's (3,): np.resize's answer, without its
+    ~3 us per call (joint_pd takes three of them every control step)."""
+    x = np.asarray(x, float)
+    if x.shape == (6,):
+        return x
+    return np.concatenate((x, x)) if x.shape == (3,) else np.resize(x, 6)
 
 
 

@@ -48,6 +48,7 @@ ground force) where the QP was infeasible, and pitched over. Its tail servo also
 
 from __future__ import annotations
 
+import functools
 import inspect
 import math
 from typing import Any
@@ -56,8 +57,6 @@ import gymnasium as gym
 import mujoco
 import numpy as np
 
-from .. import robot
-from ..allocation import TensionAllocator
 from .base import KangarooController
 
 
@@ -370,6 +369,7 @@ class RaibertHopper(KangarooController):
         self.cone_weights = np.asarray(cone_weights, float)
         if self.cone_weights.shape != (3,) or not np.all(self.cone_weights > 0.0):
             raise ValueError(f"cone_weights must be 3 positive weights, got {cone_weights!r}")
+        self._cone_weights = self.cone_weights.tolist()
         self.liftoff_at_rest_length = bool(liftoff_at_rest_length)
         self.liftoff_pitch_rate = float(liftoff_pitch_rate)
         self.retraction_length = None if retraction_length is None else float(retraction_length)
@@ -411,8 +411,8 @@ class RaibertHopper(KangarooController):
             if not self.min_tension < self.flight_max_tension:
                 raise ValueError(f"need min_tension < flight_max_tension, got {self.min_tension} and "
                                  f"{self.flight_max_tension}")
-            self._flight_allocator = TensionAllocator(len(robot.LEG_WIRES), self.min_tension,
-                                                      min(self.flight_max_tension, self.max_tension))
+            self._flight_allocator = self.make_allocator(self.min_tension, min(self.flight_max_tension,
+                                                                               self.max_tension))
         self._has_target = "target_speed" in self.reader.layout
 
     def initial_state(self) -> dict[str, Any]:
@@ -439,13 +439,13 @@ class RaibertHopper(KangarooController):
         com_vel = kin.com_velocity()
         pitch = r.scalar(obs, "torso_pitch")
         pitch_rate = r.scalar(obs, "torso_pitch_rate")
-        foot_force = float(np.sum(r(obs, "foot_contact")))
+        foot_force = float(sum(r(obs, "foot_contact").tolist()))  # np.sum's answer for two, without its cost
         state["hop_distance"] += float(com_vel[0]) * self.dt  # the COM's advance since the last lift-off
         points = [kin.foot_point(s, self.contact_along) for s in range(2)]
         p = 0.5 * (points[0] + points[1])
         leg = com - p
         leg[1] = 0.0
-        length = float(np.linalg.norm(leg))
+        length = math.sqrt(leg @ leg)  # np.linalg.norm's answer
         e = leg / max(length, 1e-6)
         p_vel = 0.5 * (kin.point_velocity(0, points[0]) + kin.point_velocity(1, points[1]))
         length_rate = float(e @ (com_vel - p_vel))
@@ -516,7 +516,7 @@ class RaibertHopper(KangarooController):
             # stance: it also extends briefly in the landing bounce, and the energy pump then fired into the impact).
             decompressing = length_rate > 0.0 and (state.get("compressed", False) or not self.decompression_after_bottom)
             if decompressing or state["hops"] == 0:  # the first stance launches from standing
-                u_energy = float(np.clip(self.energy_gain * (energy_target - energy), 0.0, self.energy_force_max))
+                u_energy = min(max(self.energy_gain * (energy_target - energy), 0.0), self.energy_force_max)
             if decompressing and (self.liftoff_pitch_rate or self.liftoff_pitch_rate_speed):
                 # Decompression: servo the pitch rate to liftoff_pitch_rate (+ liftoff_pitch_rate_speed v: the
                 # stride, the flight's hip excursion and so its nose-down reaction grow with the speed), which the
@@ -570,7 +570,7 @@ class RaibertHopper(KangarooController):
             if self.overspeed_placement_gain:
                 # One-sided placement gain against the stance speed runaway (tools/hop_search/README.md).
                 x_f += self.overspeed_placement_gain * max(v - min(self.overspeed_speed, v_target), 0.0)
-            x_f = float(np.clip(x_f, -0.6 * self.rest_length, 0.6 * self.rest_length))
+            x_f = min(max(x_f, -0.6 * self.rest_length), 0.6 * self.rest_length)  # np.clip's, on floats
             leg_target = self.touchdown_length
             if self.touchdown_length_speed:
                 leg_target += self.touchdown_length_speed * (v - self.speed_reference)
@@ -596,12 +596,11 @@ class RaibertHopper(KangarooController):
                 x_f += dx * tau_left
                 z_f += dz * tau_left
                 if t_left < self.matching_window:
-                    foot_rate = np.array([-dx, -dz, 0.0])  # foot velocity relative to the COM (x, z, foot pitch)
+                    foot_rate = (-dx, -dz, 0.0)  # foot velocity relative to the COM (x, z, foot pitch)
                 reach = 0.98 * self.rest_length
                 if x_f * x_f + z_f * z_f > reach * reach:  # keep the target within reach
                     scale = reach / math.hypot(x_f, z_f)
                     x_f, z_f = x_f * scale, z_f * scale
-            target = np.zeros(6)
             ik_com = com
             if self.touchdown_pitch_prediction:
                 # Inverse kinematics for the torso pitch predicted at touchdown (pitch + gain x rate x time left):
@@ -611,14 +610,11 @@ class RaibertHopper(KangarooController):
                 saved_root = kin.data.qpos[:7].copy()
                 self._pitch_pose(self.touchdown_pitch_prediction * pitch_rate * t_left)
                 ik_com = kin.com()
-            for s in range(2):
-                target[3 * s:3 * s + 3] = kin.foot_ik(s, ik_com + np.array([x_f, 0.0, z_f]), self.contact_along,
-                                                          self.touchdown_foot_pitch)
+            target = kin.legs_ik((ik_com[0] + x_f, ik_com[2] + z_f), self.contact_along, self.touchdown_foot_pitch)
             if self.touchdown_pitch_prediction:
-                kin.data.qpos[:7] = saved_root  # back to the observed torso pitch
+                kin.data.qpos[:7] = saved_root  # back to the observed torso pitch (_pitch_pose left the tendons)
                 mujoco.mj_kinematics(kin.model, kin.data)
                 mujoco.mj_comPos(kin.model, kin.data)
-                mujoco.mj_tendon(kin.model, kin.data)
             if self.swing_lead:
                 # Lead the PD's lag: extrapolate the (moving) joint target by swing_lead seconds.
                 previous = state.get("swing_target")
@@ -628,23 +624,21 @@ class RaibertHopper(KangarooController):
             target_rate = np.zeros(6)
             if foot_rate is not None:
                 # Joint rates of that foot velocity (contact point x, z and foot pitch held), at the current posture.
-                row = np.array([-1.0, 1.0, -1.0])  # d(foot pitch)/d(hip, knee, ankle), as in Kinematics.foot_ik
                 for s in range(2):
-                    J = kin.point_jacobian(s, kin.foot_point(s, self.contact_along))
-                    A = np.vstack([J[0], J[2], row])
-                    target_rate[3 * s:3 * s + 3] = np.linalg.solve(A.T @ A + 1e-3 * np.eye(3), A.T @ foot_rate)
+                    target_rate[3 * s:3 * s + 3] = kin.leg_rates(s, self.contact_along, foot_rate)
             tau = self.swing_kp * (target - kin.leg_angles()) - self.swing_kd * (kin.leg_velocities() - target_rate)
             # Bounded so that the QP stays feasible: beyond it the least-squares answer gives up the ankle first.
-            tau = np.clip(tau, -self.swing_torque_limit, self.swing_torque_limit)
+            tau = np.minimum(np.maximum(tau, -self.swing_torque_limit), self.swing_torque_limit)  # np.clip's
 
         tensions = np.zeros(10)
         allocator = self._flight_allocator if state["phase"] == "flight" else None
-        tensions[:8], state["qp_feasible"] = self.leg_tensions(tau, allocator)
-        if cone is not None and not state["qp_feasible"]:
-            # Beyond the wires: again with the cone metric (a leg within them gets the same exact answer), built
-            # only here since most stance steps are within the wires.
+        metrics = None
+        if cone is not None:
+            # A leg beyond the wires takes the answer of the fallback with the cone metric, built only for it (most
+            # stance steps are within the wires; a leg within them gets the exact answer whatever the metric).
             jacobians, e, e_perp = cone
-            tensions[:8], _ = self.leg_tensions(tau, metrics=[self._cone_metric(J, e, e_perp) for J in jacobians])
+            metrics = [functools.partial(self._cone_metric, J, e, e_perp) for J in jacobians]
+        tensions[:8], state["qp_feasible"] = self.leg_tensions(tau, allocator, metrics)
         tail_moment = 0.0
         if state["phase"] == "flight" and self.tail_swing_feedforward:
             # Against the reaction of the swing's hip torques on the torso (sign and size searched).
@@ -722,13 +716,27 @@ class RaibertHopper(KangarooController):
     def _cone_metric(self, jacobian: np.ndarray, e: np.ndarray, e_perp: np.ndarray) -> np.ndarray:
         """Metric (3 x 3) of one leg's joint-torque error for ``force_priority="cone"``: the error written in the
         basis of the torques of a unit ground force along the leg (e), across it (e_perp) and of a unit moment at
-        the contact (the torque direction of neither), weighted by ``cone_weights``."""
-        t_axial, t_across = -jacobian.T @ e, -jacobian.T @ e_perp
-        t_moment = np.cross(t_axial, t_across)
-        t_moment /= max(float(np.linalg.norm(t_moment)), 1e-9)
-        basis = np.column_stack([t_axial, t_across, t_moment])
-        # pinv: at a singular posture (a straight leg) the basis is degenerate; no crash, the nearest answer
-        return self.cone_weights[:, None] * np.linalg.pinv(basis)
+        the contact (the torque direction of neither), weighted by ``cone_weights``.
+
+        The inverse of the basis [u, v, w] (u, v the two force torques, w their unit normal) is its reciprocal
+        basis, rows (v x w, w x u, u x v) / det, in floats (np.cross, column_stack and an SVD cost ~40 us); at a
+        (nearly) singular posture (a straight leg: u, v parallel) the pseudo-inverse as before."""
+        (j00, j01, j02), (j10, j11, j12), (j20, j21, j22) = jacobian.tolist()
+        e0, e1, e2 = e.tolist()
+        p0, p1, p2 = e_perp.tolist()
+        u = (-(j00 * e0 + j10 * e1 + j20 * e2), -(j01 * e0 + j11 * e1 + j21 * e2), -(j02 * e0 + j12 * e1 + j22 * e2))
+        v = (-(j00 * p0 + j10 * p1 + j20 * p2), -(j01 * p0 + j11 * p1 + j21 * p2), -(j02 * p0 + j12 * p1 + j22 * p2))
+        w = _cross(u, v)
+        size = math.sqrt(_dot(w, w))
+        if size <= 1e-6 * math.sqrt(_dot(u, u) * _dot(v, v)):
+            # pinv: at a singular posture (a straight leg) the basis is degenerate; no crash, the nearest answer
+            t_moment = np.array(w) / max(size, 1e-9)
+            basis = np.column_stack([u, v, t_moment])
+            return self.cone_weights[:, None] * np.linalg.pinv(basis)
+        w = (w[0] / size, w[1] / size, w[2] / size)
+        rows = (_cross(v, w), _cross(w, u), _cross(u, v))
+        det = _dot(u, rows[0])
+        return np.array([[weight * x / det for x in row] for weight, row in zip(self._cone_weights, rows)])
 
     def _feasible(self, tau: np.ndarray) -> bool:
         for side in range(2):
@@ -747,4 +755,13 @@ class RaibertHopper(KangarooController):
         difference = moment / 0.035
         upper = self.tail_cocontraction + max(difference, 0.0)
         lower = self.tail_cocontraction + max(-difference, 0.0)
-        return np.clip([upper, lower], self.env_min_tension, self.max_tension)
+        lo, hi = self.env_min_tension, self.max_tension
+        return np.array([min(max(upper, lo), hi), min(max(lower, lo), hi)])  # np.clip's answer, on floats
+
+
+def _cross(u, v) -> tuple[float, float, float]:
+    return (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+
+
+def _dot(u, v) -> float:
+    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]

@@ -14,7 +14,6 @@ import gymnasium as gym
 import numpy as np
 
 from .. import robot
-from ..allocation import TensionAllocator
 from .base import KangarooController
 from .posture import (STANDING_POSTURE, balance_torques, cop_under_com, joint_pd, push_through_com_torques,
                       support_torques)
@@ -51,7 +50,7 @@ def _rate_limited(controller: KangarooController, tensions: np.ndarray, state: d
     last = state.get("last_tensions")
     if last is None:
         last = np.asarray(controller._base_env.neutral_tension, float)
-    out = last + np.clip(tensions - last, -limit, limit)
+    out = last + np.minimum(np.maximum(tensions - last, -limit), limit)  # np.clip's answer
     state["last_tensions"] = out
     return out
 
@@ -145,7 +144,7 @@ class ScriptedJump(KangarooController):
         self.touchdown_time = float(touchdown_time)
         self._swing_limit = np.tile([30.0, 30.0, 8.0], 2)  # N m, within what the wires give (raibert.py)
         # Outside the push the landing controller may use the whole module range.
-        self._landing_allocator = TensionAllocator(4, pretension, self.env_max_tension)
+        self._landing_allocator = self.make_allocator(pretension, self.env_max_tension)
 
     @classmethod
     def paper(cls, env: gym.Env, **kwargs) -> "ScriptedJump":
@@ -190,7 +189,7 @@ class ScriptedJump(KangarooController):
         elif not self.landing:
             self._set_phase(state, "release")
         else:
-            touching = float(np.sum(self.reader(obs, "foot_contact"))) > self.contact_threshold
+            touching = float(sum(self.reader(obs, "foot_contact").tolist())) > self.contact_threshold
             if state["phase"] == "push":
                 self._set_phase(state, "flight")
             if state["phase"] == "flight" and touching and state["phase_time"] > 0.05:
@@ -204,12 +203,11 @@ class ScriptedJump(KangarooController):
             elif self.foot_placement:
                 # Raibert's CG-print with target speed 0: feet ahead of the COM by v T / 2 + k v, to stop on landing.
                 com, v = kin.com(), kin.com_velocity()[0]
-                x_f = float(np.clip(v * self.landing_time / 2.0 + self.landing_speed_gain * v, -0.3, 0.3))
+                x_f = float(min(max(v * self.landing_time / 2.0 + self.landing_speed_gain * v, -0.3), 0.3))
                 z_f = -float(np.sqrt(max(self.landing_leg_length ** 2 - x_f ** 2, 0.01)))
-                target = np.concatenate([kin.foot_ik(s, com + np.array([x_f, 0.0, z_f]), 0.03,
-                                                     self.landing_foot_pitch) for s in range(2)])
-                tau = np.clip(joint_pd(kin, target, self.landing_kp, self.landing_kd), -self._swing_limit,
-                              self._swing_limit)
+                target = kin.legs_ik((com[0] + x_f, com[2] + z_f), 0.03, self.landing_foot_pitch)
+                tau = np.minimum(np.maximum(joint_pd(kin, target, self.landing_kp, self.landing_kd),
+                                            -self._swing_limit), self._swing_limit)
             else:
                 tau = joint_pd(kin, self.landing_posture, self.landing_kp, self.landing_kd)
             tensions[:8], state["qp_feasible"] = self.leg_tensions(tau, self._landing_allocator)
@@ -313,7 +311,7 @@ class ScriptedTailSit(KangarooController):
         self.sit_posture = np.asarray(sit_posture, float)
         self.sit_kp, self.sit_kd = np.asarray(sit_kp, float), np.asarray(sit_kd, float)
         self.sit_support = float(sit_support)
-        self._hold_allocator = TensionAllocator(4, pretension, self.env_max_tension)
+        self._hold_allocator = self.make_allocator(pretension, self.env_max_tension)
         self.keyframes = None if keyframes is None else np.asarray(keyframes, float).reshape(-1, 5)
         self.keyframe_times = np.asarray(keyframe_times, float)
         if self.keyframes is not None and len(self.keyframes) != len(self.keyframe_times):
@@ -377,7 +375,7 @@ class ScriptedTailSit(KangarooController):
         a = a * a * (3.0 - 2.0 * a)
         x = prev + (cur - prev) * a
         self._set_phase(state, "crouch" if t < times[-1] else "hold")
-        along = [float(np.clip(cop_under_com(kin, side), *self.cop_range)) for side in range(2)]
+        along = [min(max(cop_under_com(kin, side), self.cop_range[0]), self.cop_range[1]) for side in range(2)]
         support = np.zeros((2, 3))
         support[:, 2] = 0.5 * self.mass * self.gravity
         if not kin.is_planar:
