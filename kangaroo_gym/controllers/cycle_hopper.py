@@ -1,6 +1,6 @@
 """Hopping as a cycle of small jumps: balance on both feet, push through the COM, fly, land, repeat.
 
-Not Raibert's spring-mass hopper (``raibert.py``): this robot's legs land like rigid rods (4 kg of rotor inertia
+Not Raibert's spring-mass hopper (``raibert.py``): this robot's legs land like rigid rods (2.5-4 kg of rotor inertia
 reflected along every wire) and its ankle holds a ground force only with the centre of pressure near the ankle, so
 a stance that compresses and rebounds like a spring bounces off the floor (docs/baseline.md). This controller
 instead comes to a (short: 68-93 ms with the searched defaults) standing balance after each landing and launches

@@ -11,7 +11,7 @@ the toe, so the centre of pressure is kept near the ankle, docs/analysis.md).
   descends (``touchdown_descending``: the touch signal bounces after lift-off); ``"stance"`` -> ``"flight"`` after
   ``min_stance_time`` when the touch force drops below it while the leg extends (``liftoff_extending``: it also
   drops in the landing bounce), or when the leg reaches l0 while extending (``liftoff_at_rest_length``, the
-  second lift-off rule of Raibert's hopper: the legs, 4 kg of rotor inertia per wire, otherwise keep pressing on the floor until they are
+  second lift-off rule of Raibert's hopper: the legs, 2.5 kg of rotor per wire (-v0: 4), otherwise keep pressing on the floor until they are
   straight). ``state["stance_time"]`` = T_s, the duration of the last stance.
 - Stance: ground force per leg ``F = ([k (l0 - l) - b dl/dt + u_E] e + F_pitch e_perp) / 2``, e the unit vector
   p -> c, ``k = m (pi / T_s*)^2``; energy shaping ``u_E = sat(K_E (E* - E))`` during decompression only (in the
@@ -186,7 +186,7 @@ class RaibertHopper(KangarooController):
             (3x the pitch servo's force), a contact moment of 1 N m costing as much as 10 N of force (the centre of
             pressure must stay on the sole, which holds little moment).
         liftoff_at_rest_length: also end the stance when the leg reaches l0 while extending (Raibert's second
-            lift-off rule). Without it the legs, 4 kg of rotor inertia per wire, keep pressing on the floor until
+            lift-off rule). Without it the legs, 2.5 kg of rotor per wire (-v0: 4), keep pressing on the floor until
             straight after the thrust has ended and the robot falls back into a stance that collapses.
         liftoff_pitch_rate: (rad/s) during decompression the pitch servo's damping acts on dphi/dt minus this
             rate: the torso leaves the ground pitching up, which the flight's forward leg swing (whose reaction
@@ -259,7 +259,7 @@ class RaibertHopper(KangarooController):
             1.2 s and KangarooHop3D falls at about 2 s; with 400 / 40 it hops the 10 s (tools/hop_search/README.md
             round 7, where 100 / 20 still fell and 200 / 20 held 17 of 20 seeds at 1.5 m/s against 19 of 20).
         min_tension: (N) the QP's least leg-wire tension; None = the env's ``min_tension`` (10 N). On -v1 a wire
-            whose joint outruns its drum (10 N on about 4 kg of rotor: 2.5 m/s^2) goes slack and later snaps taut,
+            whose joint outruns its drum (10 N on 2.5-4 kg of rotor: 2.5-4 m/s^2) goes slack and later snaps taut,
             an overload: a higher floor keeps the drums following (docs/baseline.md, "-v1").
         flight_max_tension: (N) the QP's cap of the leg wires in flight (None: ``max_tension``). On -v1 the swing,
             whose QP is often infeasible, runs wires at the cap, reeling in at 1-1.5 m/s until a joint stop or the
@@ -462,8 +462,8 @@ class RaibertHopper(KangarooController):
             # Lift-off only when the feet leave the ground: a swing command while they still touch would drag them.
             # With liftoff_extending, only while the leg extends (the touch signal also drops in the landing bounce).
             extending = (length_rate > 0.0 and state["phase"] == "stance") or not self.liftoff_extending
-            # Raibert's second rule: also lift off when the leg reaches l0 while extending (the heavy legs, 4 kg of rotor
-            # inertia per wire, otherwise keep pressing on the floor until they are straight).
+            # Raibert's second rule: also lift off when the leg reaches l0 while extending (the heavy legs, 2.5-4 kg
+            # of rotor inertia per wire, otherwise keep pressing on the floor until they are straight).
             at_rest = (self.liftoff_at_rest_length and state["phase"] == "stance" and length_rate > 0.0
                        and length >= self.rest_length)
             if state["phase_time"] >= self.min_stance_time and (
@@ -587,7 +587,7 @@ class RaibertHopper(KangarooController):
             if self.touchdown_speed_matching or self.touchdown_descent_matching:
                 # Touchdown velocity matching: in the last matching_window s the foot target moves backwards and up
                 # relative to the COM so that the foot meets the floor with (1 - matching) of the COM's velocity,
-                # not all of it: each landing was an inelastic impact along the leg (the legs carry 4 kg of rotor
+                # not all of it: each landing was an inelastic impact along the leg (the legs carry 2.5-4 kg of rotor
                 # inertia per wire) that took ~0.18 m/s of forward speed (tools/hop_search/README.md).
                 tau_left = min(t_left, self.matching_window)
                 vz_td = vz - self.gravity * t_left  # COM vertical velocity at touchdown (< 0)
