@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 export MUJOCO_GL ?= egl
 
-.PHONY: setup demo test test-lowest bench
+.PHONY: setup demo test test-lowest lowest-setup bench
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -26,17 +26,25 @@ test: setup
 	$(BIN)/python -m pytest
 
 # The envs at the low end of their gymnasium range (1.2.2, the release Ray RLlib pins): a second venv with the same
-# constraints but that gymnasium, and the tests of the envs, wrappers, controllers and harness.
+# constraints but that gymnasium and every extra (rllib, examples, video: the proof that they install together),
+# and the tests of the envs, wrappers, controllers and harness, the examples' smoke runs and RLlib's training.
+# The install is a stamp file, so .ci/run can build it while `make test` runs (`make lowest-setup`).
 LOWEST := .venv-lowest
-test-lowest:
+LOWEST_EXTRAS := dev,train,rllib,examples,video
+lowest-setup: $(LOWEST)/.installed
+
+$(LOWEST)/.installed: pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(LOWEST)
 	grep -v '^gymnasium==' constraints.txt > $(LOWEST)/constraints.txt
 	echo 'gymnasium==1.2.2' >> $(LOWEST)/constraints.txt
-	$(LOWEST)/bin/python -m pip install -q -c $(LOWEST)/constraints.txt -e ".[dev,train]"
+	$(LOWEST)/bin/python -m pip install -q -c $(LOWEST)/constraints.txt -e ".[$(LOWEST_EXTRAS)]"
 	$(LOWEST)/bin/python -c "import gymnasium; assert gymnasium.__version__ == '1.2.2', gymnasium.__version__"
+	touch $@
+
+test-lowest: $(LOWEST)/.installed
 	$(LOWEST)/bin/python -m pytest tests/test_envs.py tests/test_versions.py tests/test_env_state.py \
 		tests/test_make_env.py tests/test_randomization.py tests/test_v1_tasks.py tests/test_controllers.py \
-		tests/test_fuzz.py tests/test_evaluate.py
+		tests/test_fuzz.py tests/test_evaluate.py tests/test_examples.py tests/test_rllib.py
 
 bench: setup
 	$(BIN)/python -m evaluation.benchmark_qp

@@ -7,7 +7,8 @@
 ``--policy`` (repeatable, or several after one flag) is a built-in controller name
 (``kangaroo_gym.controllers.CONTROLLERS``: raibert, hop-cycle, jump-paper, jump-max, jump-land, tailsit,
 tailsit-paper), ``random``
-(uniform actions), ``pretension`` (every wire at min_tension), or the path of a stable-baselines3 ``.zip``;
+(uniform actions), ``pretension`` (every wire at min_tension), ``rllib:CHECKPOINT`` (an RLlib checkpoint of
+``training.rllib``, or its run directory; needs the ``rllib`` extra), or the path of a stable-baselines3 ``.zip``;
 its VecNormalize statistics are loaded when a file ``vecnormalize.pkl`` or ``<name>_vecnormalize.pkl`` sits next
 to it (or given with ``--vecnormalize``), and a model trained through an ``env_wrapper`` (its run's ``config.yml``,
 e.g. the joint-torque action space) is evaluated inside the same wrapper. Episode ``k`` is reset with seed ``seed + k``, the same for every policy.
@@ -137,8 +138,13 @@ def wrap_for_model(env: gym.Env, model_path: str | Path) -> gym.Env:
     return env
 
 
+#: ``--policy rllib:PATH``: an RLlib checkpoint (or the run directory holding ``checkpoint/``) of ``training.rllib``.
+RLLIB_PREFIX = "rllib:"
+
+
 def _is_model(name: str) -> bool:
-    return name not in CONTROLLERS and name not in ("random", "pretension") and (
+    """An SB3 model file (not an RLlib checkpoint: those are named with ``rllib:``)."""
+    return name not in CONTROLLERS and name not in ("random", "pretension") and not name.startswith(RLLIB_PREFIX) and (
         name.endswith(".zip") or Path(name).exists())
 
 
@@ -150,10 +156,14 @@ def load_policy(name: str, env: gym.Env, seed: int = 0, vecnormalize: str | None
         return RandomPolicy(env, seed)
     if name == "pretension":
         return PretensionPolicy(env)
+    if name.startswith(RLLIB_PREFIX):  # an RLlib checkpoint (training/rllib.py): needs the rllib extra
+        from training.rllib import RLlibPolicy
+
+        return RLlibPolicy(name[len(RLLIB_PREFIX):], env)
     if _is_model(name):
         return SB3Policy(name, env, vecnormalize)
     raise ValueError(f"unknown policy {name!r}: a controller ({', '.join(CONTROLLERS)}), 'random', "
-                     "'pretension' or an SB3 .zip path")
+                     "'pretension', an SB3 .zip path or rllib:CHECKPOINT")
 
 
 # -- episodes -------------------------------------------------------------------------------------------------------
@@ -252,7 +262,12 @@ def policy_label(name: str, taken: list[str] = ()) -> str:
     of its path without ``.zip`` and a generic ``final_model`` (``results/ppo/KangarooHop-v0/best/final_model.zip``
     -> ``ppo/KangarooHop-v0/best``), with ``#2``, ``#3`` ... when the same label is already taken."""
     label = name
-    if name.endswith(".zip"):
+    if name.startswith(RLLIB_PREFIX):  # rllib:runs/rllib/<run>/checkpoint -> rllib:<run>
+        parts = Path(name[len(RLLIB_PREFIX):]).parts
+        if parts and parts[-1] == "checkpoint" and len(parts) > 1:
+            parts = parts[:-1]
+        label = RLLIB_PREFIX + "/".join(parts[-1:])
+    elif name.endswith(".zip"):
         parts = Path(name).with_suffix("").parts
         if parts[-1] == "final_model" and len(parts) > 1:
             parts = parts[:-1]
@@ -361,7 +376,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--env", required=True, help="env id, e.g. kangaroo_gym/KangarooHop-v0")
     parser.add_argument("--policy", action="extend", nargs="+", required=True,
-                        help="controller name, 'random', 'pretension' or an SB3 .zip (repeatable)")
+                        help="controller name, 'random', 'pretension', an SB3 .zip or rllib:CHECKPOINT (repeatable)")
     parser.add_argument("--episodes", type=int, default=10)
     parser.add_argument("--seed", type=int, default=0, help="episode k uses seed + k")
     parser.add_argument("--target-speed", type=float, default=None, help="Hop: target speed (m/s) of every episode")
