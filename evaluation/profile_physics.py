@@ -143,6 +143,37 @@ def replay(model: mujoco.MjModel, frame_skip: int, states, ctrls, data: mujoco.M
     return total / (len(states) * frame_skip)
 
 
+def alternated(cases: dict[str, tuple[tuple, bool]], rounds: int) -> dict[str, float]:
+    """Seconds per mj_step of each case ``name: ((model, frame_skip, states, ctrls), sensors_every_step)``, the
+    cases taking turns control step by control step (in a rotating order) rather than replay by replay: on a shared
+    host the speed drifts within seconds, and only turns this fine give every case the same conditions."""
+    data = {name: mujoco.MjData(rec[0]) for name, (rec, _) in cases.items()}
+    total = dict.fromkeys(cases, 0.0)
+    count = dict.fromkeys(cases, 0)
+    names = list(cases)
+    off = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+    longest = max(len(rec[2]) for rec, _ in cases.values())
+    for r in range(rounds):
+        for k in range(longest):
+            for i in range(len(names)):
+                name = names[(i + k + r) % len(names)]
+                (model, frame_skip, states, ctrls), every = cases[name]
+                d = data[name]
+                state = states[k % len(states)]
+                mujoco.mj_setState(model, d, state, _STATE)
+                d.ctrl[:] = ctrls[k % len(states)]
+                opt = model.opt
+                flags = opt.disableflags
+                t0 = time.perf_counter()
+                opt.disableflags = flags if every else flags | off
+                mujoco.mj_step(model, d, frame_skip - 1)
+                opt.disableflags = flags
+                mujoco.mj_step(model, d)
+                total[name] += time.perf_counter() - t0
+                count[name] += frame_skip
+    return {name: total[name] / count[name] for name in names}
+
+
 def stages(model, frame_skip, states, ctrls) -> dict[str, float]:
     """Microseconds per mj_step in each of MuJoCo's timed stages, the tendons apart, and the total."""
     data = mujoco.MjData(model)
@@ -253,13 +284,10 @@ def main(argv=None) -> dict:
             if mujoco.mj_stateSize(old, _STATE) != mujoco.mj_stateSize(model, _STATE) or old.nu != model.nu:
                 raise SystemExit(f"--before {args.before}: {MODEL_FILES[env_id]} has another state layout")
             cases[f"{env_id} before"] = ((old, frame_skip, states, ctrls), True)
-    timing = {name: [] for name in cases}
-    for _ in range(args.rounds):
-        for name, (rec, every) in cases.items():
-            timing[name].append(replay(*rec, sensors_every_step=every))
-    hopper = statistics.median(timing[REFERENCE_ID])
-    results["mj_step_us"] = {name: 1e6 * statistics.median(t) for name, t in timing.items()}
-    results["over_hopper_v5"] = {name: statistics.median(t) / hopper for name, t in timing.items()}
+    timing = alternated(cases, args.rounds)
+    hopper = timing[REFERENCE_ID]
+    results["mj_step_us"] = {name: 1e6 * t for name, t in timing.items()}
+    results["over_hopper_v5"] = {name: t / hopper for name, t in timing.items()}
     if args.json:
         print(json.dumps(results, indent=1))
         return results
@@ -275,7 +303,7 @@ def main(argv=None) -> dict:
         for name, r in results[env_id]["options"].items():
             print(f"{name:26s} {r['us_per_mj_step']:10.1f} {r['ratio']:6.2f} {r['max_dqpos']:21.2e} "
                   f"{r['steps_past_stop']:11d} {r['steps_deep_contact']:8d}")
-    print(f"\nmj_step (median of {args.rounds} interleaved rounds, same run):")
+    print(f"\nmj_step ({args.rounds} rounds, the cases taking turns control step by control step, same run):")
     for name, us in results["mj_step_us"].items():
         rec = recorded[name.removesuffix(" before")]
         print(f"  {name:40s} {us:6.1f} us  ({results['over_hopper_v5'][name]:.2f} x Hopper-v5; nv {rec[0].nv}, "
