@@ -718,55 +718,45 @@ class KangarooEnv(gym.Env):
     def _simulate(self) -> None:
         """frame_skip physics steps; on -v1 with each wire's largest delivered tension over them."""
         m, d, n = self.model, self.data, self.frame_skip
-        if self._cable:
+        cable = self._cable
+        if cable:
             # A snap-taut wire's tension peaks within a few physics steps: the overload check needs every one.
-            step, minimum = mujoco.mj_step, np.minimum
             passive, low = self._spool_passive, self._spool_force_low
             low.fill(0.0)
-            track_contact = self._track_substep_contact_peak
+        if self._track_substep_contact_peak:  # TailSit: every physics step's contact force, sensors on throughout
             sensordata, weight = self._sensordata, self._touch_weight
-            if track_contact:
-                total = 0.0
-                for _ in range(n):
-                    step(m, d)
-                    minimum(low, passive, out=low)
-                    total += sensordata @ weight
-                # -v1: the control step's contact force is the mean over its physics steps, what a force sensor
-                # read at the control rate (with its anti-alias filter) reports. On the hard -v1 floor a light
-                # link that taps it peaks for one 0.5 ms step at several hundred N with 0.1-0.3 N s: that peak
-                # measures the contact's time constant, not how hard the robot sat (-v0: the per-step maximum).
-                self.step_contact_peak = float(total) / n
-            else:
-                opt = m.opt
-                flags = opt.disableflags
-                opt.disableflags = flags | _SENSORS_OFF
-                try:
-                    for _ in range(n - 1):
-                        step(m, d)
-                        minimum(low, passive, out=low)
-                finally:
-                    opt.disableflags = flags
-                step(m, d)
-                minimum(low, passive, out=low)
-        elif self._track_substep_contact_peak:
-            sensordata, weight = self._sensordata, self._touch_weight
-            peak = 0.0
+            total = peak = 0.0
             for _ in range(n):
                 mujoco.mj_step(m, d)
                 force = sensordata @ weight
+                total += force
                 if force > peak:
                     peak = force
-            self.step_contact_peak = float(peak)
-        else:
-            opt = m.opt
-            flags = opt.disableflags
-            if n > 1:
-                opt.disableflags = flags | _SENSORS_OFF
-                try:
-                    mujoco.mj_step(m, d, n - 1)
-                finally:
-                    opt.disableflags = flags
-            mujoco.mj_step(m, d)
+                if cable:
+                    np.minimum(low, passive, out=low)
+            # -v1: the control step's contact force is the mean over its physics steps, what a force sensor read at
+            # the control rate (with its anti-alias filter) reports. On the hard -v1 floor a light link that taps it
+            # peaks for one 0.5 ms step at several hundred N with 0.1-0.3 N s: that peak measures the contact's time
+            # constant, not how hard the robot sat (-v0: the per-step maximum).
+            self.step_contact_peak = float(total) / n if cable else float(peak)
+            return
+        # Sensors off on every physics step but the last, whose readings are the ones observed (_SENSORS_OFF).
+        opt = m.opt
+        flags = opt.disableflags
+        opt.disableflags = flags | _SENSORS_OFF
+        try:
+            if cable:
+                step, minimum = mujoco.mj_step, np.minimum
+                for _ in range(n - 1):
+                    step(m, d)
+                    minimum(low, passive, out=low)
+            elif n > 1:
+                mujoco.mj_step(m, d, n - 1)
+        finally:
+            opt.disableflags = flags
+        mujoco.mj_step(m, d)
+        if cable:
+            np.minimum(low, passive, out=low)
 
     def _read_sensors(self) -> None:
         """Read the robot's sensors and the state the tasks need from MjData (see the module docstring: timing)."""
