@@ -125,22 +125,27 @@ def replay(model: mujoco.MjModel, frame_skip: int, states, ctrls, data: mujoco.M
     off but on the last physics step (``sensors_every_step``: on every step, as the env stepped before issue 25);
     ``after(data, k)`` (untimed) sees the data after control step k."""
     data = data or mujoco.MjData(model)
-    ctrl, step, opt = data.ctrl, mujoco.mj_step, model.opt
-    flags = opt.disableflags
-    quiet = flags if sensors_every_step else flags | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
     total = 0.0
     for k, state in enumerate(states):
-        mujoco.mj_setState(model, data, state, _STATE)
-        ctrl[:] = ctrls[k]
-        t0 = time.perf_counter()
-        opt.disableflags = quiet
-        step(model, data, frame_skip - 1)
-        opt.disableflags = flags
-        step(model, data)
-        total += time.perf_counter() - t0
+        total += _control_step(model, data, frame_skip, state, ctrls[k], sensors_every_step)
         if after is not None:
             after(data, k)
     return total / (len(states) * frame_skip)
+
+
+def _control_step(model: mujoco.MjModel, data: mujoco.MjData, frame_skip: int, state: np.ndarray, ctrl: np.ndarray,
+                  sensors_every_step: bool) -> float:
+    """Seconds of one control step from ``state`` with ``ctrl``, stepped as ``replay`` describes (untimed set-up)."""
+    mujoco.mj_setState(model, data, state, _STATE)
+    data.ctrl[:] = ctrl
+    opt = model.opt
+    flags = opt.disableflags
+    t0 = time.perf_counter()
+    opt.disableflags = flags if sensors_every_step else flags | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
+    mujoco.mj_step(model, data, frame_skip - 1)
+    opt.disableflags = flags
+    mujoco.mj_step(model, data)
+    return time.perf_counter() - t0
 
 
 def alternated(cases: dict[str, tuple[tuple, bool]], rounds: int) -> dict[str, float]:
@@ -151,25 +156,14 @@ def alternated(cases: dict[str, tuple[tuple, bool]], rounds: int) -> dict[str, f
     total = dict.fromkeys(cases, 0.0)
     count = dict.fromkeys(cases, 0)
     names = list(cases)
-    off = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
     longest = max(len(rec[2]) for rec, _ in cases.values())
     for r in range(rounds):
         for k in range(longest):
             for i in range(len(names)):
                 name = names[(i + k + r) % len(names)]
                 (model, frame_skip, states, ctrls), every = cases[name]
-                d = data[name]
-                state = states[k % len(states)]
-                mujoco.mj_setState(model, d, state, _STATE)
-                d.ctrl[:] = ctrls[k % len(states)]
-                opt = model.opt
-                flags = opt.disableflags
-                t0 = time.perf_counter()
-                opt.disableflags = flags if every else flags | off
-                mujoco.mj_step(model, d, frame_skip - 1)
-                opt.disableflags = flags
-                mujoco.mj_step(model, d)
-                total[name] += time.perf_counter() - t0
+                j = k % len(states)
+                total[name] += _control_step(model, data[name], frame_skip, states[j], ctrls[j], every)
                 count[name] += frame_skip
     return {name: total[name] / count[name] for name in names}
 
