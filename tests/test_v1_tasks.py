@@ -175,3 +175,74 @@ def test_jump_lift_shaping_is_potential_based_and_rewards_a_push_up():
     assert info["is_success"] and jump > 3.0 and abs(lift) < 0.1 * jump
     # -v0 keeps its terms
     assert "lift" not in gym.make("kangaroo_gym/KangarooJump-v0").unwrapped._reward_names
+
+
+
+def _tailsit_episode(env, policy: str = "tailsit", seed: int = 0):
+    """One TailSit episode of the scripted sit ("tailsit") or of action 0 ("zero"): (each reward term's sum, the
+    last info, the tail clearance at the start and at the end, terminated)."""
+    from kangaroo_gym.controllers import make_controller
+
+    base = env.unwrapped
+    controller = make_controller(policy, env) if policy != "zero" else None
+    obs, _ = env.reset(seed=seed)
+    start = base.tail_clearance()
+    state, totals = None, dict.fromkeys(base._reward_names, 0.0)
+    while True:
+        action = np.zeros(10, np.float32)
+        if controller is not None:
+            action, state = controller.predict(obs, state)
+        obs, _, terminated, truncated, info = env.step(action)
+        for name in totals:
+            totals[name] += info[f"reward_{name}"]
+        if terminated or truncated:
+            return totals, info, start, base.tail_clearance(), terminated
+
+
+def test_tailsit_v1_pays_sitting_after_a_hard_contact_shrunk_by_the_excess():
+    """-v1 has no cliff: with a bound below one body weight every step passes it, yet the scripted sit still earns
+    support and still, scaled by 1 / (1 + E)^2 with E the running peak's excess in body weights (-v0: nothing)."""
+    bound = 150.0  # N, below the standing robot's 181.5 N
+    env = gym.make("kangaroo_gym/KangarooTailSit-v1", max_contact_force=bound)
+    totals, info, *_ = _tailsit_episode(env)
+    assert totals["support"] > 50.0 and totals["still"] > 50.0 and not info["is_success"]
+    base = env.unwrapped
+    excess = (info["peak_contact_force"] - bound) / base.body_weight
+    nominal = _tailsit_episode(gym.make("kangaroo_gym/KangarooTailSit-v1"))[0]
+    assert totals["support"] < nominal["support"] / (1.0 + 0.5 * excess) ** 2  # shrunk, by at least the end's excess
+    v0 = gym.make("kangaroo_gym/KangarooTailSit-v0", max_contact_force=bound)
+    totals, info, *_ = _tailsit_episode(v0)
+    assert totals["support"] == 0.0 and totals["still"] == 0.0  # -v0: the gate
+
+
+def test_tailsit_v1_approach_is_potential_based_on_the_tail_clearance():
+    """`approach` = gamma Phi(s') - Phi(s), Phi = 20 (0.25 m - clearance): with gamma = 1 an episode's sum is
+    Phi(end) - Phi(start) (Phi = 0 at a fall); the scripted sit brings the tail from 0.23 m to the floor."""
+    env = gym.make("kangaroo_gym/KangarooTailSit-v1", approach_discount=1.0)
+    totals, info, start, end, terminated = _tailsit_episode(env)
+    assert 0.2 < start < 0.25 and end < 0.005 and not terminated
+    assert totals["approach"] == pytest.approx(20.0 * (start - max(end, -1.0)), abs=1e-9)
+    totals, info, start, end, terminated = _tailsit_episode(env, "zero")  # action 0 falls: Phi ends at 0
+    assert terminated and totals["approach"] == pytest.approx(-20.0 * (0.25 - start), abs=1e-9)
+
+
+def test_tailsit_v1_fresh_policy_returns_vary_with_what_it_does():
+    """A fresh policy's signal: action 0 (falls in 0.4 s), gentle noise and rough noise earn distinct returns,
+    rough noise less than gentle (the impact, action-rate and overload costs), and the scripted sit far more."""
+    env = gym.make("kangaroo_gym/KangarooTailSit-v1")
+    rng = np.random.default_rng(0)
+
+    def episode_return(std, seed):
+        env.reset(seed=seed)
+        total = 0.0
+        while True:
+            action = np.clip(rng.normal(0.0, std, 10), -1, 1).astype(np.float32) if std else np.zeros(10, np.float32)
+            _, reward, terminated, truncated, _ = env.step(action)
+            total += reward
+            if terminated or truncated:
+                return total
+
+    returns = {std: np.mean([episode_return(std, seed) for seed in range(4)]) for std in (0.0, 0.1, 0.6)}
+    assert returns[0.1] > returns[0.6] + 5.0 and abs(returns[0.1] - returns[0.0]) > 0.5
+    totals, *_ = _tailsit_episode(env)
+    assert sum(totals.values()) > 10 * returns[0.0] > 0

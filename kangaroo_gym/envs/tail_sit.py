@@ -45,7 +45,7 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
     by name through `env.unwrapped.obs_index(name)` / `observation_layout`.
 
     ## Rewards
-    `reward = support + still + approach + impact + overforce + healthy + ctrl + action_rate + overload` (-v0:
+    `reward = support + still + approach + impact + healthy + ctrl + action_rate + overload` (-v0:
     `support + still + impact + healthy + ctrl`), each returned signed in `info` as `reward_<term>`:
     - `support = support_reward_weight * (feet on the floor / 2) * min(tail_load_fraction / tail_load_target, 1)`:
       grows with the weight the tail carries while the feet stay down;
@@ -53,17 +53,17 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
     - -v0: both are paid only while `peak_contact_force` since reset is at most `max_contact_force` (while success
       is still possible): a hard sit earns no support for the rest of the episode. (Without this PPO learnt to drop
       onto the tail at 3.6 body weights and hold the sit, for more return than the soft scripted sit that
-      succeeds: docs/training.md.) -v1 pays them always and charges the bound through `overforce` instead: a fresh
-      policy's exploration passes 400 N within the first 0-37 control steps of nearly every episode (PPO's initial
-      std 0.6, seeds 0-9), after which the -v0 gate left it no signal for sitting at all;
+      succeeds: docs/training.md.) -v1 scales both by `1 / (1 + E)^2` instead, `E = max(0, peak_contact_force -
+      max_contact_force) / (m g)` (the running peak's excess over the bound in body weights): a fresh policy's
+      exploration passes 400 N within the first 0-37 control steps of nearly every episode (PPO's initial std 0.6,
+      seeds 0-9), after which the -v0 gate left it no signal for sitting at all. A hard sit (3.6 body weights,
+      E = 1.4) keeps 17 % of the pay, less than a soft sit earns even if it takes twice as long; a cost instead of
+      the factor (tried: 100 per body weight of E) made PPO's episodes end in a fall within 0.2 s, which avoids it;
     - `approach = gamma * Phi(s') - Phi(s)` (-v1), potential-based shaping (Ng, Harada and Russell 1999) with
       `Phi = approach_reward_weight * (c_ref - min(c, c_ref))`, `c` the tail's clearance (lowest point of its links
       above the floor, m), `c_ref` 0.25 m (the home posture holds the tail 0.23 m up), `gamma = approach_discount`;
       `Phi = 0` on the falling step. It pays the way down to the floor (0.23 m of it), which nothing else does before
       the tail touches, and leaves the best policy unchanged for a learner whose discount is `approach_discount`;
-    - `overforce = -overforce_cost_weight * (E_t - E_{t-1})`, `E = max(0, peak_contact_force -
-      max_contact_force) / (m g)` (-v1): the episode pays, once, for how far its hardest contact passed the bound
-      success allows, in body weights (an increase of the running peak costs; holding it costs nothing more);
     - `impact = -impact_cost_weight * (max(0, F_peak - soft_contact_force) / (m g))^2`, F_peak the total ground
       contact force (feet + tail touch sensors) of this control step (-v1: its mean, -v0: its largest): standing and a
       soft settle (up to 1.5 body weights by default) cost nothing, a hard landing a lot (3.7 body weights: 1.2);
@@ -112,7 +112,6 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
     | `still_speed_scale`      | float | 0.1         | speed scale of `still` (m/s)                         |
     | `approach_reward_weight` | float | 20.0        | weight of the `approach` potential per metre of clearance (-v1) |
     | `approach_discount`      | float | 0.99        | the shaping's gamma: the learner's discount (SB3's default, training/hyperparams) |
-    | `overforce_cost_weight`  | float | 100.0       | weight of `overforce` per body weight past `max_contact_force` (-v1; a hard sit at 3.6 body weights pays 140, more than sitting sooner gains) |
     | `impact_cost_weight`     | float | 0.25        | weight of `impact`                                   |
     | `soft_contact_force`     | float | 270.0       | total contact force (N) below which `impact` is 0 (1.5 body weights) |
     | `healthy_reward`         | float | 0.5         | reward per step without a fall (larger than the costs random tensions incur, so that falling early never pays) |
@@ -132,20 +131,20 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
       `KangarooHopEnv`); reward terms `action_rate` and `overload`; success needs no overload; the contact force
       of a control step is the mean over its physics steps (was: their maximum); the episode starts after 0.1 s of
       settling. Learnability (success unchanged): `support` and `still` no longer stop at the first contact over
-      `max_contact_force`, which `overforce` charges instead; `approach` shapes the way down to the tail.
+      `max_contact_force` but shrink with how far the running peak passed it; `approach` shapes the way down to
+      the tail.
     - v0: initial release (kangaroo_gym 0.1). Before the release `support` and `still` were made conditional on
       a soft sit (peak contact force within `max_contact_force`).
     """
 
     _reward_names_by_version = {"v0": ("support", "still", "impact", "healthy", "ctrl"),
-                                "v1": ("support", "still", "approach", "impact", "overforce", "healthy", "ctrl",
-                                       "action_rate", "overload")}
+                                "v1": ("support", "still", "approach", "impact", "healthy", "ctrl", "action_rate",
+                                       "overload")}
     _track_substep_contact_peak = True
 
     def __init__(self, *, support_reward_weight: float = 1.0, tail_load_target: float = 0.3,
                  still_reward_weight: float = 1.0, still_speed_scale: float = 0.1,
-                 approach_reward_weight: float = 20.0, approach_discount: float = 0.99,
-                 overforce_cost_weight: float = 100.0, impact_cost_weight: float = 0.25,
+                 approach_reward_weight: float = 20.0, approach_discount: float = 0.99, impact_cost_weight: float = 0.25,
                  soft_contact_force: float = 270.0, healthy_reward: float = 0.5, ctrl_cost_weight: float = 0.01,
                  min_tail_load_fraction: float = 0.2, still_speed: float = 0.05, hold_time: float = 1.0,
                  max_contact_force: float = 400.0, settle_time: float | None = None,
@@ -154,8 +153,7 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
         utils.EzPickle.__init__(self, support_reward_weight=support_reward_weight, tail_load_target=tail_load_target,
                                 still_reward_weight=still_reward_weight, still_speed_scale=still_speed_scale,
                                 approach_reward_weight=approach_reward_weight, approach_discount=approach_discount,
-                                overforce_cost_weight=overforce_cost_weight, impact_cost_weight=impact_cost_weight,
-                                soft_contact_force=soft_contact_force,
+                                impact_cost_weight=impact_cost_weight, soft_contact_force=soft_contact_force,
                                 healthy_reward=healthy_reward,
                                 ctrl_cost_weight=ctrl_cost_weight, min_tail_load_fraction=min_tail_load_fraction,
                                 still_speed=still_speed, hold_time=hold_time, max_contact_force=max_contact_force,
@@ -168,7 +166,6 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
         self._still_speed_scale = checks.number("still_speed_scale", still_speed_scale, 0.0, lo_open=True)  # m/s
         self._approach_reward_weight = checks.number("approach_reward_weight", approach_reward_weight, 0.0)  # 1/m
         self._approach_discount = checks.number("approach_discount", approach_discount, 0.0, 1.0)
-        self._overforce_cost_weight = checks.number("overforce_cost_weight", overforce_cost_weight, 0.0)
         self._impact_cost_weight = checks.number("impact_cost_weight", impact_cost_weight, 0.0)
         self._soft_contact_force = checks.number("soft_contact_force", soft_contact_force, 0.0, lo_open=True)  # N
         self._healthy_reward = checks.number("healthy_reward", healthy_reward)
@@ -213,7 +210,6 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
     def _task_step(self, com_x_before: float) -> tuple[dict[str, float], bool]:
         weight = self.body_weight
         peak = self.step_contact_peak
-        peak_before = self.peak_contact_force
         if peak > self.peak_contact_force:
             self.peak_contact_force = peak
         fraction = self.tail_force / weight
@@ -230,25 +226,21 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
         else:
             self.hold_elapsed = 0.0
         excess = max(0.0, peak - self._soft_contact_force) / weight
-        v0 = self.version == "v0"
-        # -v0: support and still stop for good at the first contact over the bound; -v1 charges it (overforce).
-        paid = self.peak_contact_force <= self._max_contact_force if v0 else True
+        if self.version == "v0":  # support and still stop for good at the first contact over the bound
+            paid = 1.0 if self.peak_contact_force <= self._max_contact_force else 0.0
+        else:  # they shrink with how far the running peak passed it (in body weights)
+            over = max(0.0, self.peak_contact_force - self._max_contact_force) / weight
+            paid = 1.0 / ((1.0 + over) * (1.0 + over))
         terms = {
-            "support": (self._support_reward_weight * 0.5 * feet * min(fraction / self._tail_load_target, 1.0)
-                        if paid else 0.0),
-            "still": (self._still_reward_weight * math.exp(-(speed / self._still_speed_scale) ** 2)
-                      if three_point and paid else 0.0),
+            "support": paid * self._support_reward_weight * 0.5 * feet * min(fraction / self._tail_load_target, 1.0),
+            "still": (paid * self._still_reward_weight * math.exp(-(speed / self._still_speed_scale) ** 2)
+                      if three_point else 0.0),
         }
-        if not v0:
+        if self.version != "v0":
             phi = 0.0 if fallen else self._approach_phi()
             terms["approach"] = self._approach_discount * phi - self._approach_potential
             self._approach_potential = phi
         terms["impact"] = -self._impact_cost_weight * excess * excess
-        if not v0:
-            bound = self._max_contact_force
-            over_now = max(0.0, self.peak_contact_force - bound)
-            over_before = max(0.0, peak_before - bound)
-            terms["overforce"] = -self._overforce_cost_weight * (over_now - over_before) / weight
         terms["healthy"] = 0.0 if fallen else self._healthy_reward
         terms["ctrl"] = -self._ctrl_cost_weight * self._ctrl_cost()
         return self._v1_costs(terms), fallen
