@@ -31,8 +31,10 @@ state (Gaussian, random generator, the iteration's candidates and their scores s
 to ``--out`` (atomically), so ``--resume`` continues an interrupted run where it stopped: finished iterations and
 scored candidates are not repeated; ``--iterations`` may be raised on resume to search further. When the last
 iteration is done, the Gaussian's final mean is scored too. ``"params"`` in ``--out`` are the Gaussian's mean (the
-final mean once complete) as the controller's keyword arguments, to paste into a preset
-(``kangaroo_gym/controllers/raibert.py``, ``PRESETS``); ``"best_params"`` the best-scoring single candidate. The
+final mean once complete) as the controller's keyword arguments: ``RaibertHopper(env, **params)``, or as a gain set,
+``RaibertGains.load(out, base=PRESETS["v1"])`` (the searched values over a preset; ``RaibertHopper(env, gains=...)``),
+which is how a shipped preset (``kangaroo_gym/controllers/raibert.py``, ``PRESETS``) is made;
+``"best_params"`` the best-scoring single candidate. The
 mean, not the best candidate, is the result: the best of a few hundred noisy scores on a few seeds is mostly
 luck (the -v1 search: its best candidate succeeded on 5/10 held-out seeds at 1.0 m/s, its final mean on 10/10,
 docs/baseline.md). Bad input (unknown argument or env, an empty or inverted

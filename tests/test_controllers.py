@@ -199,17 +199,17 @@ def test_raibert_speed_integral_uses_the_lift_off_or_the_hop_mean_speed(envs, ho
     assert state["hop_distance"] == 0.0 and state["hop_start"] == pytest.approx(0.4 + c.dt)  # the next hop's mean
 
 
-def test_raibert_cone_priority_keeps_the_support_when_the_wires_cannot_give_the_stance_force(envs):
+def test_raibert_cone_metric_keeps_the_support_when_the_wires_cannot_give_the_stance_force(envs):
     """A stance that asks for more than the wires give (a hand-made nose-down pitch rate: a large pitch servo
-    moment): ``force_priority="cone"`` gives the axial force and no contact moment exactly and gives up force across
-    the leg; the plain least squares (None) misses the axial force by > 10 N, and ``"pitch"`` drops it entirely (the
-    cliff of tools/hop_search/README.md round 6). A stance the wires can give gets the same tensions either way."""
+    moment): the stance's fallback with the cone metric gives the axial force and no contact moment exactly and gives
+    up force across the leg; the plain least squares misses the axial force by > 10 N. A stance the wires can give
+    gets the QP's exact tensions, as without the metric."""
     env = envs["kangaroo_gym/KangarooHop-v1"]
     ground = _obs(env, foot_contact=[90.0, 90.0])
 
-    def stance(priority, pitch_rate):
+    def stance(pitch_rate):
         # preset=None: the law with the -v0 gains (the -v1 preset caps the stance tensions differently)
-        c = RaibertHopper(env, preset=None, launch_time=0.0, force_priority=priority, liftoff_extending=False,
+        c = RaibertHopper(env, preset=None, launch_time=0.0, liftoff_extending=False,
                           liftoff_at_rest_length=False, cone_weights=(3.0, 1.0, 10.0))
         obs = ground.copy()
         obs[env.unwrapped.obs_index("torso_pitch_rate")] = pitch_rate
@@ -223,22 +223,25 @@ def test_raibert_cone_priority_keeps_the_support_when_the_wires_cannot_give_the_
         e = leg / np.linalg.norm(leg)
         e_perp = np.array([e[2], 0.0, -e[0]])
         M = unit._cone_metric(kin.point_jacobian(0, points[0]), e, e_perp)  # left leg: (along, across, moment)
-        produced = -kin.leg_moment_arm_matrix(0).T @ state["tensions"][:4]
-        error = M @ (produced - state["torques"][:3])
-        assert np.all(state["tensions"] >= c.env_min_tension - 1e-9) and np.all(state["tensions"] <= 450.0 + 1e-9)
-        return state, error
 
-    for priority in (None, "pitch"):  # within the wires: the QP's exact answer whatever the priority
-        np.testing.assert_array_equal(stance(priority, 0.0)[0]["tensions"], stance("cone", 0.0)[0]["tensions"])
-    cone, error = stance("cone", -3.0)
+        def error(tensions):
+            return M @ (-kin.leg_moment_arm_matrix(0).T @ tensions[:4] - state["torques"][:3])
+
+        plain, _ = c.leg_tensions(state["torques"])  # the least squares without the metric, at the same posture
+        assert np.all(state["tensions"] >= c.env_min_tension - 1e-9) and np.all(state["tensions"] <= 450.0 + 1e-9)
+        return state, error(state["tensions"]), plain, error(plain)
+
+    state, _, plain, _ = stance(0.0)  # within the wires: the QP's exact answer whatever the metric
+    assert state["qp_feasible"]
+    np.testing.assert_array_equal(state["tensions"][:8], plain)
+    cone, error, _, plain_error = stance(-3.0)
     assert not cone["qp_feasible"]
     assert abs(error[0]) < 1.0 and abs(error[2]) < 0.5 and error[1] < -10.0  # support kept, pitch servo given up
-    assert abs(stance(None, -3.0)[1][0]) > 10.0
-    assert stance("pitch", -3.0)[0]["axial"] == 0.0
-    with pytest.raises(ValueError, match="'cone'"):
-        RaibertHopper(env, force_priority="cones")
+    assert abs(plain_error[0]) > 10.0
     with pytest.raises(ValueError, match="cone_weights"):
         RaibertHopper(env, cone_weights=(1.0, 0.0, 1.0))
+    with pytest.raises(TypeError, match="force_priority"):  # one stance fallback: the options are gone
+        RaibertHopper(env, force_priority="pitch")
 
 
 def test_cycle_hopper_phases(envs):

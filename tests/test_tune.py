@@ -15,7 +15,7 @@ import kangaroo_gym.envs  # noqa: F401  (registers the ids)
 from evaluation import tune as tune_mod
 from evaluation.tune import TuneError, cross_entropy, main, parse_seeds, tune
 from kangaroo_gym.controllers import RaibertHopper
-from kangaroo_gym.controllers.raibert import PRESETS
+from kangaroo_gym.controllers.raibert import PRESETS, RaibertGains
 
 ENV = "kangaroo_gym/KangarooHop-v1"
 
@@ -44,9 +44,14 @@ def test_tiny_search_writes_params_within_the_box(tmp_path):
     limit, start = params["swing_torque_limit"], RaibertHopper.defaults("v1")["swing_torque_limit"]
     assert 4.0 <= limit[2] <= 8.0 and list(limit[:2]) == list(start[:2])  # one element, the others kept
     assert set(params) == {"stance_time", "swing_kp", "min_tension", "swing_torque_limit"}
-    # The written params build the controller.
+    # The written params build the controller, as keyword arguments or as a preset read from the file.
     env = gym.make(ENV)
     RaibertHopper(env, **params)
+    gains = RaibertGains.load(out, base=PRESETS["v1"])
+    assert gains.stance_time == params["stance_time"] and gains.swing_kp == tuple(params["swing_kp"])
+    assert gains.launch_force == PRESETS["v1"].launch_force  # not searched: the base preset's
+    c = RaibertHopper(env, gains=gains)
+    assert c.gains == gains and c.preset is None and c.stance_time == params["stance_time"]
     env.close()
 
 
@@ -142,13 +147,15 @@ def test_parse_seeds():
 def test_every_default_box_names_a_controller_argument():
     names = set(RaibertHopper.parameter_names())
     assert {n.rstrip("*") for n in tune_mod.DEFAULT_SPACES["raibert"]} <= names
-    assert set(PRESETS["v1"]) <= names and PRESETS["v0"] == {}
+    assert set(PRESETS["v1"].as_dict()) == names and PRESETS["v0"] == RaibertGains()
+    with pytest.raises(TypeError, match="unknown RaibertHopper arguments"):
+        PRESETS["v1"].replace(stance_tim=0.1)
 
 
 def test_preset_follows_the_env_version():
     v0, v1 = gym.make("kangaroo_gym/KangarooHop-v0"), gym.make(ENV)
     assert RaibertHopper(v0).preset == "v0" and RaibertHopper(v1).preset == "v1"
-    for name, value in PRESETS["v1"].items():
+    for name, value in PRESETS["v1"].as_dict().items():
         got = getattr(RaibertHopper(v1), name, None)
         if isinstance(got, (int, float)) and not isinstance(value, (list, tuple)):
             assert got == pytest.approx(value)

@@ -24,6 +24,19 @@ from .. import robot
 from ..allocation import TensionAllocator
 from .kinematics import Kinematics, ObservationReader
 
+#: N, the leg-wire tension cap the controllers plan with by default: the paper's simulation cap, below the
+#: module's 500 N (what the QP may ask of a wire; the rotors' momentum can deliver more).
+PLANNING_MAX_TENSION = 450.0
+
+#: N m (hip, knee, ankle), the bound of the flight joint PD torques: within what the wires give in the swing
+#: postures, so that the tension QP stays feasible (beyond it the least-squares answer gives up the ankle first).
+SWING_TORQUE_LIMIT = (30.0, 30.0, 8.0)
+
+#: m, the arm of both tail wires at every tail joint (envs_assets/parts/tail.xml): the torso feels the reaction of
+#: the tail base joint's torque, ``TAIL_WIRE_ARM * (f_upper - f_lower)``, nose-up for the upper wire (measured in
+#: free fall: pulling the upper wire swings the tail up and pitches the torso nose-up).
+TAIL_WIRE_ARM = 0.035
+
 
 class KangarooController:
     """Base class: observation bookkeeping, own kinematics, the QP, and tension -> action.
@@ -36,7 +49,7 @@ class KangarooController:
 
     PHASES: tuple[str, ...] = ()
 
-    def __init__(self, env: gym.Env, max_tension: float = 450.0, min_tension: float | None = None):
+    def __init__(self, env: gym.Env, max_tension: float = PLANNING_MAX_TENSION, min_tension: float | None = None):
         base = env.unwrapped
         self._base_env = base
         self.variant = base.variant
@@ -152,6 +165,16 @@ class KangarooController:
             feasible &= result.feasible
         return out, bool(feasible)
 
+    def tail_tensions(self, moment: float, cocontraction: float) -> np.ndarray:
+        """Tail (upper, lower) tensions (N) for a pitch moment on the torso (N m, + = nose-up), the reaction of the
+        tail base joint's torque ``TAIL_WIRE_ARM * (upper - lower)``, on top of ``cocontraction`` N in both wires;
+        within the env's least tension and the QP's cap."""
+        difference = moment / TAIL_WIRE_ARM
+        upper = cocontraction + max(difference, 0.0)
+        lower = cocontraction + max(-difference, 0.0)
+        lo, hi = self.env_min_tension, self.max_tension
+        return np.array([min(max(upper, lo), hi), min(max(lower, lo), hi)])  # np.clip's answer, on floats
+
     def tension_to_action(self, tensions: np.ndarray) -> np.ndarray:
         """Commanded tensions (10,) N -> env action in [-1, 1]: the env's own mapping (``tension_to_action``, the
         same floats: tests/test_controllers.py), from the constants read at construction, in 8 numpy calls
@@ -163,3 +186,38 @@ class KangarooController:
         if self._live_sides is not None:
             action = np.where(np.where(up, *self._live_sides), action, 0.0)
         return np.minimum(np.maximum(action, -1.0), 1.0)
+
+
+def ground_force_metric(jacobian: np.ndarray, e: np.ndarray, e_perp: np.ndarray, weights) -> np.ndarray:
+    """Metric (3 x 3) of one leg's joint-torque error as the ground force it costs, for the tension QP's
+    least-squares fallback (``TensionAllocator.solve``): the error written in the basis of the torques of a unit
+    ground force along the leg (``e``), across it (``e_perp``) and of a unit moment at the contact (the torque
+    direction of neither), weighted by ``weights`` (N, N, N m). With it the fallback gives the nearest ground force
+    the wires can give, the heavily weighted components first.
+
+    The inverse of the basis [u, v, w] (u, v the two force torques, w their unit normal) is its reciprocal basis,
+    rows (v x w, w x u, u x v) / det, in floats; at a (nearly) singular posture (a straight leg: u, v parallel) the
+    pseudo-inverse."""
+    (j00, j01, j02), (j10, j11, j12), (j20, j21, j22) = jacobian.tolist()
+    e0, e1, e2 = e.tolist()
+    p0, p1, p2 = e_perp.tolist()
+    u = (-(j00 * e0 + j10 * e1 + j20 * e2), -(j01 * e0 + j11 * e1 + j21 * e2), -(j02 * e0 + j12 * e1 + j22 * e2))
+    v = (-(j00 * p0 + j10 * p1 + j20 * p2), -(j01 * p0 + j11 * p1 + j21 * p2), -(j02 * p0 + j12 * p1 + j22 * p2))
+    w = _cross(u, v)
+    size = math.sqrt(_dot(w, w))
+    if size <= 1e-6 * math.sqrt(_dot(u, u) * _dot(v, v)):
+        t_moment = np.array(w) / max(size, 1e-9)
+        basis = np.column_stack([u, v, t_moment])
+        return np.asarray(weights, float)[:, None] * np.linalg.pinv(basis)
+    w = (w[0] / size, w[1] / size, w[2] / size)
+    rows = (_cross(v, w), _cross(w, u), _cross(u, v))
+    det = _dot(u, rows[0])
+    return np.array([[weight * x / det for x in row] for weight, row in zip(weights, rows)])
+
+
+def _cross(u, v) -> tuple[float, float, float]:
+    return (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+
+
+def _dot(u, v) -> float:
+    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
