@@ -40,7 +40,7 @@ import gymnasium as gym
 import numpy as np
 
 from .. import robot
-from .base import KangarooController
+from .base import SWING_TORQUE_LIMIT, KangarooController
 from .posture import STANDING_POSTURE, balance_torques, cop_under_com, joint_pd, support_torques
 
 #: Parameters that ``speed_schedule`` may set.
@@ -136,7 +136,7 @@ class CycleHopper(KangarooController):
         self._has_target = "target_speed" in self.reader.layout
         self.speed_command_limit = float(speed_command_limit)
         self.latch_push_speed = bool(latch_push_speed)
-        self._swing_limit = np.tile([30.0, 30.0, 8.0], 2)  # N m, within what the wires give (raibert.py)
+        self._swing_limit = np.tile(SWING_TORQUE_LIMIT, 2)  # N m, within what the wires give
         self._cache: tuple[float, dict[str, float]] | None = None
 
     def __getattr__(self, name: str):  # push_force, balance_time, ... at the constructor's values
@@ -235,13 +235,7 @@ class CycleHopper(KangarooController):
         return self.tension_to_action(tensions)
 
     def _tail_tensions(self, p: dict[str, float], pitch: float, rate: float) -> np.ndarray:
-        """Tail (upper, lower) tensions (N): co-contraction plus the pitch moment (raibert.py's tail law)."""
+        """Tail (upper, lower) tensions (N): co-contraction plus the pitch moment (``KangarooController.tail_tensions``,
+        the upper wire pitching the torso nose-up)."""
         moment = p["tail_kp"] * (p["pitch_target"] - pitch) - p["tail_kd"] * rate  # N m on the torso, nose-up
-        # The upper wire pitches the torso nose-up, the lower nose-down (raibert.py, measured in free fall). Until
-        # the sign was found this law had them the other way round and the search chose tail_kp = -7.1181,
-        # tail_kd = +0.2577 on it; the defaults below are those values on the corrected law (same tensions).
-        difference = moment / 0.035
-        upper = p["tail_tension"] + max(difference, 0.0)
-        lower = p["tail_tension"] + max(-difference, 0.0)
-        lo, hi = self.env_min_tension, self.max_tension
-        return np.array([min(max(upper, lo), hi), min(max(lower, lo), hi)])  # np.clip's answer, on floats
+        return self.tail_tensions(moment, p["tail_tension"])

@@ -14,7 +14,7 @@ import gymnasium as gym
 import numpy as np
 
 from .. import robot
-from .base import KangarooController
+from .base import PLANNING_MAX_TENSION, SWING_TORQUE_LIMIT, KangarooController
 from .posture import (STANDING_POSTURE, balance_torques, cop_under_com, joint_pd, push_through_com_torques,
                       support_torques)
 
@@ -142,7 +142,7 @@ class ScriptedJump(KangarooController):
         self.tension_rate_limit = None if tension_rate_limit is None else float(tension_rate_limit)
         self.touchdown_rate_limit = None if touchdown_rate_limit is None else float(touchdown_rate_limit)
         self.touchdown_time = float(touchdown_time)
-        self._swing_limit = np.tile([30.0, 30.0, 8.0], 2)  # N m, within what the wires give (raibert.py)
+        self._swing_limit = np.tile(SWING_TORQUE_LIMIT, 2)  # N m, within what the wires give
         # Outside the push the landing controller may use the whole module range.
         self._landing_allocator = self.make_allocator(pretension, self.env_max_tension)
 
@@ -327,7 +327,7 @@ class ScriptedTailSit(KangarooController):
     def adapted(cls, env: gym.Env, **kwargs) -> "ScriptedTailSit":
         """The crouch onto the tail that meets TailSit's success rule on -v0 (``SIT_KEYFRAMES``, docs/baseline.md);
         on -v1 the ``V1_SIT`` preset (which does not meet it: see there)."""
-        options = dict(keyframes=SIT_KEYFRAMES, max_tension=450.0)
+        options = dict(keyframes=SIT_KEYFRAMES, max_tension=PLANNING_MAX_TENSION)
         if getattr(env.unwrapped, "version", "v0") != "v0":
             options.update(V1_SIT)
         options.update(kwargs)
