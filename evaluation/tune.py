@@ -66,7 +66,7 @@ OVERLOAD_STEPS_SCALE = 20
 DEFAULT_SPACES: dict[str, dict[str, tuple[float, float]]] = {
     "raibert": {
         # -v1: the wires go slack when the swing outruns the drums (10 N pretension on 4 kg of rotor per wire) and
-        # snap taut later, the main source of overloads (docs/baseline.md, "-v1"): the QP's least tension.
+        # snap taut later, the main source of overloads (docs/baseline.md, "The Raibert hopper"): the QP's least tension.
         "min_tension": (10.0, 120.0),
         "max_tension": (350.0, 500.0),
         "flight_max_tension": (250.0, 500.0),
