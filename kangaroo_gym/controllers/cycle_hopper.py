@@ -50,7 +50,7 @@ SCHEDULABLE = ("push_force", "push_time", "push_max_time", "push_lean", "lean_sp
                "launch_pitch_window", "launch_rate_window", "tail_tension", "tail_kp", "tail_kd", "cop_limit")
 
 #: Schedule over the target speed (``speed_schedule``); empty: the searches found no faster gait that survives
-#: (tools/hop_search/README.md), so the constructor's defaults hold at every target up to ``speed_command_limit``.
+#: (docs/findings.md), so the constructor's defaults hold at every target up to ``speed_command_limit``.
 DEFAULT_SPEED_SCHEDULE: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {}
 
 
@@ -81,19 +81,17 @@ class CycleHopper(KangarooController):
             searched ``DEFAULT_SPEED_SCHEDULE`` for the parameters left at their defaults, {} = none.
         speed_command_limit: the fastest target speed (m/s) the controller follows; faster targets are run as
             this one. 1.0 by default: the gait was searched at 1.0 m/s and falls within a few seconds when it
-            follows 1.5 m/s (docs/baseline.md, tools/hop_search/README.md).
+            follows 1.5 m/s (docs/baseline.md, docs/findings.md).
         roll_kp, roll_kd: (N m/rad, N m s/rad) 3D only: roll servo while the feet are down (balance, push), the
             two feet carrying unequal shares of the force (``KangarooController.roll_forces``). Without it
             KangarooHop3D falls at about 2 s; on seeds 0-9 at 1.0 m/s 400 / 40 gave the env's success on 1 of 5,
-            1000 / 100 5/10, 2000 / 200 8/10 (seeds 10-29: 11/20), 4000 / 400 6/10 (tools/hop_search/README.md,
-            round 7).
+            1000 / 100 5/10, 2000 / 200 8/10 (seeds 10-29: 11/20), 4000 / 400 6/10 (docs/findings.md).
     """
 
     PHASES = ("balance", "push", "flight")
 
-    # Defaults: cross-entropy searches at the 1.0 m/s target (tools/hop_search/search_cycle.py, runs c, g, h, i, j of
-    # tools/hop_search/README.md, each started from the previous best): run j's best, unrounded (the gait is
-    # sensitive), with push_lean 0.079 -> 0.091 from a hand sweep chosen on held-out seeds 200-219 (success 11/20,
+    # Defaults: five successive cross-entropy searches at the 1.0 m/s target, each started from the previous best:
+    # the last one's best, unrounded (the gait is sensitive), with push_lean 0.079 -> 0.091 from a hand sweep chosen on held-out seeds 200-219 (success 11/20,
     # against 8/20 at 0.079). swing_kp, swing_kd = 1.0764 x the earlier (53, 35.3, 6), (2.65, 1.77, 0.3).
     def __init__(self, env: gym.Env, target_speed: float = 1.0, push_force: float = 2.2098, push_time: float = 0.1215,
                  push_lean: float = 0.091, lean_speed_gain: float = 0.0019, max_lean: float = 0.5,

@@ -231,7 +231,7 @@ class InPhaseLegs(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
     values are clipped; NaN, inf or a wrong shape raise ``ValueError``.
 
     Why: the Hop task does not ask for a gait, and the learned policies run with the legs alternating
-    (tools/hop_search/README.md, round 3) while the Raibert baseline hops with them in phase. With this wrapper a
+    (docs/findings.md, "The learned gait") while the Raibert baseline hops with them in phase. With this wrapper a
     learned policy can only hop, so the two are compared on the same gait. The legs still differ a little in
     their states (their contacts are separate), so the wrapper constrains the command, not the motion.
 
