@@ -33,7 +33,8 @@ scored candidates are not repeated; ``--iterations`` may be raised on resume to 
 iteration is done, the Gaussian's final mean is scored too. ``"params"`` in ``--out`` are the Gaussian's mean (the
 final mean once complete) as the controller's keyword arguments: ``RaibertHopper(env, **params)``, or as a gain set,
 ``RaibertGains.load(out, base=PRESETS["v1"])`` (the searched values over a preset; ``RaibertHopper(env, gains=...)``),
-which is how a shipped preset (``kangaroo_gym/controllers/raibert.py``, ``PRESETS``) is made;
+and ``"gains"`` the whole set (the start preset with ``"params"``; ``RaibertGains.load(out)``), which is how a
+shipped preset (``kangaroo_gym/controllers/raibert.py``, ``PRESETS``) is made;
 ``"best_params"`` the best-scoring single candidate. The
 mean, not the best candidate, is the result: the best of a few hundred noisy scores on a few seeds is mostly
 luck (the -v1 search: its best candidate succeeded on 5/10 held-out seeds at 1.0 m/s, its final mean on 10/10,
@@ -66,7 +67,8 @@ OVERLOAD_STEPS_SCALE = 20
 DEFAULT_SPACES: dict[str, dict[str, tuple[float, float]]] = {
     "raibert": {
         # -v1: the wires go slack when the swing outruns the drums (10 N pretension on 4 kg of rotor per wire) and
-        # snap taut later, the main source of overloads (docs/baseline.md, "The Raibert hopper"): the QP's least tension.
+        # snap taut later, the main source of overloads (docs/baseline.md, "The Raibert hopper"): the QP's least
+        # tension.
         "min_tension": (10.0, 120.0),
         "max_tension": (350.0, 500.0),
         "flight_max_tension": (250.0, 500.0),
@@ -504,6 +506,8 @@ def tune(argv: list[str] | None = None, log: Callable[[str], None] = print) -> d
     data = cross_entropy(objective, space, start, a.iterations, a.population, a.elite, a.sigma, a.min_sigma, a.rng,
                          out, config, a.resume, log, to_params=lambda p: {**to_kwargs(p, first), **fixed})
     data["command"] = "python -m evaluation.tune " + " ".join(argv if argv is not None else sys.argv[1:])
+    if hasattr(factory, "defaults"):  # a controller with presets: the whole gain set, the start's with "params"
+        data["gains"] = {**first, **data["params"]}
     _write(out, data)
     for env in envs.values():
         env.close()

@@ -50,6 +50,7 @@ def test_tiny_search_writes_params_within_the_box(tmp_path):
     gains = RaibertGains.load(out, base=PRESETS["v1"])
     assert gains.stance_time == params["stance_time"] and gains.swing_kp == tuple(params["swing_kp"])
     assert gains.launch_force == PRESETS["v1"].launch_force  # not searched: the base preset's
+    assert RaibertGains.load(out) == gains  # the whole set it wrote ("gains": the -v1 start with the params)
     c = RaibertHopper(env, gains=gains)
     assert c.gains == gains and c.preset is None and c.stance_time == params["stance_time"]
     env.close()

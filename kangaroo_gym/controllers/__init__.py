@@ -1,7 +1,7 @@
 """Analytic baseline controllers of the kangaroo tasks, with stable-baselines3's ``predict`` signature.
 
     from kangaroo_gym.controllers import CycleHopper, RaibertHopper, ScriptedJump, ScriptedTailSit, make_controller
-    policy = RaibertHopper(env)                      # or make_controller("raibert", env)
+    policy = RaibertHopper(env)                      # or make_controller("raibert", env); gains: RaibertGains
     action, state = policy.predict(obs, state)       # state: the controller's phase, per env
 
 Each controller computes its kinematics on its own copy of the env's model (``kinematics.Kinematics``), never from
@@ -10,7 +10,7 @@ the env's ``MjData``, so it can drive an env in another process, or a robot. See
 
 from .base import KangarooController
 from .cycle_hopper import CycleHopper
-from .raibert import RaibertHopper
+from .raibert import RaibertGains, RaibertHopper
 from .scripted import ScriptedJump, ScriptedTailSit
 
 #: Built-in controllers by name (``evaluation.evaluate --policy NAME``): name -> factory(env) -> controller.
@@ -34,5 +34,5 @@ def make_controller(name: str, env, **kwargs) -> KangarooController:
     return factory(env, **kwargs)
 
 
-__all__ = ["KangarooController", "CycleHopper", "RaibertHopper", "ScriptedJump", "ScriptedTailSit", "CONTROLLERS",
-           "make_controller"]
+__all__ = ["KangarooController", "CycleHopper", "RaibertGains", "RaibertHopper", "ScriptedJump", "ScriptedTailSit",
+           "CONTROLLERS", "make_controller"]

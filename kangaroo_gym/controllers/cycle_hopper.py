@@ -91,8 +91,8 @@ class CycleHopper(KangarooController):
     PHASES = ("balance", "push", "flight")
 
     # Defaults: five successive cross-entropy searches at the 1.0 m/s target, each started from the previous best:
-    # the last one's best, unrounded (the gait is sensitive), with push_lean 0.079 -> 0.091 from a hand sweep chosen on held-out seeds 200-219 (success 11/20,
-    # against 8/20 at 0.079). swing_kp, swing_kd = 1.0764 x the earlier (53, 35.3, 6), (2.65, 1.77, 0.3).
+    # the last one's best, unrounded (the gait is sensitive), with push_lean 0.091 from a hand sweep chosen on
+    # held-out seeds 200-219 (success 11/20, against 8/20 at 0.079).
     def __init__(self, env: gym.Env, target_speed: float = 1.0, push_force: float = 2.2098, push_time: float = 0.1215,
                  push_lean: float = 0.091, lean_speed_gain: float = 0.0019, max_lean: float = 0.5,
                  push_pitch_kp: float = 18.5558, push_pitch_kd: float = 4.0257, cop_limit: float = 0.1566,

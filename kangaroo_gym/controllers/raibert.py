@@ -138,11 +138,12 @@ class RaibertGains:
 
     @classmethod
     def load(cls, path: str | Path, base: RaibertGains | None = None) -> RaibertGains:
-        """The gains of a ``python -m evaluation.tune raibert ... --out PATH`` output (its ``"params"``, the
-        search's final mean) or of a JSON object of arguments, over ``base`` (the -v0 gains if None)."""
+        """A ``python -m evaluation.tune raibert ... --out PATH`` output's ``"gains"`` (the whole set), or with ``base``
+        its ``"params"`` (the searched values) over ``base``; or a JSON object of arguments over ``base`` or -v0's."""
         data = json.loads(Path(path).read_text())
-        params = data["params"] if "params" in data and "config" in data else data
-        return (base or cls()).replace(**{k: tuple(v) if isinstance(v, list) else v for k, v in params.items()})
+        if "config" in data:  # a tune output
+            data = data["gains"] if base is None and "gains" in data else data["params"]
+        return (base or cls()).replace(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
 
 
 #: Gain presets by env version (``env.unwrapped.version``). -v1: the final mean, unrounded, of
