@@ -40,7 +40,7 @@ import gymnasium as gym
 import numpy as np
 
 from .. import robot
-from .base import KangarooController
+from .base import SWING_TORQUE_LIMIT, KangarooController
 from .posture import STANDING_POSTURE, balance_torques, cop_under_com, joint_pd, support_torques
 
 #: Parameters that ``speed_schedule`` may set.
@@ -50,7 +50,7 @@ SCHEDULABLE = ("push_force", "push_time", "push_max_time", "push_lean", "lean_sp
                "launch_pitch_window", "launch_rate_window", "tail_tension", "tail_kp", "tail_kd", "cop_limit")
 
 #: Schedule over the target speed (``speed_schedule``); empty: the searches found no faster gait that survives
-#: (tools/hop_search/README.md), so the constructor's defaults hold at every target up to ``speed_command_limit``.
+#: (docs/findings.md), so the constructor's defaults hold at every target up to ``speed_command_limit``.
 DEFAULT_SPEED_SCHEDULE: dict[str, tuple[tuple[float, ...], tuple[float, ...]]] = {}
 
 
@@ -81,20 +81,18 @@ class CycleHopper(KangarooController):
             searched ``DEFAULT_SPEED_SCHEDULE`` for the parameters left at their defaults, {} = none.
         speed_command_limit: the fastest target speed (m/s) the controller follows; faster targets are run as
             this one. 1.0 by default: the gait was searched at 1.0 m/s and falls within a few seconds when it
-            follows 1.5 m/s (docs/baseline.md, tools/hop_search/README.md).
+            follows 1.5 m/s (docs/baseline.md, docs/findings.md).
         roll_kp, roll_kd: (N m/rad, N m s/rad) 3D only: roll servo while the feet are down (balance, push), the
             two feet carrying unequal shares of the force (``KangarooController.roll_forces``). Without it
             KangarooHop3D falls at about 2 s; on seeds 0-9 at 1.0 m/s 400 / 40 gave the env's success on 1 of 5,
-            1000 / 100 5/10, 2000 / 200 8/10 (seeds 10-29: 11/20), 4000 / 400 6/10 (tools/hop_search/README.md,
-            round 7).
+            1000 / 100 5/10, 2000 / 200 8/10 (seeds 10-29: 11/20), 4000 / 400 6/10 (docs/findings.md).
     """
 
     PHASES = ("balance", "push", "flight")
 
-    # Defaults: cross-entropy searches at the 1.0 m/s target (tools/hop_search/search_cycle.py, runs c, g, h, i, j of
-    # tools/hop_search/README.md, each started from the previous best): run j's best, unrounded (the gait is
-    # sensitive), with push_lean 0.079 -> 0.091 from a hand sweep chosen on held-out seeds 200-219 (success 11/20,
-    # against 8/20 at 0.079). swing_kp, swing_kd = 1.0764 x the earlier (53, 35.3, 6), (2.65, 1.77, 0.3).
+    # Defaults: five successive cross-entropy searches at the 1.0 m/s target, each started from the previous best:
+    # the last one's best, unrounded (the gait is sensitive), with push_lean 0.091 from a hand sweep chosen on
+    # held-out seeds 200-219 (success 11/20, against 8/20 at 0.079).
     def __init__(self, env: gym.Env, target_speed: float = 1.0, push_force: float = 2.2098, push_time: float = 0.1215,
                  push_lean: float = 0.091, lean_speed_gain: float = 0.0019, max_lean: float = 0.5,
                  push_pitch_kp: float = 18.5558, push_pitch_kd: float = 4.0257, cop_limit: float = 0.1566,
@@ -136,7 +134,7 @@ class CycleHopper(KangarooController):
         self._has_target = "target_speed" in self.reader.layout
         self.speed_command_limit = float(speed_command_limit)
         self.latch_push_speed = bool(latch_push_speed)
-        self._swing_limit = np.tile([30.0, 30.0, 8.0], 2)  # N m, within what the wires give (raibert.py)
+        self._swing_limit = np.tile(SWING_TORQUE_LIMIT, 2)  # N m, within what the wires give
         self._cache: tuple[float, dict[str, float]] | None = None
 
     def __getattr__(self, name: str):  # push_force, balance_time, ... at the constructor's values
@@ -235,13 +233,7 @@ class CycleHopper(KangarooController):
         return self.tension_to_action(tensions)
 
     def _tail_tensions(self, p: dict[str, float], pitch: float, rate: float) -> np.ndarray:
-        """Tail (upper, lower) tensions (N): co-contraction plus the pitch moment (raibert.py's tail law)."""
+        """Tail (upper, lower) tensions (N): co-contraction plus the pitch moment (``KangarooController.tail_tensions``,
+        the upper wire pitching the torso nose-up)."""
         moment = p["tail_kp"] * (p["pitch_target"] - pitch) - p["tail_kd"] * rate  # N m on the torso, nose-up
-        # The upper wire pitches the torso nose-up, the lower nose-down (raibert.py, measured in free fall). Until
-        # the sign was found this law had them the other way round and the search chose tail_kp = -7.1181,
-        # tail_kd = +0.2577 on it; the defaults below are those values on the corrected law (same tensions).
-        difference = moment / 0.035
-        upper = p["tail_tension"] + max(difference, 0.0)
-        lower = p["tail_tension"] + max(-difference, 0.0)
-        lo, hi = self.env_min_tension, self.max_tension
-        return np.array([min(max(upper, lo), hi), min(max(lower, lo), hi)])  # np.clip's answer, on floats
+        return self.tail_tensions(moment, p["tail_tension"])
