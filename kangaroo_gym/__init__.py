@@ -2,6 +2,9 @@
 
 Paper: S. Yoshimura et al., "Design Method of a Kangaroo Robot with High Power Legs and an Articulated Soft Tail"
 (cited as [P] throughout the code).
+
+``import kangaroo_gym`` registers the ids (the task registry, ``kangaroo_gym.tasks``) and imports no env module:
+Gymnasium imports one (and MuJoCo) when an env is made.
 """
 
 __version__ = "0.1.0"

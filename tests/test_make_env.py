@@ -51,3 +51,32 @@ def test_in_a_fresh_interpreter_the_bare_id_fails_and_the_prefixed_one_works():
             "env = gym.make('kangaroo_gym:kangaroo_gym/KangarooHop-v1'); print('prefixed ok', env.spec.id)\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120).stdout
     assert "bare fails NamespaceNotFound" in out and "prefixed ok kangaroo_gym/KangarooHop-v1" in out
+
+
+def test_import_kangaroo_gym_registers_without_importing_an_env_module():
+    """Issue 20, item 6: the ids are registered with string entry points; the env modules (and MuJoCo) are imported
+    when an env is made, and the env classes of ``kangaroo_gym.envs`` when first named."""
+    code = ("import sys, gymnasium as gym, kangaroo_gym\n"
+            "print(sorted(m for m in ('kangaroo_gym.envs.base', 'kangaroo_gym.envs.hop', 'mujoco') if m in sys.modules))\n"
+            "print(sum(i.startswith('kangaroo_gym/') for i in gym.registry))\n"
+            "from kangaroo_gym.envs import KangarooHopEnv, JointTorqueAction\n"
+            "print(KangarooHopEnv.__module__, JointTorqueAction.__module__, 'mujoco' in sys.modules)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split("\n")[:3] == ["[]", "12", "kangaroo_gym.envs.hop kangaroo_gym.envs.wrappers True"]
+
+
+def test_every_task_of_the_registry_is_registered_in_each_variant_and_version():
+    import gymnasium as gym
+
+    from kangaroo_gym.envs import ENV_IDS, ENV_IDS_V0
+    from kangaroo_gym.tasks import TASKS, task_of
+
+    ids = sorted(i for i in gym.registry if i.startswith("kangaroo_gym/"))
+    assert ids == sorted(ENV_IDS + ENV_IDS_V0) and len(ids) == 2 * 2 * len(TASKS)
+    for env_id in ids:
+        spec, task = gym.spec(env_id), task_of(env_id)
+        assert (spec.entry_point, spec.max_episode_steps) == (task.entry_point, task.max_episode_steps)
+        assert env_id == task.env_id(spec.kwargs["variant"], spec.kwargs["version"])
+        assert task_of(f"kangaroo_gym:{env_id}") is task and task_of(spec) is task
+    assert task_of("Hopper-v5") is None and task_of(None) is None

@@ -14,42 +14,53 @@ reproduced; they are superseded.
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import gymnasium as gym
 
-from .base import KangarooEnv
-from .hop import KangarooHopEnv
-from .jump import KangarooJumpEnv
-from .tail_sit import KangarooTailSitEnv
-from .wrappers import ActionFilter, InPhaseLegs, JointTorqueAction, TensionLimit
+from ..tasks import NAMESPACE, TASKS, VERSIONS, env_ids
 
-NAMESPACE = "kangaroo_gym"
+if TYPE_CHECKING:  # imported on first use (module ``__getattr__`` below): ``import kangaroo_gym`` builds no model
+    from .base import KangarooEnv
+    from .hop import KangarooHopEnv
+    from .jump import KangarooJumpEnv
+    from .tail_sit import KangarooTailSitEnv
+    from .wrappers import ActionFilter, InPhaseLegs, JointTorqueAction, TensionLimit
 
-#: task name -> (entry point, max_episode_steps at the default frame_skip of 10)
-TASKS = {
-    "KangarooJump": ("kangaroo_gym.envs.jump:KangarooJumpEnv", 300),
-    "KangarooHop": ("kangaroo_gym.envs.hop:KangarooHopEnv", 1000),
-    "KangarooTailSit": ("kangaroo_gym.envs.tail_sit:KangarooTailSitEnv", 500),
-}
+#: The current ids (-v1) and the superseded ones (-v0), from the task registry (``kangaroo_gym.tasks``).
+ENV_IDS = env_ids("v1")
+ENV_IDS_V0 = env_ids("v0")
 
-VERSIONS = ("v1", "v0")
-#: The current ids (-v1) and the superseded ones (-v0).
-ENV_IDS = tuple(f"{NAMESPACE}/{task}{suffix}-v1" for task in TASKS for suffix in ("", "3D"))
-ENV_IDS_V0 = tuple(f"{NAMESPACE}/{task}{suffix}-v0" for task in TASKS for suffix in ("", "3D"))
+#: The env classes and wrappers this package exports, by the module that defines them: imported when first used.
+_LAZY = {"KangarooEnv": "base", "KangarooHopEnv": "hop", "KangarooJumpEnv": "jump", "KangarooTailSitEnv": "tail_sit",
+         "ActionFilter": "wrappers", "InPhaseLegs": "wrappers", "JointTorqueAction": "wrappers",
+         "TensionLimit": "wrappers"}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
 
 
 def register() -> None:
-    """Register the twelve environments with Gymnasium (idempotent: ids already registered are left alone)."""
-    for task, (entry_point, steps) in TASKS.items():
-        for suffix, variant in (("", "planar"), ("3D", "3d")):
-            for version in VERSIONS:
-                env_id = f"{NAMESPACE}/{task}{suffix}-{version}"
-                if env_id in gym.registry:
-                    continue
-                gym.register(id=env_id, entry_point=entry_point, max_episode_steps=steps,
-                             kwargs={"variant": variant, "version": version})
+    """Register every task of the registry with Gymnasium, each variant in each version (twelve ids; idempotent:
+    ids already registered are left alone). The entry points are strings: an env module is imported when an env is
+    made, not here."""
+    for task in TASKS.values():
+        for env_id, kwargs in task.registrations():
+            if env_id in gym.registry:
+                continue
+            gym.register(id=env_id, entry_point=task.entry_point, max_episode_steps=task.max_episode_steps,
+                         kwargs=kwargs)
 
 
 def make_env(config: Mapping[str, Any] | str | None = None, **kwargs: Any) -> gym.Env:
@@ -83,4 +94,5 @@ DEFAULT_ENV_ID = f"{NAMESPACE}/KangarooHop-v1"
 register()
 
 __all__ = ["KangarooEnv", "KangarooHopEnv", "KangarooJumpEnv", "KangarooTailSitEnv", "JointTorqueAction", "InPhaseLegs",
-           "ActionFilter", "TensionLimit", "ENV_IDS", "ENV_IDS_V0", "register", "make_env"]
+           "ActionFilter", "TensionLimit", "ENV_IDS", "ENV_IDS_V0", "NAMESPACE", "TASKS", "VERSIONS", "register",
+           "make_env"]
