@@ -20,6 +20,7 @@ import daqp
 import numpy as np
 import qpsolvers
 
+from kangaroo_gym import robot
 from kangaroo_gym.allocation import TensionAllocator
 from kangaroo_gym.physics import KangarooPhysics
 
@@ -42,8 +43,9 @@ def main(argv=None):
     phys.reset("home")
     rng = np.random.default_rng(0)
     leg = phys.leg_moment_arm_matrix()[:4, :3]
-    cols = np.concatenate([phys._leg_dof, phys._tail_dof[:1]])
-    body = phys.moment_arm_matrix()[:, cols]
+    # the whole body: the six leg joints and the first tail joint (MuJoCo's named access for its dof)
+    tail_dof = int(phys.model.joint(robot.TAIL_JOINTS[0]).dofadr[0])
+    body = np.column_stack([phys.leg_moment_arm_matrix(), phys.moment_arm_matrix()[:, tail_dof]])
     out = {}
     for name, G, n_wires in (("leg_4_wires", leg, 4), ("whole_body_10_wires", body, 10)):
         allocator = TensionAllocator(n_wires, 0.0, 450.0)

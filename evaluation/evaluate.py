@@ -13,7 +13,8 @@ its VecNormalize statistics are loaded when a file ``vecnormalize.pkl`` or ``<na
 to it (or given with ``--vecnormalize``), and a model trained through an ``env_wrapper`` (its run's ``config.yml``,
 e.g. the joint-torque action space) is evaluated inside the same wrapper. Episode ``k`` is reset with seed ``seed + k``, the same for every policy.
 
-Prints one table, mean ± std per metric over the episodes (metric definitions: ``evaluation/metrics.py``).
+Prints one table, mean ± std per metric over the episodes (metric definitions: ``kangaroo_gym/metrics.py``; the
+task's own metrics: its entry in ``kangaroo_gym/tasks.py``).
 ``--json PATH`` writes ``{"env", "episodes": [per-episode metrics with policy and seed], "summary":
 {policy: {metric: {"mean", "std", "n"}}}}``; ``--plot DIR`` writes, per policy, time plots of its first episode
 (module wire tensions, torso height and pitch, forward speed, controller phase and contact forces);
@@ -40,8 +41,9 @@ from tqdm import tqdm
 
 import kangaroo_gym.envs  # noqa: F401  (registers the kangaroo_gym ids)
 from kangaroo_gym.controllers import CONTROLLERS, make_controller
+from kangaroo_gym.metrics import COMMON_METRICS, EpisodeRecorder, json_default, summarize
+from kangaroo_gym.tasks import TASKS, task_of
 
-from .metrics import COMMON_METRICS, TASK_METRICS, EpisodeRecorder, summarize
 from .probe import PhysicsProbe
 
 
@@ -131,9 +133,9 @@ def wrap_for_model(env: gym.Env, model_path: str | Path) -> gym.Env:
     spec = (config or {}).get("hyperparams", {}).get("env_wrapper")
     if not spec:
         return env
-    from training.config import _instances  # zoo-format spec -> [(class, kwargs)], as in training
+    from training.config import instances  # zoo-format spec -> [(class, kwargs)], as in training
 
-    for cls, kwargs in _instances(spec):
+    for cls, kwargs in instances(spec):
         env = cls(env, **kwargs)
     return env
 
@@ -173,7 +175,7 @@ def run_episode(env: gym.Env, policy, seed: int, reset_options: dict | None = No
     """One episode. Returns (metrics, time series or None, video frames)."""
     base = env.unwrapped
     obs, info = env.reset(seed=seed, options=dict(reset_options or {}))
-    recorder = EpisodeRecorder(base.dt)
+    recorder = EpisodeRecorder(base.dt, task=base)
     state, start = None, np.ones(1, bool)
     series: dict[str, list] = {k: [] for k in ("t", "wire_tension", "torso_height", "forward_speed",
                                                 "torso_pitch", "phase_id", "foot_contact", "tail_contact")}
@@ -345,12 +347,10 @@ def plot_episode(series: dict, path: Path, title: str = "") -> Path:
 def format_table(results: dict[str, Any]) -> str:
     """Mean ± std per metric (rows) and policy (columns)."""
     summary = results["summary"]
-    task = ""
-    for ep in results["episodes"]:
-        task = next((t for t, keys in TASK_METRICS.items() if keys[0] in ep), "")
-        if task:
-            break
-    metrics = list(COMMON_METRICS) + list(TASK_METRICS.get(task, ()))
+    task = task_of(results.get("env"))
+    if task is None:  # not a registered id: the task whose first metric the episodes have
+        task = next((t for ep in results["episodes"] for t in TASKS.values() if t.metrics[0] in ep), None)
+    metrics = list(COMMON_METRICS) + list(task.metrics if task is not None else ())
     policies = list(summary)
     rows = [["metric"] + policies]
     for m in metrics:
@@ -396,16 +396,8 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         with open(args.json, "w") as f:
-            json.dump(results, f, indent=1, default=_json_default)
+            json.dump(results, f, indent=1, default=json_default)
     return results
-
-
-def _json_default(value):
-    if isinstance(value, (np.floating, np.integer)):
-        return value.item()
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
 
 
 if __name__ == "__main__":

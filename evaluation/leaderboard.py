@@ -32,19 +32,14 @@ from typing import Any
 import numpy as np
 import yaml
 
-from evaluation.evaluate import _json_default, evaluate
-from evaluation.metrics import summarize
+from evaluation.evaluate import evaluate
+from kangaroo_gym import tasks
+from kangaroo_gym.metrics import json_default, summarize
 
-#: The planar tasks: env id, the baselines to compare against, and the task metric of the table (key, label,
-#: better direction).
+#: The planar tasks of the registry (``kangaroo_gym.tasks``) by short name: env id, the baselines to compare
+#: against, and the task metric of the table (key, label, better direction).
 TASKS: dict[str, dict[str, Any]] = {
-    "Jump": {"env": "kangaroo_gym/KangarooJump-v1", "baselines": ("jump-land", "jump-max"),
-             "metric": ("apex_height_m", "apex height (m)", "higher")},
-    "Hop": {"env": "kangaroo_gym/KangarooHop-v1", "baselines": ("raibert", "hop-cycle"),
-            "metric": ("speed_error_m_s", "speed error (m/s)", "lower")},
-    "TailSit": {"env": "kangaroo_gym/KangarooTailSit-v1", "baselines": ("tailsit",),
-                "metric": ("tail_load_fraction", "tail load fraction", "higher")},
-}
+    t.short: {"env": t.env_id("planar"), "baselines": t.baselines, "metric": t.score} for t in tasks.TASKS.values()}
 #: Extra columns of the table: (metric key, label).
 EXTRA = (("duration_s", "time up (s)"),)
 MARK_START, MARK_END = "<!-- leaderboard:start -->", "<!-- leaderboard:end -->"
@@ -223,7 +218,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     board["command"] = command
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        Path(args.json).write_text(json.dumps(board, indent=1, default=_json_default))
+        Path(args.json).write_text(json.dumps(board, indent=1, default=json_default))
     if args.readme:
         write_readme(Path(args.readme), table, command)
     if args.write_best:

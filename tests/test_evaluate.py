@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from evaluation import evaluate as ev  # importable from the repository root (pyproject: pytest pythonpath ".")
-from evaluation.metrics import EpisodeRecorder, count_hops, summarize
+from kangaroo_gym.metrics import EpisodeRecorder, count_hops, summarize
 
 
 def test_count_hops_of_a_synthetic_contact_series():
@@ -75,6 +75,40 @@ def test_jump_and_tailsit_metrics():
         rec.add(0.0, {"tail_load_fraction": 0.0 if k < 50 else 0.3, "peak_contact_force": 250.0})
     m = rec.metrics()
     assert m["tail_load_fraction"] == pytest.approx(0.3) and m["peak_contact_force_N"] == 250.0
+
+
+def test_the_recorder_takes_the_task_from_the_env_id_or_else_from_the_infos():
+    infos = [_hop_info(1.0 + 0.01 * k, 10.0, k // 20) for k in range(50)]
+    by_id, by_info = EpisodeRecorder(0.01, task="kangaroo_gym/KangarooHop3D-v1"), EpisodeRecorder(0.01)
+    for info in infos:
+        by_id.add(1.0, info)
+        by_info.add(1.0, info)
+    assert by_id.task.name == "KangarooHop" and by_info.task is None
+    assert by_id.metrics() == by_info.metrics() and "speed_error_m_s" in by_id.metrics()
+    # An id names the task even when the infos would say another (the registry decides, not the info keys).
+    rec = EpisodeRecorder(0.01, task="kangaroo_gym/KangarooJump-v1")
+    rec.add(0.0, {"apex_height": 0.1, "hop_count": 3})
+    assert "apex_height_m" in rec.metrics() and "hop_count" not in rec.metrics()
+
+
+def test_the_harness_table_shows_the_metrics_of_the_registry_task():
+    from kangaroo_gym.metrics import COMMON_METRICS
+    from kangaroo_gym.tasks import TASKS
+
+    episode = {"policy": "p", "return": 1.0, "tail_load_fraction": 0.3}
+    table = ev.format_table({"env": "kangaroo_gym/KangarooTailSit-v1", "episodes": [episode],
+                             "summary": {"p": summarize([episode])}})
+    rows = [line.split()[0] for line in table.splitlines()[2:]]
+    assert rows == list(COMMON_METRICS) + list(TASKS["KangarooTailSit"].metrics)
+
+
+def test_json_default_writes_numpy_values():
+    from kangaroo_gym.metrics import json_default
+
+    assert json.loads(json.dumps({"a": np.float32(0.5), "b": np.arange(3), "c": np.int64(2)}, default=json_default)) \
+        == {"a": 0.5, "b": [0, 1, 2], "c": 2}
+    with pytest.raises(TypeError, match="not JSON serialisable"):
+        json.dumps({"a": object()}, default=json_default)
 
 
 def test_summarize_skips_non_finite_values():

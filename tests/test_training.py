@@ -83,6 +83,27 @@ def test_hyperparameter_files_cover_the_planar_tasks(algo):
         assert set(exp.model_kwargs) <= set(cls.__init__.__code__.co_varnames)
 
 
+@pytest.mark.parametrize("algo", ["ppo", "sac"])
+def test_a_task_without_its_own_entry_trains_on_the_defaults_and_the_registry_keywords(algo):
+    """The entries of the hyperparameter files (written out for rl-baselines3-zoo, which looks env ids up) are the
+    defaults with the Monitor keywords of the task registry: a new task needs no entry for training.train."""
+    from kangaroo_gym.envs import ENV_IDS, ENV_IDS_V0
+    from kangaroo_gym.tasks import task_of
+
+    conf = default_conf_file(algo)
+    raw = yaml.safe_load(conf.read_text())
+    for env_id in ENV_IDS:  # every current id has its entry, the one the fallback would give
+        assert env_id in raw
+        fallback = {**raw["kangaroo-defaults"],
+                    "monitor_kwargs": f"dict(info_keywords={task_of(env_id).info_keywords!r})"}
+        assert load_hyperparams(conf, env_id) == fallback
+    assert ENV_IDS_V0[2] not in raw
+    assert preprocess(load_hyperparams(conf, ENV_IDS_V0[2])).monitor_kwargs["info_keywords"] == \
+        task_of(ENV_IDS_V0[2]).info_keywords
+    with pytest.raises(KeyError, match="has no entry for 'Hopper-v5'"):
+        load_hyperparams(conf, "Hopper-v5")
+
+
 def test_command_line_overrides():
     assert parse_overrides(["learning_rate:3e-4", "n_steps:512", "normalize:False", "learning_rate:lin_1e-3",
                             "policy_kwargs:dict(net_arch=[64, 64])", "train_freq:[1, 'episode']"]) == {

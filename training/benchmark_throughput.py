@@ -32,7 +32,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNorm
 
 from training.callbacks import EpisodeInfoCallback
 from training.config import default_conf_file, load_hyperparams, preprocess
-from training.train import _env_factory
+from training.train import env_factory
 
 
 class _RolloutTimer(BaseCallback):
@@ -59,7 +59,7 @@ def measure(algo: str, env_id: str, n_envs: int, vec_env: str, steps: int, overr
     hyperparams.update({"n_envs": n_envs, **(overrides or {})})
     exp = preprocess(hyperparams)
     subproc = vec_env == "subproc"
-    env = make_vec_env(_env_factory(env_id, subproc), n_envs=n_envs, seed=seed,
+    env = make_vec_env(env_factory(env_id, subproc), n_envs=n_envs, seed=seed,
                        monitor_kwargs=exp.monitor_kwargs, vec_env_cls=SubprocVecEnv if subproc else DummyVecEnv)
     if exp.normalize:
         env = VecNormalize(env, **exp.normalize_kwargs)
@@ -121,7 +121,7 @@ def vec_rates(env_id: str, steps: int, repeats: int = 3) -> dict[str, float]:
     from mujoco import rollout
 
     def vec_env(n: int, cls) -> tuple:
-        env = make_vec_env(_env_factory(env_id, cls is SubprocVecEnv), n_envs=n, seed=0, vec_env_cls=cls)
+        env = make_vec_env(env_factory(env_id, cls is SubprocVecEnv), n_envs=n, seed=0, vec_env_cls=cls)
         actions = np.random.default_rng(0).uniform(-0.3, 0.3, (steps, n, env.action_space.shape[0]))
         env.reset()
         return env, actions

@@ -1,7 +1,7 @@
 """Callbacks of a training run: episode statistics for TensorBoard, evaluation, checkpoints, stopping on a signal.
 
-Episode metrics are the evaluation harness's (``evaluation.metrics.EpisodeRecorder``, issue 4), so training curves
-and the leaderboard share one definition. TensorBoard keys, besides stable-baselines3's own
+Episode metrics are the evaluation harness's (``kangaroo_gym.metrics.EpisodeRecorder``, issue 4), so training
+curves and the leaderboard share one definition. TensorBoard keys, besides stable-baselines3's own
 (``rollout/ep_rew_mean``, ``rollout/ep_len_mean``, ``rollout/success_rate``, ``train/...``, ``time/fps``):
 
     rollout/ep_reward_<term>   episode sum of ``info["reward_<term>"]`` (the terms sum to the reward)
@@ -31,7 +31,8 @@ from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.evaluation import evaluate_policy
 from stable_baselines3.common.vec_env import VecEnv, sync_envs_normalization
 
-from evaluation.metrics import EpisodeRecorder, summarize
+from kangaroo_gym.metrics import EpisodeRecorder, summarize
+from kangaroo_gym.tasks import Task, task_of
 
 from . import atomic
 
@@ -48,13 +49,22 @@ def _finite(value: Any) -> float | None:
     return None
 
 
+def _vec_env_task(env: VecEnv) -> Task | None:
+    """The task (``kangaroo_gym.tasks``) of a vector env's envs, from their spec; None if they have none."""
+    try:
+        return task_of(env.get_attr("spec", indices=[0])[0])
+    except Exception:  # an env without a spec attribute (not made by gym.make): the recorders tell from the infos
+        return None
+
+
 class _Episodes:
-    """One :class:`evaluation.metrics.EpisodeRecorder` per env of a vector env, plus the episode sums of the
+    """One :class:`kangaroo_gym.metrics.EpisodeRecorder` per env of a vector env, plus the episode sums of the
     ``reward_<term>`` entries; ``add`` returns the metrics of an episode when it ends."""
 
-    def __init__(self, n_envs: int, dt: float):
+    def __init__(self, n_envs: int, dt: float, task: Task | None = None):
         self.dt = dt
-        self.recorders = [EpisodeRecorder(dt) for _ in range(n_envs)]
+        self.task = task
+        self.recorders = [EpisodeRecorder(dt, task=task) for _ in range(n_envs)]
         self.sums: list[dict[str, float]] = [defaultdict(float) for _ in range(n_envs)]
 
     def add(self, i: int, reward: float, info: dict[str, Any], done: bool) -> dict[str, float] | None:
@@ -68,7 +78,7 @@ class _Episodes:
         if not done:
             return None
         metrics = {**self.recorders[i].metrics(), **sums}
-        self.recorders[i], self.sums[i] = EpisodeRecorder(self.dt), defaultdict(float)
+        self.recorders[i], self.sums[i] = EpisodeRecorder(self.dt, task=self.task), defaultdict(float)
         return metrics
 
 
@@ -78,7 +88,7 @@ def run_episodes(model: BaseAlgorithm, env: VecEnv, n_episodes: int, determinist
 
     ``env`` must not normalize rewards (an eval VecNormalize has ``norm_reward=False``): the recorded returns are
     the env's own."""
-    episodes = _Episodes(env.num_envs, float(env.get_attr("dt")[0]))
+    episodes = _Episodes(env.num_envs, float(env.get_attr("dt")[0]), _vec_env_task(env))
     finished: list[dict[str, float]] = []
 
     def collect(local_vars, _globals):
@@ -106,7 +116,7 @@ class EpisodeInfoCallback(BaseCallback):
 
     def _on_training_start(self) -> None:
         env = self.training_env
-        self._episodes = _Episodes(env.num_envs, float(env.get_attr("dt")[0]))
+        self._episodes = _Episodes(env.num_envs, float(env.get_attr("dt")[0]), _vec_env_task(env))
         self._buffers: dict[str, deque] = defaultdict(lambda: deque(maxlen=self.window))
 
     def _on_step(self) -> bool:

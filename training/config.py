@@ -19,7 +19,11 @@ import yaml
 from stable_baselines3.common.utils import LinearSchedule
 from torch import nn
 
+from kangaroo_gym.tasks import task_of
+
 HYPERPARAMS_DIR = Path(__file__).resolve().parent / "hyperparams"
+#: The entry of a hyperparameter file every task's entry starts from (a YAML anchor, ``<<: *kangaroo-defaults``).
+DEFAULTS_ENTRY = "kangaroo-defaults"
 
 #: keys whose string value is a schedule (``lin_3e-4``: linear from 3e-4 to 0), as in the zoo
 SCHEDULE_KEYS = ("learning_rate", "clip_range", "clip_range_vf")
@@ -32,13 +36,21 @@ def default_conf_file(algo: str) -> Path:
 
 
 def load_hyperparams(conf_file: str | Path, env_id: str) -> dict[str, Any]:
-    """The entry of ``env_id`` in a zoo-format YAML file (anchors and ``<<`` merges resolved), as a new dict."""
+    """The entry of ``env_id`` in a zoo-format YAML file (anchors and ``<<`` merges resolved), as a new dict.
+
+    A kangaroo id without an entry of its own (a task added to the registry, ``kangaroo_gym.tasks``, without tuned
+    values) gets the file's ``kangaroo-defaults`` entry with the Monitor's ``info_keywords`` of its task, the entry
+    it would be given in the file (rl-baselines3-zoo itself needs the entry written out: it looks up env ids)."""
     with open(conf_file) as f:
         # safe_load, as the zoo since 2.x: ``!!float 1e6`` and ``<<: *anchor`` are standard YAML.
         entries = yaml.safe_load(f)
-    if env_id not in entries:
-        raise KeyError(f"{conf_file} has no entry for {env_id!r} (it has {sorted(entries)})")
-    return copy.deepcopy(entries[env_id])
+    if env_id in entries:
+        return copy.deepcopy(entries[env_id])
+    task = task_of(env_id)
+    if task is not None and DEFAULTS_ENTRY in entries:
+        return {**copy.deepcopy(entries[DEFAULTS_ENTRY]),
+                "monitor_kwargs": f"dict(info_keywords={tuple(task.info_keywords)!r})"}
+    raise KeyError(f"{conf_file} has no entry for {env_id!r} (it has {sorted(entries)})")
 
 
 def parse_value(text: str) -> Any:
@@ -68,7 +80,7 @@ def import_by_name(name: str) -> Any:
     return getattr(importlib.import_module(module_name), attr)
 
 
-def _instances(spec: Any) -> list[tuple[Any, dict[str, Any]]]:
+def instances(spec: Any) -> list[tuple[Any, dict[str, Any]]]:
     """The zoo's wrapper/callback spec (a name, ``{name: kwargs}``, or a list of those) -> [(class, kwargs)]."""
     if spec is None:
         return []
@@ -152,7 +164,7 @@ def preprocess(hyperparams: dict[str, Any]) -> Experiment:
         normalize=bool(normalize),
         normalize_kwargs=normalize_kwargs,
         monitor_kwargs=hp.pop("monitor_kwargs", {}) or {},
-        env_wrappers=_instances(hp.pop("env_wrapper", None)),
-        callbacks=_instances(hp.pop("callback", None)),
+        env_wrappers=instances(hp.pop("env_wrapper", None)),
+        callbacks=instances(hp.pop("callback", None)),
         model_kwargs=hp,
     )

@@ -209,7 +209,7 @@ def trim_monitor(monitor_dir: Path, steps_per_env: int) -> None:
 
 # -- environments ----------------------------------------------------------------------------------------------------
 
-def _env_factory(env_id: str, in_subprocess: bool):
+def env_factory(env_id: str, in_subprocess: bool):
     """``make_vec_env``'s env callable. In SubprocVecEnv workers it ignores SIGINT and SIGTERM: Ctrl-C reaches the
     whole process group, and the main process must find its workers alive to stop cleanly and save."""
 
@@ -232,7 +232,7 @@ def make_envs(config: dict[str, Any], exp: Experiment, run_dir: Path, seed: int,
     if resuming and not eval_env:
         monitor_kwargs["override_existing"] = False  # append to the first session's monitor CSVs
     return make_vec_env(
-        _env_factory(config["env"], subproc),
+        env_factory(config["env"], subproc),
         n_envs=1 if eval_env else exp.n_envs,
         seed=seed,
         env_kwargs=config["env_kwargs"],
