@@ -42,7 +42,7 @@ from tqdm import tqdm
 import kangaroo_gym.envs  # noqa: F401  (registers the kangaroo_gym ids)
 from kangaroo_gym.controllers import CONTROLLERS, make_controller
 from kangaroo_gym.metrics import COMMON_METRICS, EpisodeRecorder, json_default, summarize
-from kangaroo_gym.tasks import TASKS, task_of
+from kangaroo_gym.tasks import task_of
 
 from .probe import PhysicsProbe
 
@@ -347,9 +347,7 @@ def plot_episode(series: dict, path: Path, title: str = "") -> Path:
 def format_table(results: dict[str, Any]) -> str:
     """Mean ± std per metric (rows) and policy (columns)."""
     summary = results["summary"]
-    task = task_of(results.get("env"))
-    if task is None:  # not a registered id: the task whose first metric the episodes have
-        task = next((t for ep in results["episodes"] for t in TASKS.values() if t.metrics[0] in ep), None)
+    task = task_of(results["env"])  # the registry's task of the env id (None: not a kangaroo id)
     metrics = list(COMMON_METRICS) + list(task.metrics if task is not None else ())
     policies = list(summary)
     rows = [["metric"] + policies]
