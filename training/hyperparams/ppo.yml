@@ -7,6 +7,9 @@
 # Budget: ~550 env steps/s with one env on this machine (docs/training.md), so 1e6 steps is about 30 minutes.
 # n_envs 1: two envs (SubprocVecEnv or DummyVecEnv) measured no faster on the shared 2 cores.
 
+# The per-id entries are kangaroo-defaults plus the Monitor keywords of the task registry (kangaroo_gym/tasks.py,
+# tests/test_training.py checks it): written out for rl-baselines3-zoo, which looks env ids up; training.train gives
+# a registered id without an entry the same (a new task needs an entry here only for values of its own).
 kangaroo-defaults: &kangaroo-defaults
   policy: 'MlpPolicy'
   n_timesteps: !!float 1e6

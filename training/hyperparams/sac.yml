@@ -9,6 +9,9 @@
 # learning_starts, one run). 2.5e5 steps at ~140 steps/s is about 30 minutes, 62,500 updates: few for SAC (MuJoCo
 # benchmarks use 1e6 updates), which is the budget's price; longer runs resume (`--resume`) across sessions.
 
+# The per-id entries are kangaroo-defaults plus the Monitor keywords of the task registry (kangaroo_gym/tasks.py,
+# tests/test_training.py checks it): written out for rl-baselines3-zoo, which looks env ids up; training.train gives
+# a registered id without an entry the same (a new task needs an entry here only for values of its own).
 kangaroo-defaults: &kangaroo-defaults
   policy: 'MlpPolicy'
   n_timesteps: !!float 2.5e5
