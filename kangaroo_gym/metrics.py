@@ -24,18 +24,10 @@ An episode is recorded step by step with ``EpisodeRecorder.add(reward, info)`` (
                           A policy with a large value relies on that fault of the model. 0 on -v1.
   joint_limit_overshoot_rad, contact_depth_m   the worst joint-limit overshoot and contact depth of any physics
                           step (the evaluation harness adds them, evaluation/probe.py)
-The task's own metrics (computed by its ``episode_metrics`` in the registry, ``kangaroo_gym.tasks``; the task is the
-one of the recorder's ``task``, an env id or env, or, recorded without one, the task whose ``info_key`` the infos
-have):
-Hop:
-  hop_count               hops counted by the env (a flight of at least min_flight_time ending in a touchdown)
-  hop_rate_per_s          hop_count / duration_s
-  mean_speed_m_s          mean forward speed of the centre of mass (mean of ``info["forward_speed"]``)
-  speed_error_m_s         |mean_speed - target_speed|
-  cost_of_transport       ``info["cost_of_transport"]`` at the last step (electrical energy / (m g distance))
-Jump:                     apex_height_m (highest torso rise while airborne), flight_time_s
-TailSit:                  tail_load_fraction (mean over the last ``hold`` s of the episode),
-                          peak_contact_force_N (largest total ground force, every physics step)
+The task's own metrics come from its entry in the task registry (``kangaroo_gym.tasks``: ``Task.episode_metrics``,
+whose docstrings define them; e.g. Hop's hop_count, mean_speed_m_s, speed_error_m_s, cost_of_transport). The task is
+the recorder's ``task`` (an env id, ``EnvSpec`` or env) or, for an episode recorded without one, the task whose
+``info_key`` the infos have.
 
 ``count_hops`` gives the hop count of a contact time series by the env's own rule, so that a recorded or
 synthetic trajectory can be checked against it; ``json_default`` writes metric records (numpy scalars and arrays)

@@ -83,11 +83,17 @@ class Task:
 # -- the tasks' own episode metrics (definitions: kangaroo_gym/metrics.py) ---------------------------------------------
 
 def _jump_metrics(infos: Sequence[dict[str, Any]], dt: float, hold: float) -> dict[str, float]:
+    """apex_height_m: the highest torso rise while airborne (``info["apex_height"]``); flight_time_s:
+    ``info["flight_time"]`` at the last step."""
     return {"apex_height_m": float(max(i["apex_height"] for i in infos)),
             "flight_time_s": float(infos[-1].get("flight_time", 0.0))}
 
 
 def _hop_metrics(infos: Sequence[dict[str, Any]], dt: float, hold: float) -> dict[str, float]:
+    """hop_count: hops counted by the env (a flight of at least min_flight_time ending in a touchdown);
+    hop_rate_per_s: hop_count / duration_s; mean_speed_m_s: mean forward speed of the centre of mass (mean of
+    ``info["forward_speed"]``); speed_error_m_s: |mean_speed - target_speed|; cost_of_transport:
+    ``info["cost_of_transport"]`` at the last step (electrical energy / (m g distance))."""
     last = infos[-1]
     hops = float(last["hop_count"])
     speed = float(np.mean([i["forward_speed"] for i in infos]))
@@ -97,6 +103,8 @@ def _hop_metrics(infos: Sequence[dict[str, Any]], dt: float, hold: float) -> dic
 
 
 def _tail_sit_metrics(infos: Sequence[dict[str, Any]], dt: float, hold: float) -> dict[str, float]:
+    """tail_load_fraction: its mean over the last ``hold`` s of the episode; peak_contact_force_N: the largest total
+    ground force, every physics step (``info["peak_contact_force"]`` at the last step)."""
     window = max(1, int(round(hold / dt)))
     return {"tail_load_fraction": float(np.mean([i["tail_load_fraction"] for i in infos[-window:]])),
             "peak_contact_force_N": float(infos[-1]["peak_contact_force"])}

@@ -5,10 +5,9 @@ curves and the leaderboard share one definition. TensorBoard keys, besides stabl
 (``rollout/ep_rew_mean``, ``rollout/ep_len_mean``, ``rollout/success_rate``, ``train/...``, ``time/fps``):
 
     rollout/ep_reward_<term>   episode sum of ``info["reward_<term>"]`` (the terms sum to the reward)
-    rollout/<metric>           every other harness metric of the episode (KangarooHop: hop_count, mean_speed_m_s,
-                               speed_error_m_s, cost_of_transport; Jump: apex_height_m, flight_time_s; TailSit:
-                               tail_load_fraction, peak_contact_force_N; all: peak_wire_tension_measured_N,
-                               electrical_energy_J, duration_s, fell)
+    rollout/<metric>           every other harness metric of the episode (all tasks: peak_wire_tension_measured_N,
+                               electrical_energy_J, duration_s, fell, ...; and the task's own, from the task
+                               registry: e.g. KangarooHop's hop_count, mean_speed_m_s, speed_error_m_s)
                                -- means over the last 100 training episodes, undefined values (inf, NaN) left out
     eval/<metric>              the same metrics (and return, return_std, success_rate) over ``n_eval_episodes``
                                deterministic episodes every ``eval_freq`` steps, always from the same seeds
