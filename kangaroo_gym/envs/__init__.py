@@ -1,15 +1,20 @@
 """The kangaroo_gym environments and their registration with Gymnasium.
 
-Ids (namespace ``kangaroo_gym``; the time limit is the ``TimeLimit`` of ``max_episode_steps`` at the default
-100 Hz control, pass another ``max_episode_steps`` to ``gym.make`` if you change ``frame_skip``):
+Ids (namespace ``kangaroo_gym``): per task of the registry (``kangaroo_gym.tasks``), a planar and a 3D variant in
+two versions, e.g. ``kangaroo_gym/KangarooHop-v1`` and ``kangaroo_gym/KangarooHop3D-v1`` (``ENV_IDS``; the time limit
+is the ``TimeLimit`` of the task's ``max_episode_steps`` at the default 100 Hz control, pass another
+``max_episode_steps`` to ``gym.make`` if you change ``frame_skip``). Today's tasks:
 
     kangaroo_gym/KangarooJump-v1      kangaroo_gym/KangarooJump3D-v1       3 s,  300 steps
     kangaroo_gym/KangarooHop-v1       kangaroo_gym/KangarooHop3D-v1       10 s, 1000 steps
     kangaroo_gym/KangarooTailSit-v1   kangaroo_gym/KangarooTailSit3D-v1    5 s,  500 steps
 
 ``-v1`` is the faithful robot (pull-only wires with a rated load, hard stops and floor). The ``-v0`` ids (the same
-six names with ``-v0``) are the robot of kangaroo_gym 0.1, kept unchanged so that results published on them can be
-reproduced; they are superseded.
+names with ``-v0``, ``ENV_IDS_V0``) are the robot of kangaroo_gym 0.1, kept unchanged so that results published on
+them can be reproduced; they are superseded.
+
+The env classes and wrappers named here (``KangarooHopEnv``, ``JointTorqueAction``, ...) are imported on first use:
+``import kangaroo_gym.envs`` imports neither them nor MuJoCo.
 """
 
 from __future__ import annotations
