@@ -14,8 +14,10 @@ REPO = Path(__file__).resolve().parents[1]
 CHECK = r"""
 import pathlib, sys
 import gymnasium as gym
-import mujoco
 import kangaroo_gym
+# registered with string entry points: no env module (nor MuJoCo) until an env is made (issue 20)
+assert not {"mujoco", "kangaroo_gym.envs.base"} & set(sys.modules), sorted(sys.modules)
+import mujoco
 from kangaroo_gym.assets import model_path
 import kangaroo_gym.analysis, kangaroo_gym.experiments, kangaroo_gym.envs, kangaroo_gym.controllers  # every subpackage ships
 pkg = pathlib.Path(kangaroo_gym.__file__).resolve()
