@@ -14,7 +14,9 @@ import numpy as np
 
 from . import wire_module
 from .assets import model_path
-from .robot import LEG_JOINT_NAMES, SIDES, STANDING_PITCH, STANDING_POSTURE, WIRE_NAMES
+from .robot import LEG_JOINT_NAMES, SIDES, STANDING_PITCH, STANDING_POSTURE, WIRE_NAMES, has_name, wire_tendons
+# The spool lookups live in the robot layer's index (robot.py); imported here too, where they always were.
+from .robot import is_cable, module_gear, spool_arm, spool_indices, wire_free_length  # noqa: F401
 
 #: Belt anchors on the torso (envs_assets/parts/torso.xml) for the hung experiments ([P] §VI).
 BELT_SITES = ("belt_waist", "belt_chest")
@@ -36,7 +38,7 @@ def standing_qpos(model: mujoco.MjModel, posture=STANDING_POSTURE, pitch: float 
     ``pitch`` nose-up, the tail at rest, the root height such that the lowest sole or toe point touches z = 0
     (spools, if any, at 0)."""
     data = mujoco.MjData(model)
-    if _has_joint(model, "root"):  # 3D: free joint
+    if has_name(model, mujoco.mjtObj.mjOBJ_JOINT, "root"):  # 3D: free joint
         data.joint("root").qpos[3:] = [np.cos(pitch / 2), 0.0, -np.sin(pitch / 2), 0.0]  # nose-up: about -y
         z_index = 2
     else:
@@ -55,10 +57,6 @@ def standing_qpos(model: mujoco.MjModel, posture=STANDING_POSTURE, pitch: float 
                      - model.geom_size[sole][0])
     data.qpos[z_index] -= lowest
     return data.qpos.copy()
-
-
-def _has_joint(model: mujoco.MjModel, name: str) -> bool:
-    return mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name) >= 0
 
 
 def build_spec(variant: str = "planar", *, version: str = "v1", command_delay: float = 0.0,
@@ -200,43 +198,12 @@ def _add_spools(spec: mujoco.MjSpec, variant: str, qpos: np.ndarray | None) -> N
             key.qvel = np.concatenate([np.asarray(key.qvel, float), np.zeros(len(WIRE_NAMES))])
 
 
-def spool_indices(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray] | None:
-    """(qpos addresses, dof addresses) of the wires' spool joints (``WIRE_NAMES`` order), None without them."""
-    if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"{WIRE_NAMES[0]}_spool") < 0:
-        return None
-    joints = [model.joint(f"{name}_spool").id for name in WIRE_NAMES]
-    return model.jnt_qposadr[joints].copy(), model.jnt_dofadr[joints].copy()
 
 
-def spool_arm(model: mujoco.MjModel) -> np.ndarray:
-    """(10,) the wire wound in per unit of each spool's coordinate, d length / d spool (``WIRE_NAMES`` order): the
-    drum radius (m/rad) of a -v1 drum, 1 for a -v0 slack-wire spool slide."""
-    arms = np.ones(len(WIRE_NAMES))
-    for i, name in enumerate(WIRE_NAMES):
-        geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"{name}_spool")
-        if geom >= 0:
-            arms[i] = model.geom_size[geom, 0]
-    return arms
 
 
-def module_gear(model: mujoco.MjModel) -> np.ndarray:
-    """(10,) tension per unit of motor torque of each wire module (1/m): 1 / spool radius = 124.4, whether the
-    module drives its wire's tendon (-v0), a slack-wire spool slide (-v0 option) or a drum (-v1)."""
-    return np.abs(model.actuator_gear[:, 0]) / spool_arm(model)
 
 
-def wire_free_length(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
-    """(10,) m: each wire's path from its module's exit pulley to its insertion, as posed in ``data`` (positions
-    computed): the sum of its straight runs between sites, after the spool (-v1: the anchor and the drum) if any."""
-    out = np.zeros(len(WIRE_NAMES))
-    for i, name in enumerate(WIRE_NAMES):
-        t = model.tendon(name).id
-        adr, num = model.tendon_adr[t], model.tendon_num[t]
-        sites = [int(model.wrap_objid[adr + k]) for k in range(num) if model.wrap_type[adr + k] == mujoco.mjtWrap.mjWRAP_SITE]
-        first = next((k for k, s in enumerate(sites) if model.site(s).name.endswith("_exit")), 0)
-        points = data.site_xpos[sites[first:]]
-        out[i] = float(np.sum(np.linalg.norm(np.diff(points, axis=0), axis=1)))
-    return out
 
 
 def set_relay_friction(model: mujoco.MjModel, friction: float, wires=WIRE_NAMES) -> None:
@@ -245,15 +212,11 @@ def set_relay_friction(model: mujoco.MjModel, friction: float, wires=WIRE_NAMES)
     spools = spool_indices(model)
     index = [WIRE_NAMES.index(w) for w in wires]
     if spools is None:
-        model.tendon_frictionloss[[model.tendon(w).id for w in wires]] = friction
+        model.tendon_frictionloss[wire_tendons(model)[index]] = friction
     else:
         model.dof_frictionloss[spools[1][index]] = friction * spool_arm(model)[index]
 
 
-def is_cable(model: mujoco.MjModel, tendon: int) -> bool:
-    """Whether a tendon is a MuJoCo cable (``springlength="0 L"``, L > 0, stiffness > 0): a pull-only wire."""
-    return bool(model.tendon_lengthspring[tendon, 0] == 0.0 and model.tendon_lengthspring[tendon, 1] > 0.0
-                and model.tendon_stiffness[tendon] > 0.0)
 
 
 def tighten_wires(model: mujoco.MjModel, data: mujoco.MjData, tension=0.0) -> None:
@@ -268,7 +231,7 @@ def tighten_wires(model: mujoco.MjModel, data: mujoco.MjData, tension=0.0) -> No
     if spools is None:
         return
     qadr, dadr = spools
-    tendons = np.array([model.tendon(name).id for name in WIRE_NAMES])
+    tendons = wire_tendons(model)
     data.qpos[qadr] = 0.0
     data.qvel[dadr] = 0.0
     mujoco.mj_kinematics(model, data)

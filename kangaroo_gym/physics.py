@@ -21,8 +21,7 @@ import mujoco
 import numpy as np
 
 from . import robot
-from .model import (build_model, cable_tension, is_cable, module_gear, rope_tension, spool_arm, spool_indices, tighten_wires,
-                    wire_free_length)
+from .model import SPOOL_STORE, build_model, cable_tension, rope_tension, tighten_wires
 
 
 class KangarooPhysics:
@@ -40,41 +39,33 @@ class KangarooPhysics:
         self.model = model if model is not None else build_model(variant, version=version)
         self.data = data if data is not None else mujoco.MjData(self.model)
         m = self.model
-        self.is_planar = _has(m, mujoco.mjtObj.mjOBJ_JOINT, "root_x")
+        #: Every index of the robot's parts, looked up once by name (``robot.RobotIndex``).
+        self.index = idx = robot.RobotIndex(m)
+        self.is_planar = idx.is_planar
         self.wire_names = robot.WIRE_NAMES
-        self._tendon = np.array([m.tendon(n).id for n in self.wire_names])
-        self._actuator = np.array([m.actuator(f"{n}_module").id for n in self.wire_names])
-        if not np.array_equal(self._actuator, np.arange(m.nu)):
-            raise ValueError("the model's actuators are not the 10 wire modules in robot.WIRE_NAMES order")
-        self._torso = m.body("torso").id
+        self._tendon = idx.tendon
+        self._actuator = idx.actuator
+        self._torso = idx.torso
         self._joint_names = tuple(m.joint(i).name for i in range(m.njnt))
-        self._leg_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in robot.LEG_JOINT_NAMES])
-        self._leg_dof = np.array([m.jnt_dofadr[m.joint(n).id] for n in robot.LEG_JOINT_NAMES])
-        self._tail_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in robot.TAIL_JOINTS])
-        self._tail_dof = np.array([m.jnt_dofadr[m.joint(n).id] for n in robot.TAIL_JOINTS])
-        self._foot_touch = _sensor_slices(m, [f"{s}_foot_touch" for s in robot.SIDES])
-        self._tail_touch = _sensor_slices(m, [f"tail_link{i}_touch" for i in range(1, robot.N_TAIL_JOINTS + 1)])
-        self._toe_sites = np.array([m.site(f"{s}_toe").id for s in robot.SIDES])
-        self._gear = module_gear(m)  # tension per motor torque (1/m)
+        self._leg_qpos, self._leg_dof = idx.leg_qpos, idx.leg_dof
+        self._tail_qpos, self._tail_dof = idx.tail_qpos, idx.tail_dof
+        self._foot_touch = idx.foot_touch
+        self._tail_touch = idx.tail_touch
+        self._toe_sites = np.array(idx.toe_site)
+        self._gear = idx.gear  # tension per motor torque (1/m)
         self._kt = m.actuator_gainprm[:, 1].copy()  # dcmotor gainprm = (R, K, ...)
         self._resistance = m.actuator_gainprm[:, 0].copy()
         self._reflected_mass = m.actuator_armature * self._gear**2
         self._G = np.zeros((m.ntendon, m.nv))
         self._friction_rows = int(mujoco.mjtConstraint.mjCNSTR_FRICTION_TENDON)
-        spools = spool_indices(m)
-        self.spools = spools is not None  # -v1, or -v0 with slack wires: each rotor its own spool dof
+        self.spools = idx.spools  # -v1, or -v0 with slack wires: each rotor its own spool dof
         self.slack_wires = self.spools  # the -v0 name of the same
-        self.cables = self.spools and is_cable(m, int(self._tendon[0]))  # -v1: pull-only elastic wires
+        self.cables = idx.cables  # -v1: pull-only elastic wires
         if self.spools:
-            self._spool_qpos, self._spool_dof = spools
-            self._spool_arm = spool_arm(m)
-            if self.cables:  # what each encoder reads at drum angle 0: the free path at home (model.py)
-                home = mujoco.MjData(m)
-                if m.nkey:
-                    mujoco.mj_resetDataKeyframe(m, home, m.key("home").id if _has(m, mujoco.mjtObj.mjOBJ_KEY, "home")
-                                                else 0)
-                mujoco.mj_kinematics(m, home)
-                self._paid_out_at_zero = wire_free_length(m, home)
+            self._spool_qpos, self._spool_dof = idx.spool_qpos, idx.spool_dof
+            self._spool_arm = idx.spool_arm
+            if self.cables:  # what each encoder reads at drum angle 0: the free path at home
+                self._paid_out_at_zero = idx.encoder_zero(m, SPOOL_STORE)
 
     # -- stepping ------------------------------------------------------------------------------------------------
 
@@ -184,7 +175,7 @@ class KangarooPhysics:
         """(10,) m, wire lengths in ``wire_names`` order: from the module's exit pulley to the insertion (-v1), or
         the whole tendon (-v0)."""
         if self.cables:
-            return wire_free_length(self.model, self.data)
+            return self.index.wire_free_length(self.model, self.data)
         return self.data.ten_length[self._tendon].copy()
 
     def wire_paid_out(self) -> np.ndarray:
@@ -279,8 +270,7 @@ class KangarooPhysics:
         com, weight = self.com(), self.mass() * float(np.linalg.norm(m.opt.gravity))
         support = np.zeros(m.nv)
         jac = np.zeros((3, m.nv))
-        for side in robot.SIDES:
-            foot = m.body(f"{side}_foot").id
+        for foot in self.index.foot_body:
             mujoco.mj_jac(m, d, jac, None, np.array([com[0], d.xpos[foot][1], 0.0]), foot)
             support += jac.T @ np.array([0.0, 0.0, weight / 2.0])
         needed = (d.qfrc_bias - support)[self._leg_dof]
@@ -304,10 +294,3 @@ class KangarooPhysics:
         current = self.motor_current()
         return current**2 * self._resistance + self._kt * current * self.data.actuator_velocity
 
-
-def _has(model: mujoco.MjModel, objtype, name: str) -> bool:
-    return mujoco.mj_name2id(model, objtype, name) >= 0
-
-
-def _sensor_slices(model: mujoco.MjModel, names: list[str]) -> np.ndarray:
-    return np.array([model.sensor_adr[model.sensor(n).id] for n in names])

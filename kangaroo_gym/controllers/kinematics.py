@@ -19,6 +19,7 @@ import mujoco
 import numpy as np
 
 from .. import robot
+from ..robot import SOLE_DEPTH
 from ..model import build_model
 
 
@@ -65,15 +66,15 @@ class Kinematics:
         self.reader = reader
         self.is_planar = variant == "planar"
         m = self.model
-        self._leg_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in robot.LEG_JOINT_NAMES])
-        self._leg_dof = np.array([m.jnt_dofadr[m.joint(n).id] for n in robot.LEG_JOINT_NAMES])
-        self._tail_qpos = np.array([m.jnt_qposadr[m.joint(n).id] for n in robot.TAIL_JOINTS])
-        self._tail_dof = np.array([m.jnt_dofadr[m.joint(n).id] for n in robot.TAIL_JOINTS])
-        self._tendon = np.array([m.tendon(n).id for n in robot.WIRE_NAMES])
-        self._torso = m.body("torso").id
-        self._foot = [m.body(f"{s}_foot").id for s in robot.SIDES]
-        self._toe_site = [m.site(f"{s}_toe").id for s in robot.SIDES]
-        self._sole = [m.geom(f"{s}_sole").id for s in robot.SIDES]
+        #: Every index of the robot's parts, looked up once by name (``robot.RobotIndex``).
+        self.index = idx = robot.RobotIndex(m)
+        self._leg_qpos, self._leg_dof = idx.leg_qpos, idx.leg_dof
+        self._tail_qpos, self._tail_dof = idx.tail_qpos, idx.tail_dof
+        self._tendon = idx.tendon
+        self._torso = idx.torso
+        self._foot = idx.foot_body
+        self._toe_site = idx.toe_site
+        self._sole = idx.sole_geom
         leg_joints = m.dof_jntid[self._leg_dof]
         self._leg_range = (m.jnt_range[leg_joints, 0].copy(), m.jnt_range[leg_joints, 1].copy())  # foot_ik's clip
         self.mass = float(m.body_subtreemass[self._torso])
@@ -84,7 +85,7 @@ class Kinematics:
         self._jacr = np.zeros((3, m.nv))
         self.qvel = np.zeros(m.nv)
         self._home = mujoco.MjData(m)
-        mujoco.mj_resetDataKeyframe(m, self._home, m.key("home").id)
+        mujoco.mj_resetDataKeyframe(m, self._home, idx.home_key)
         self.data.qpos[:] = self._home.qpos
         # pose: the observation's entries that are copied as they are, and where to (qpos, qvel), in one indexing
         # each (a dozen slice assignments cost ~10 us a step)
@@ -175,19 +176,18 @@ class Kinematics:
 
     def foot_point(self, side: int, along: float) -> np.ndarray:
         """(3,) m, world point on the sole line of a foot, ``along`` m from the ankle towards the toe."""
-        # xpos + xmat @ (along, 0, -0.035), in floats (4 numpy calls otherwise); sole bottom: sole axis at z=-0.02,
-        # radius 0.015 (leg.xml)
-        d = self.data
+        # xpos + xmat @ (along, 0, -SOLE_DEPTH), in floats (4 numpy calls otherwise)
+        d, h = self.data, SOLE_DEPTH
         body = self._foot[side]
         x, y, z = d.xpos[body].tolist()
         r00, _, r02, r10, _, r12, r20, _, r22 = d.xmat[body].tolist()
-        return np.array([x + r00 * along - 0.035 * r02, y + r10 * along - 0.035 * r12, z + r20 * along - 0.035 * r22])
+        return np.array([x + r00 * along - h * r02, y + r10 * along - h * r12, z + r20 * along - h * r22])
 
     def foot_point_x(self, side: int, along: float) -> float:
         """``foot_point(side, along)[0]`` (the same float), without building the point."""
         body = self._foot[side]
         x, r00, r02 = float(self.data.xpos[body, 0]), float(self.data.xmat[body, 0]), float(self.data.xmat[body, 2])
-        return x + r00 * along - 0.035 * r02
+        return x + r00 * along - SOLE_DEPTH * r02
 
     def point_jacobian(self, side: int, point: np.ndarray) -> np.ndarray:
         """(3 x 3) d(point)/d(hip, knee, ankle) of a point fixed in a foot (world frame)."""
@@ -204,7 +204,7 @@ class Kinematics:
         return float(math.atan2(xm[2, 0], math.hypot(xm[0, 0], xm[1, 0])))
 
     def hip_position(self, side: int) -> np.ndarray:
-        return self.data.xpos[self.model.body(f"{robot.SIDES[side]}_thigh").id].copy()
+        return self.data.xpos[self.index.thigh_body[side]].copy()
 
     def leg_angles(self) -> np.ndarray:
         return self.data.qpos[self._leg_qpos].copy()
@@ -249,14 +249,14 @@ class Kinematics:
             leg = self._legs[side]
             q[side] = d.qpos[leg.angles].tolist()
             jac[side] = (d.cdof[leg.dofs].tolist(), d.subtree_com[leg.root].tolist())
-        tx, tz = float(target[0]), float(target[-1])
+        tx, tz, h = float(target[0]), float(target[-1]), SOLE_DEPTH
         for step in range(iterations):
             for side in sides:
                 xmat, xpos, _, _, _, adr, lo, hi = self._legs[side]
                 r00, r01, r02, r10, r11, r12, r20, r21, r22 = xmat.tolist()
                 x, y, z = xpos.tolist()
-                # the sole point (foot_point): xpos + xmat @ (along, 0, -0.035)
-                x, y, z = x + r00 * along - 0.035 * r02, y + r10 * along - 0.035 * r12, z + r20 * along - 0.035 * r22
+                # the sole point (foot_point): xpos + xmat @ (along, 0, -SOLE_DEPTH)
+                x, y, z = x + r00 * along - h * r02, y + r10 * along - h * r12, z + r20 * along - h * r22
                 # the x and z rows of the Jacobian at it: a (hip, knee, ankle), b
                 (hip, knee, ankle), (cx, cy, cz) = jac[side]
                 ox, oy, oz = x - cx, y - cy, z - cz
