@@ -108,22 +108,22 @@ class Randomizer:
     model (the env's, or a copy's: the randomizer holds no reference to a model, so it copies and pickles with
     the env, and a copy re-applies ``last_draw`` to its own model)."""
 
-    def __init__(self, model: mujoco.MjModel, ranges: dict[str, tuple[float, float]], cables: bool,
-                 spool_dof: slice | None, spool_arm: np.ndarray | None, tension_noise_std: float,
-                 command_delay: float):
+    def __init__(self, model: mujoco.MjModel, ranges: dict[str, tuple[float, float]], index: robot.RobotIndex,
+                 tension_noise_std: float, command_delay: float):
         m = model
         if m.ntendon != len(robot.WIRE_NAMES):
             raise ValueError(f"randomization expects the {len(robot.WIRE_NAMES)} wires as the model's only tendons")
         self.ranges = ranges
-        self.cables = cables
-        self._bodies = np.array([b for b in range(1, m.nbody) if not m.body(b).name.endswith("_spool")])
+        self.cables = index.cables
+        self._bodies = index.link_bodies
         self.body_names = tuple(m.body(int(b)).name for b in self._bodies)
         # Floor friction lives where the contacts take it from: the explicit robot-floor pairs (-v1,
         # parts/contacts.xml) and the geoms of dynamic contacts (-v0).
         self._collision_geoms = np.flatnonzero((m.geom_contype != 0) | (m.geom_conaffinity != 0))
         self._has_pairs = m.npair > 0
-        self._tail_joints = np.array([m.joint(n).id for n in robot.TAIL_JOINTS])
-        self._spool_dof, self._spool_arm = spool_dof, spool_arm
+        self._tail_joints = index.tail_joint
+        self._spool_dof = index.spool_dof_slice if index.spools else None
+        self._spool_arm = index.spool_arm if index.spools else None
         self.nominal = {
             "link_mass": m.body_mass[self._bodies].copy(),
             "body_inertia": m.body_inertia[self._bodies].copy(),
