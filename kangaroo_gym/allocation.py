@@ -44,6 +44,8 @@ import daqp
 import numpy as np
 import qpsolvers
 
+from .wire_module import PAPER_MAX_TENSION
+
 
 class Allocation(NamedTuple):
     """Result of one torque-to-tension allocation."""
@@ -70,7 +72,7 @@ class TensionAllocator:
             the bounds): minimize ``||f - f_ref||^2`` instead (see the module docstring).
     """
 
-    def __init__(self, n_wires: int, f_min: float | np.ndarray = 0.0, f_max: float | np.ndarray = 500.0,
+    def __init__(self, n_wires: int, f_min: float | np.ndarray = 0.0, f_max: float | np.ndarray = PAPER_MAX_TENSION,
                  solver: str = "daqp", tolerance: float = 1e-6, regularization: float = 1e-8,
                  reference: float | np.ndarray | None = None):
         self._closed_form = solver == "closed-form"

@@ -20,7 +20,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from . import robot
+from . import robot, wire_module
 from .model import SPOOL_STORE, build_model, cable_tension, rope_tension, tighten_wires
 
 
@@ -256,7 +256,8 @@ class KangarooPhysics:
         wire_acceleration = self.moment_arm_matrix() @ self.data.qacc
         return self.measured_tension() + self._reflected_mass * wire_acceleration - self.relay_friction()
 
-    def standing_tensions(self, min_tension: float = 10.0, max_tension: float = 500.0) -> np.ndarray:
+    def standing_tensions(self, min_tension: float = wire_module.PRETENSION,
+                          max_tension: float = wire_module.PAPER_MAX_TENSION) -> np.ndarray:
         """(10,) N that hold the current (standing) posture at rest: each foot carries half the weight under the
         centre of mass, and each leg's joint torques against gravity and that support come from the paper's QP
         (min ||f||^2, ``min_tension`` <= f <= ``max_tension``; the least-squares answer where out of reach); the tail

@@ -27,6 +27,11 @@ REFLECTED_MASS = ROTOR_INERTIA * GEAR**2  # kg, rotor inertia felt along the wir
 #: (needle-bearing pulleys, [P] §V-A): 2.0 N on -v1 (-v0: 3.5 N).
 RELAY_FRICTION = 2.0
 MAX_TENSION = TORQUE_CONSTANT * PEAK_CURRENT * GEAR  # N, 500.1
+#: The module's maximum tension as the paper states it (N, [P] §V-A: 500 N): the envs' default ``max_tension`` and
+#: the QP's upper bound (``MAX_TENSION`` is the model's exact 40 A x Kt x gear).
+PAPER_MAX_TENSION = 500.0
+#: The paper's pretension on every leg wire (N, [P] §VI-A): the envs' default ``min_tension`` and the QP's lower bound.
+PRETENSION = 10.0
 NO_LOAD_SPEED = SUPPLY_VOLTAGE / TORQUE_CONSTANT * SPOOL_RADIUS  # m/s of wire shortening, 4.0
 
 

@@ -53,8 +53,8 @@ from ..model import SPOOL_STORE, build_model, tighten_wires
 #: usual choice for legged robots). frame_skip = control period / physics step: 20 on -v1 (0.5 ms), 10 on -v0 (1 ms).
 DEFAULT_CONTROL_PERIOD = 0.01
 DEFAULT_FRAME_SKIP = 10  # -v0
-DEFAULT_MIN_TENSION = 10.0  # N, the paper's pretension on every leg wire ([P] §VI-A)
-DEFAULT_MAX_TENSION = 500.0  # N, the wire module's maximum ([P] §V-A)
+DEFAULT_MIN_TENSION = wire_module.PRETENSION  # N, the paper's pretension on every leg wire ([P] §VI-A)
+DEFAULT_MAX_TENSION = wire_module.PAPER_MAX_TENSION  # N, the wire module's maximum ([P] §V-A)
 #: -v1 reward terms of every task: chatter costs ACTION_RATE_COST_WEIGHT x sum over wires of (change of the commanded
 #: tension since the last control step / 500 N)^2 per step; an overload OVERLOAD_COST_WEIGHT x sum over wires of
 #: max(0, peak delivered tension / rated load - 1) per step. CHOSEN: a full-range bang-bang flip of every wire costs
