@@ -839,3 +839,28 @@ def test_docstring_documents_every_observation_part(env_id):
         assert f"({size},)" in type(env.unwrapped).__doc__, (variant_id, size)
     for term in env.unwrapped._reward_names:
         assert f"`{term} =" in type(env.unwrapped).__doc__, term
+
+
+def test_env_reads_its_indices_from_the_robot_layer():
+    """The env looks no robot part up by name itself: every index it steps with is robot.RobotIndex's, and a copy
+    looks its own up (env.robot_index is not carried)."""
+    import copy
+
+    env = gym.make("kangaroo_gym/KangarooHop-v1").unwrapped
+    env.reset(seed=0)
+    idx = env.robot_index
+    assert env._leg_qpos is idx.leg_qpos and env._tail_dof is idx.tail_dof and env._tendon is idx.tendon
+    assert env._gear is idx.gear and env._spool_arm is idx.spool_arm
+    assert env._spool == (idx.spool_qpos_slice, idx.spool_dof_slice) and env._cable == idx.cables
+    twin = copy.deepcopy(env)
+    assert twin.robot_index is not idx and twin._leg_qpos.tolist() == idx.leg_qpos.tolist()
+    env.close()
+
+
+def test_env_modules_stay_small():
+    """Issue 20: the env base is split by concern; no file of the env package or the robot layer over 450 lines."""
+    package = REPO / "kangaroo_gym"
+    files = sorted((package / "envs").glob("*.py"))
+    files += [package / f"{name}.py" for name in ("robot", "model", "physics", "wire_module", "allocation")]
+    long = {f.name: n for f in files if (n := len(f.read_text().splitlines())) > 450}
+    assert not long, f"files over 450 lines: {long}"

@@ -47,13 +47,14 @@ def test_tail_parameters(phys):
     links = [m.body(f"tail_link{i}").id for i in range(2, 9)]
     assert np.linalg.norm(m.body_pos[links], axis=1) == pytest.approx(0.05)  # [P] 0.05 m links
     assert 7 * 0.05 + 2 * m.geom_size[m.geom("tail_link8").id][1] == pytest.approx(0.4, rel=0.01)  # [P] 0.4 m
-    # Straight tail: the wires' arms are +-0.035 m at every joint ([P] tail table).
+    # Straight tail: the wires' arms are +-0.035 m (robot.TAIL_WIRE_ARM) at every joint ([P] tail table).
     phys.data.qpos[phys._tail_qpos] = 0.0
     mujoco.mj_forward(m, phys.data)
     G = phys.moment_arm_matrix()
     upper, lower = robot.WIRE_NAMES.index("tail_upper"), robot.WIRE_NAMES.index("tail_lower")
-    assert -G[upper, phys._tail_dof] == pytest.approx(0.035, abs=1e-6)
-    assert -G[lower, phys._tail_dof] == pytest.approx(-0.035, abs=1e-6)
+    assert robot.TAIL_WIRE_ARM == 0.035
+    assert -G[upper, phys._tail_dof] == pytest.approx(robot.TAIL_WIRE_ARM, abs=1e-6)
+    assert -G[lower, phys._tail_dof] == pytest.approx(-robot.TAIL_WIRE_ARM, abs=1e-6)
     phys.reset("home")
 
 
@@ -290,3 +291,44 @@ def test_home_posture_can_be_held_by_pulling(phys):
     for k in range(2):
         alloc = allocator.solve(G[4 * k:4 * k + 4, 3 * k:3 * k + 3], needed[3 * k:3 * k + 3])
         assert alloc.feasible, (needed, alloc)
+
+
+@pytest.mark.parametrize("version, slack", [("v1", False), ("v0", False), ("v0", True)])
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_robot_index_names_every_part_once(variant, version, slack):
+    """robot.RobotIndex: each index is the one its name gives, and the spool knowledge matches the model."""
+    from kangaroo_gym import model as model_module, wire_module
+
+    m = model_module.build_model(variant, version=version, slack_wires=slack)
+    idx = robot.RobotIndex(m)
+    assert idx.is_planar == (variant == "planar")
+    for names, qpos, dof in ((robot.LEG_JOINT_NAMES, idx.leg_qpos, idx.leg_dof),
+                             (robot.TAIL_JOINTS, idx.tail_qpos, idx.tail_dof)):
+        assert qpos.tolist() == [m.jnt_qposadr[m.joint(n).id] for n in names]
+        assert dof.tolist() == [m.jnt_dofadr[m.joint(n).id] for n in names]
+    assert [m.tendon(int(t)).name for t in idx.tendon] == list(robot.WIRE_NAMES)
+    assert idx.actuator.tolist() == list(range(m.nu))
+    assert [m.sensor(int(np.flatnonzero(m.sensor_adr == a)[0])).name for a in idx.foot_touch] == \
+        [f"{s}_foot_touch" for s in robot.SIDES]
+    assert [m.body(b).name for b in idx.foot_body] == [f"{s}_foot" for s in robot.SIDES]
+    assert [m.body(b).name for b in idx.thigh_body] == [f"{s}_thigh" for s in robot.SIDES]
+    assert m.key(idx.home_key).name == robot.HOME_KEY
+    assert "torso" in [m.body(int(b)).name for b in idx.link_bodies]
+    # The spools: drums (-v1) or slides (-v0 slack wires), none on the -v0 default; the module gear is 1 / radius.
+    assert idx.spools == (version == "v1" or slack)
+    assert idx.cables == (version == "v1")
+    assert idx.gear == pytest.approx(wire_module.GEAR, rel=1e-3)
+    if idx.spools:
+        assert idx.spool_qpos_slice == slice(int(idx.spool_qpos[0]), int(idx.spool_qpos[-1]) + 1)
+        assert [m.joint(int(j)).name for j in m.dof_jntid[idx.spool_dof]] == [f"{n}_spool" for n in robot.WIRE_NAMES]
+        expected_arm = wire_module.SPOOL_RADIUS if idx.cables else 1.0
+        assert idx.spool_arm == pytest.approx(expected_arm, rel=1e-3)
+    else:
+        assert idx.spool_qpos is None and idx.encoder_zero(m, wire_module.SPOOL_STORE) is None
+    if idx.cables:  # the encoder at drum angle 0 reads the free path at home (KangarooPhysics.wire_paid_out)
+        phys = KangarooPhysics(m)
+        mujoco.mj_resetDataKeyframe(m, phys.data, idx.home_key)
+        mujoco.mj_kinematics(m, phys.data)
+        zero = idx.encoder_zero(m, wire_module.SPOOL_STORE)
+        assert zero == pytest.approx(phys.wire_lengths(), abs=1e-12)
+        assert np.all((zero > 0.1) & (zero < 1.5))  # m: 0.43 (tail) to 1.15 (iliopsoas_tibialis)
