@@ -14,9 +14,9 @@ import numpy as np
 
 from . import wire_module
 from .assets import model_path
-from .robot import LEG_JOINT_NAMES, SIDES, STANDING_PITCH, STANDING_POSTURE, WIRE_NAMES, has_name, wire_tendons
-# The spool lookups live in the robot layer's index (robot.py); imported here too, where they always were.
-from .robot import is_cable, module_gear, spool_arm, spool_indices, wire_free_length  # noqa: F401
+from .robot import LEG_JOINT_NAMES, SIDES, STANDING_PITCH, STANDING_POSTURE, WIRE_NAMES, RobotIndex, has_name
+# The spool lookups live in the robot layer (robot.py); importable from here too, where they always were.
+from .robot import is_cable, module_gear, spool_arm, spool_indices, wire_free_length, wire_tendons  # noqa: F401
 
 #: Belt anchors on the torso (envs_assets/parts/torso.xml) for the hung experiments ([P] §VI).
 BELT_SITES = ("belt_waist", "belt_chest")
@@ -219,19 +219,24 @@ def set_relay_friction(model: mujoco.MjModel, friction: float, wires=WIRE_NAMES)
 
 
 
-def tighten_wires(model: mujoco.MjModel, data: mujoco.MjData, tension=0.0) -> None:
+def tighten_wires(model: mujoco.MjModel, data: mujoco.MjData, tension=0.0, index: RobotIndex | None = None) -> None:
     """Set every spool so that its wire is taut and not stretching, for the current qpos and qvel of everything else:
     after a reset or any change of the joint state. No-op without spools.
 
     -v1 cables are wound in to hold ``tension`` (N, a scalar or one value per wire in ``WIRE_NAMES`` order: the
     pretension the modules are commanded, at which the robot is in equilibrium); a -v0 rope is brought to its
     length limit. Only qpos and qvel are set: call ``mj_forward`` afterwards, as the envs' and ``KangarooPhysics``'
-    resets do."""
-    spools = spool_indices(model)
-    if spools is None:
+    resets do. ``index``: the model's ``RobotIndex`` if the caller has one (else the spools are looked up)."""
+    if index is None:
+        spools = spool_indices(model)
+        if spools is None:
+            return
+        (qadr, dadr), tendons = spools, wire_tendons(model)
+        cable, arm = is_cable(model, int(tendons[0])), spool_arm(model)
+    elif not index.spools:
         return
-    qadr, dadr = spools
-    tendons = wire_tendons(model)
+    else:
+        qadr, dadr, tendons, cable, arm = index.spool_qpos, index.spool_dof, index.tendon, index.cables, index.spool_arm
     data.qpos[qadr] = 0.0
     data.qvel[dadr] = 0.0
     mujoco.mj_kinematics(model, data)
@@ -239,12 +244,11 @@ def tighten_wires(model: mujoco.MjModel, data: mujoco.MjData, tension=0.0) -> No
     mujoco.mj_tendon(model, data)
     # Each wire's length is linear in its spool's coordinate (d length / d spool = spool_arm: a drum's radius, or 1
     # for a slide): the coordinate that brings each wire to its taut length, and the rate that keeps it there.
-    if is_cable(model, int(tendons[0])):
+    if cable:
         stretch = np.broadcast_to(np.asarray(tension, float), tendons.shape) / model.tendon_stiffness[tendons]
         taut = model.tendon_lengthspring[tendons, 1] + stretch
     else:
         taut = model.tendon_range[tendons, 1]
-    arm = spool_arm(model)
     data.qpos[qadr] = (taut - data.ten_length[tendons]) / arm
     G = np.zeros((model.ntendon, model.nv))
     mujoco.mju_sparse2dense(G, data.ten_J, model.ten_J_rownnz, model.ten_J_rowadr, model.ten_J_colind)

@@ -82,7 +82,7 @@ class KangarooPhysics:
             mujoco.mj_resetData(self.model, self.data)
         else:
             mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(keyframe).id)
-        tighten_wires(self.model, self.data)  # spools: every wire just taut at 0 N (no-op otherwise)
+        tighten_wires(self.model, self.data, index=self.index)  # spools: every wire just taut at 0 N (no-op otherwise)
         self.forward()
 
     @property

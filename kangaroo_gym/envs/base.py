@@ -358,7 +358,8 @@ class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, Info
         self._action[:] = self.reset_action
         self._set_ctrl(self._action)
         self._ctrl_prev[:] = self._ctrl
-        tighten_wires(m, d, self.action_to_tension(self._action) if self._piecewise else self.min_tension)
+        tighten_wires(m, d, self.action_to_tension(self._action) if self._piecewise else self.min_tension,
+                      self.robot_index)
         for i in self._delayed_actuators:  # with a command delay, the robot has held that command for a while
             mujoco.mj_initCtrlHistory(m, d, i, None, np.full((m.actuator_history[i, 0], 1), d.ctrl[i]))
         mujoco.mj_forward(m, d)
