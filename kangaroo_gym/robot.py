@@ -147,8 +147,8 @@ class RobotIndex:
         tendon: wire tendon ids (``WIRE_NAMES``); actuator: the wire modules' actuator ids (checked to be 0..9).
         foot_touch, tail_touch: sensordata addresses of the sole and tail-link touch sensors.
         link_bodies: every body but the world and the spool drums.
-        toe_site, sole_geom: per side; foot_geoms: sole, toe, heel of each side; floor_bodies: the bodies allowed
-        on the floor (feet and tail links).
+        toe_site, sole_geom: per side; foot_geoms: sole, toe, heel of each side; tail_geoms: the tail links'
+        capsules; floor_bodies: the bodies allowed on the floor (feet and tail links).
         home_key: id of the ``home`` keyframe (-1 without it).
         spool_qpos, spool_dof: addresses of the spool joints (None without spools), spool_qpos_slice and
         spool_dof_slice the same as slices (None where not contiguous).
@@ -175,6 +175,7 @@ class RobotIndex:
         self.toe_site = [m.site(f"{s}_toe").id for s in SIDES]
         self.sole_geom = [m.geom(f"{s}_sole").id for s in SIDES]
         self.foot_geoms = np.array([m.geom(f"{s}_{g}").id for s in SIDES for g in ("sole", "toe", "heel")])
+        self.tail_geoms = np.array([m.geom(f"tail_link{i}").id for i in range(1, N_TAIL_JOINTS + 1)])
         #: every body but the world and the -v1 spool drums (named ``*_spool``): the links a randomization scales
         self.link_bodies = np.array([b for b in range(1, m.nbody) if not m.body(b).name.endswith("_spool")])
         self.floor_bodies = set(self.foot_body) | {m.body(f"tail_link{i}").id for i in range(1, N_TAIL_JOINTS + 1)}

@@ -183,10 +183,9 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
         self._max_roll = checks.number("max_roll", max_roll, 0.0, math.pi / 2, lo_open=True)
         super().__init__(**kwargs)
         # The tail's links (capsules) for its clearance: lowest point = centre z - half-length |axis z| - radius.
-        tail = [self.model.geom(f"tail_link{i}") for i in range(1, 9)]
-        self._tail_geoms = np.array([g.id for g in tail])
-        self._tail_half_length = np.array([g.size[1] for g in tail])
-        self._tail_radius = np.array([g.size[0] for g in tail])
+        self._tail_geoms = self.robot_index.tail_geoms
+        self._tail_half_length = self.model.geom_size[self._tail_geoms, 1].copy()
+        self._tail_radius = self.model.geom_size[self._tail_geoms, 0].copy()
 
     def tail_clearance(self) -> float:
         """Height (m) of the tail's lowest point above the floor (0 or a little below when it touches)."""
