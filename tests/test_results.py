@@ -1,5 +1,8 @@
 """The committed training results: every published run is complete and loads into today's envs, the best-seed links
-point where the leaderboard says, and the leaderboard's numbers reproduce (one episode per learned entry, re-run)."""
+point where the leaderboard says, and the leaderboard's numbers reproduce (one episode per learned entry, re-run).
+
+The re-run needs the numerics the episodes were recorded with (mujoco as pinned in constraints.txt): it is marked
+``pinned_numerics``, so that the suite runs under any other mujoco 4.x with ``pytest -m "not pinned_numerics"``."""
 
 from __future__ import annotations
 
@@ -67,8 +70,11 @@ def test_best_links_are_the_leaderboards_best_seeds():
             assert (env_dir / "best" / "final_model.zip").exists() and (env_dir / "best" / "vecnormalize.pkl").exists()
 
 
+@pytest.mark.pinned_numerics
 def test_leaderboard_reproduces_one_episode_per_learned_entry():
-    """Re-run episode 0 of each learned entry's best seed: the same success and a return within the stated spread."""
+    """Re-run episode 0 of each learned entry's best seed: the same success and a return within the stated spread.
+    Under the mujoco of constraints.txt only (marked ``pinned_numerics``): a chaotic episode recorded with one
+    release's numerics can fall, or miss the speed band, under another's."""
     from evaluation.evaluate import evaluate
 
     for task, tb in _board()["tasks"].items():
