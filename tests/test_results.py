@@ -1,5 +1,7 @@
-"""The committed training results: every published run is complete and loads into today's envs, the best-seed links
-point where the leaderboard says, and the leaderboard's numbers reproduce (one episode per learned entry, re-run).
+"""The committed training results: every published run is complete and loads into today's envs, holds what
+``training.publish`` writes and nothing else (the learning curve as curve.csv, no TensorBoard events), its curves are
+drawn in results/curves/, the best-seed links point where the leaderboard says, and the leaderboard's numbers
+reproduce (one episode per learned entry, re-run).
 
 The re-run needs the numerics the episodes were recorded with (mujoco as pinned in constraints.txt): it is marked
 ``pinned_numerics``, so that the suite runs under any other mujoco 4.x with ``pytest -m "not pinned_numerics"``."""
@@ -15,6 +17,7 @@ import pytest
 import yaml
 
 import kangaroo_gym  # noqa: F401  (registers the envs)
+from training.publish import CURVE, KEEP
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "results"
@@ -53,6 +56,24 @@ def test_published_run_is_complete_and_fits_the_env(run):
     obs, _ = env.reset(seed=0)
     action, _ = policy.predict(obs)
     assert env.action_space.contains(action.astype(env.action_space.dtype))
+
+
+def test_published_runs_hold_what_publish_writes_and_their_curves_are_drawn():
+    """Only the files training.publish keeps (and no TensorBoard events), a curve.csv per run, a PNG per env."""
+    allowed = {*KEEP, CURVE}
+    for run in RUNS:
+        files = {p.relative_to(run).as_posix() for p in run.rglob("*") if p.is_file()}
+        assert files <= allowed, (run, files - allowed)
+        assert {"config.yml", "sessions.csv", "final_model.zip", "vecnormalize.pkl", CURVE} <= files, run
+        with open(run / CURVE, newline="") as f:
+            rows = list(csv.DictReader(f))
+        assert rows and {"timesteps", "eval_success_rate", "eval_return", "rollout_ep_rew_mean"} <= set(rows[0]), run
+        assert [float(r["timesteps"]) for r in rows] == sorted(float(r["timesteps"]) for r in rows), run
+    assert not list(RESULTS.glob("**/events.out.tfevents.*"))
+    envs = {run.parts[-2] for run in RUNS}
+    assert {p.stem for p in (RESULTS / "curves").glob("*.png")} == envs  # python -m training.plot_curves results/ ...
+    readme = (RESULTS / "README.md").read_text()
+    assert all(f"curves/{env}.png" in readme for env in envs)
 
 
 def _board():

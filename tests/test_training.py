@@ -15,6 +15,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 pytest.importorskip("stable_baselines3")
@@ -158,7 +159,15 @@ def test_smoke_training_saves_loads_and_evaluates(algo, env_id, tmp_path):
     dest = publish(run_dir, tmp_path / "results")
     assert dest == tmp_path / "results" / algo / env_id.split("/")[-1] / "seed3"
     assert (dest / "final_model.zip").exists() and (dest / "vecnormalize.pkl").exists()
-    assert (dest / "config.yml").exists() and (dest / "tb").is_dir() and not (dest / "checkpoints").exists()
+    assert (dest / "config.yml").exists() and not (dest / "checkpoints").exists()
+    # the learning curve as a small CSV instead of TensorBoard's event files and the Monitor CSVs
+    assert not (dest / "tb").exists() and not (dest / "monitor").exists() and not (dest / "hyperparams.yml").exists()
+    with (dest / "curve.csv").open() as f:
+        curve = list(csv.DictReader(f))
+    evaluations = np.load(run_dir / "eval" / "evaluations.npz")
+    assert [float(r["timesteps"]) for r in curve] == [float(t) for t in evaluations["timesteps"]]
+    assert [float(r["eval_return"]) for r in curve] == pytest.approx(list(evaluations["return"]), rel=1e-5)
+    assert {"eval_success_rate", "rollout_ep_rew_mean", "rollout_success_rate"} <= set(curve[0])
     with pytest.raises(ValueError, match="exists"):
         publish(run_dir, tmp_path / "results")
     task = {HOP: "Hop", JUMP: "Jump"}[env_id]
@@ -174,9 +183,15 @@ def test_smoke_training_saves_loads_and_evaluates(algo, env_id, tmp_path):
     assert f"| {task} | {algo} (learned) | 1 × 2 |" in table and "success, randomized robot" in table
 
     from training.plot_curves import main as plot_curves
+    from training.plot_curves import read_curve
 
-    pngs = plot_curves([str(tmp_path), "--out", str(tmp_path / "curves"), "--tag", "eval/return"])
-    assert [p.name for p in pngs] == [f"{env_id.replace('/', '_')}__eval_return.png"]
+    # from the published curve.csv and from the run directory (its evaluation history, Monitor CSV and, for a tag
+    # these do not hold, TensorBoard)
+    for where in (tmp_path / "results", run_dir):
+        pngs = plot_curves([str(where), "--out", str(tmp_path / "curves"), "--tag", "eval/return"])
+        assert [p.name for p in pngs] == [f"{env_id.split('/')[-1]}.png"]
+    curve = read_curve(run_dir, ("eval/return", "rollout/ep_reward_ctrl"))
+    assert set(curve) == {"eval/return", "rollout/ep_reward_ctrl"}
 
 
 def test_a_model_trained_through_an_env_wrapper_is_published_and_evaluated_inside_it(tmp_path):
@@ -390,6 +405,46 @@ def test_publish_refuses_what_it_cannot_publish(tmp_path):
         publish(run, tmp_path / "results")
     with pytest.raises(ValueError, match="no final_model.zip"):
         publish(run, tmp_path / "results", allow_unfinished=True)
+
+
+def test_the_published_curve_is_the_evaluation_history_and_the_monitors_running_means(tmp_path):
+    """curve.csv: a row per evaluation; the rollout columns average the last 100 training episodes ended by then."""
+    from training.plot_curves import read_curve
+    from training.publish import ROLLOUT_WINDOW, publish
+
+    run = tmp_path / "run"
+    (run / "eval").mkdir(parents=True)
+    (run / "monitor").mkdir()
+    (run / "config.yml").write_text("algo: sac\nenv: kangaroo_gym/KangarooHop-v1\nseed: 1\n"
+                                    "hyperparams: {n_envs: 1}\n")
+    (run / "sessions.csv").write_text("started_utc,ended_utc,start_step,end_step,wall_time_s,status\n"
+                                      "a,b,0,300,1.0,finished\n")
+    (run / "final_model.zip").write_bytes(b"")
+    np.savez(run / "eval" / "evaluations.npz", timesteps=[5, 100, 300], success_rate=[0.0, 0.2, 1.0],
+             **{"return": [1.0, 2.0, 3.0]}, return_std=[0.1, 0.2, 0.3], length=[10.0, 20.0, 30.0])
+    # 150 episodes of 2 steps (ending at steps 2, 4, ..., 300), return = the episode's index, success on odd ones
+    rows = "".join(f"{i},2,0.1,{i % 2 == 1},{i * 10}\n" for i in range(150))
+    (run / "monitor" / "0.monitor.csv").write_text('#{"t_start": 0}\nr,l,t,is_success,hop_count\n' + rows)
+    dest = publish(run, tmp_path / "results")
+    with (dest / "curve.csv").open() as f:
+        curve = list(csv.DictReader(f))
+    assert list(curve[0]) == ["timesteps", "eval_success_rate", "eval_return", "eval_return_std", "eval_length",
+                              "rollout_episodes", "rollout_ep_rew_mean", "rollout_ep_len_mean",
+                              "rollout_success_rate", "rollout_hop_count"]
+    assert [r["timesteps"] for r in curve] == ["5", "100", "300"] and curve[1]["eval_success_rate"] == "0.2"
+    assert curve[0]["rollout_episodes"] == "2" and curve[0]["rollout_ep_rew_mean"] == "0.5"  # episodes 0 and 1
+    assert curve[1]["rollout_episodes"] == "50" and curve[1]["rollout_ep_rew_mean"] == "24.5"
+    last = range(150 - ROLLOUT_WINDOW, 150)  # the last 100 episodes
+    assert float(curve[2]["rollout_ep_rew_mean"]) == pytest.approx(np.mean(last))
+    assert float(curve[2]["rollout_success_rate"]) == 0.5 and float(curve[2]["rollout_hop_count"]) == \
+        pytest.approx(10 * np.mean(last))
+    steps, values = read_curve(dest, ("rollout/success_rate",))["rollout/success_rate"]
+    assert list(steps) == [5, 100, 300] and list(values) == [0.5, 0.5, 0.5]
+    # a published run published again (its Monitor CSVs gone) keeps its curve; never onto itself
+    again = publish(dest, tmp_path / "again")
+    assert (again / "curve.csv").read_text() == (dest / "curve.csv").read_text()
+    with pytest.raises(ValueError, match="onto itself"):
+        publish(dest, tmp_path / "results", force=True)
 
 
 def test_leaderboard_rewrites_only_its_block(tmp_path):
