@@ -2,7 +2,7 @@
 <mujoco>
   <compiler angle="radian" autolimits="true" inertiafromgeom="true"/>
   <!-- 1 ms implicitfast with an elliptic cone: stable with the tail springs and the wire modules
-       (physics.md §4, §8: RK4 was unstable at 1 ms and 3-4x slower). -->
+       (envs_assets/README.md: RK4 was unstable at 1 ms and 3-4x slower). -->
   <option timestep="0.001" integrator="implicitfast" cone="elliptic"/>
   <include file="defaults.xml"/>
   <asset>

@@ -12,7 +12,7 @@
       <site group="4" size="0.006" rgba="1 0.5 0 1"/>
 
       <default class="hip">
-        <!-- [PROPOSED physics.md §2] kangaroo-like Z leg; + = extension (thigh back). -->
+        <!-- [PROPOSED, envs_assets/README.md] kangaroo-like Z leg; + = extension (thigh back). -->
         <joint type="hinge" axis="0 1 0" range="-2.0 0.6"/>
       </default>
       <default class="knee">
@@ -34,7 +34,7 @@
         <geom type="capsule" rgba="0.30 0.32 0.36 1"/>
       </default>
       <default class="foot_contact">
-        <!-- Sole capsule + toe sphere; friction 1.0 (rubber sole on a floor, PROPOSED physics.md §4). -->
+        <!-- Sole capsule + toe sphere; friction 1.0 (rubber sole on a floor, PROPOSED, envs_assets/README.md). -->
         <geom type="capsule" friction="1.0 0.005 0.0001" rgba="0.15 0.15 0.15 1" priority="1"/>
       </default>
       <default class="tail_link">
@@ -60,9 +60,9 @@
 
       <default class="wire">
         <!-- Wire tendon. actuatorfrcrange 0..500 N makes the wire unilateral: the module can pull, never push
-             (without it the back-EMF term pushes above the no-load speed; physics.md §3).
+             (without it the back-EMF term pushes above the no-load speed; envs_assets/README.md).
              frictionloss: relay-pulley friction, 3.5 N per wire: CALIBRATED within the PROPOSED 2-5 N range
-             (needle-bearing pulleys, [P] §V-A; physics.md §2) on the single-jump replica
+             (needle-bearing pulleys, [P] §V-A; envs_assets/README.md) on the single-jump replica
              (envs_assets/README.md step 7, envs_assets/tools/calibrate_single_jump.py). -->
         <tendon width="0.002" rgba="0.85 0.15 0.15 1" actuatorfrcrange="0 500" frictionloss="3.5"/>
       </default>
@@ -76,7 +76,7 @@
                gear -124.4 = -1/r, r = 8.04 mm: 40 A x Kt / r = 500 N, [P] §V-A maximum tension;
                             negative so that positive torque SHORTENS the wire
                armature 2.6e-4 kg m^2         rotor inertia, CALIBRATED on the single-jump replica within the
-                                              PROPOSED 1.6-2.6e-4 range of an 87 mm outrunner (physics.md §2);
+                                              PROPOSED 1.6-2.6e-4 range of an 87 mm outrunner (envs_assets/README.md);
                                               felt along the wire as J / r^2 = 4.0 kg (envs_assets/README.md step 7)
              ctrlrange 0..4.02 N m = 0..500 N: the module pulls only. -->
         <dcmotor gear="-124.4" input="ff" motorconst="0.1005 0.1005" resistance="0.15" saturation="0 40 0"

@@ -5,7 +5,7 @@
 
   Frames (zero pose): the leg hangs straight down the torso's -z axis, the foot points along +x.
   Every leg joint turns about +/-y so that a POSITIVE angle is EXTENSION:
-    hip   axis +y : + swings the thigh back          (range PROPOSED, physics.md §2)
+    hip   axis +y : + swings the thigh back          (range PROPOSED, envs_assets/README.md)
     knee  axis -y : + straightens the forward knee   (0 = straight)
     ankle axis +y : + plantarflexes (toe down, heel up)
   Lengths: thigh 0.18, shank 0.30, foot (ankle to toe) 0.20 m: 0.68 m in all ([P] table "Physical parameters of
@@ -68,7 +68,7 @@
           <body name="foot" pos="0 0 -0.30">
             <joint name="ankle" class="ankle"/>
             <!-- Heel (calcaneus) protruding 0.05 m behind the ankle ([P] §III-A: "at the heel, the bone protrudes
-                 from the joint"; length PROPOSED, physics.md §2). -->
+                 from the joint"; length PROPOSED, envs_assets/README.md). -->
             <geom name="heel" class="leg_link" fromto="0 0 0 -0.05 0 -0.005" size="0.015" mass="0.05"/>
             <geom name="sole" class="foot_contact" fromto="-0.05 0 -0.02 0.185 0 -0.02" size="0.015" mass="0.25"/>
             <geom name="toe" class="foot_contact" type="sphere" pos="0.20 0 -0.02" size="0.015" mass="0.05"/>

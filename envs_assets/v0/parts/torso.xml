@@ -22,7 +22,7 @@
   <site name="belt_chest" class="sensor_zone" pos="0.20 0 0.095"/>
   <camera name="track" mode="trackcom" pos="0.1 -2.2 0.15" xyaxes="1 0 0 0 0 1"/>
 
-  <!-- Hips at (-0.17, +-0.12, -0.095) in the torso frame, below the rear of the torso: PROPOSED. physics.md §2
+  <!-- Hips at (-0.17, +-0.12, -0.095) in the torso frame, below the rear of the torso: PROPOSED (envs_assets/README.md)
        proposed x = -0.20; 3 cm further forward the standing robot can hold itself (at -0.20 its COM stood 13.5 cm
        ahead of the ankles and no tensions within 500 N gave the standing ankle torque; envs_assets/README.md). -->
   <frame pos="-0.17 0.12 -0.095">
