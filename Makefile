@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 export MUJOCO_GL ?= egl
 
-.PHONY: setup demo test test-lowest lowest-setup bench
+.PHONY: setup demo test lint test-lowest lowest-setup bench
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -24,6 +24,11 @@ demo: setup
 
 test: setup
 	$(BIN)/python -m pytest
+
+# Lint and format check (ruff, configured in pyproject.toml); `ruff format . && ruff check --fix .` repairs.
+lint: setup
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
 
 # The envs at the low end of their gymnasium range (1.2.2, the release Ray RLlib pins): a second venv with the same
 # constraints but that gymnasium and every extra (rllib, examples, video: the proof that they install together),
