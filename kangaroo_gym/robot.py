@@ -141,7 +141,8 @@ class RobotIndex:
 
     Attributes (numpy int arrays in the order of the names in this module):
         is_planar: the model's root is the planar one (slides x, z and the pitch hinge), not a free joint.
-        torso: body id of the torso; thigh_body, foot_body: per side (``SIDES``).
+        torso: body id of the torso; hip_mount_body, thigh_body, shank_body, foot_body: per side (``SIDES``);
+        tail_mount: body id of the tail's mount on the torso; tail_body: the tail links' bodies, base to tip.
         leg_qpos, leg_dof: qpos / dof addresses of ``LEG_JOINT_NAMES``; tail_qpos, tail_dof: of ``TAIL_JOINTS``;
         leg_joint, tail_joint: their joint ids.
         tendon: wire tendon ids (``WIRE_NAMES``); actuator: the wire modules' actuator ids (checked to be 0..9).
@@ -160,8 +161,12 @@ class RobotIndex:
         m = model
         self.is_planar = has_name(m, mujoco.mjtObj.mjOBJ_JOINT, "root_x")
         self.torso = m.body("torso").id
+        self.hip_mount_body = [m.body(f"{s}_hip_mount").id for s in SIDES]
         self.thigh_body = [m.body(f"{s}_thigh").id for s in SIDES]
+        self.shank_body = [m.body(f"{s}_shank").id for s in SIDES]
         self.foot_body = [m.body(f"{s}_foot").id for s in SIDES]
+        self.tail_mount = m.body("tail_mount").id
+        self.tail_body = np.array([m.body(f"tail_link{i}").id for i in range(1, N_TAIL_JOINTS + 1)])
         self.leg_joint = np.array([m.joint(n).id for n in LEG_JOINT_NAMES])
         self.tail_joint = np.array([m.joint(n).id for n in TAIL_JOINTS])
         self.leg_qpos, self.leg_dof = joint_addresses(m, LEG_JOINT_NAMES)
@@ -178,7 +183,7 @@ class RobotIndex:
         self.tail_geoms = np.array([m.geom(f"tail_link{i}").id for i in range(1, N_TAIL_JOINTS + 1)])
         #: every body but the world and the -v1 spool drums (named ``*_spool``): the links a randomization scales
         self.link_bodies = np.array([b for b in range(1, m.nbody) if not m.body(b).name.endswith("_spool")])
-        self.floor_bodies = set(self.foot_body) | {m.body(f"tail_link{i}").id for i in range(1, N_TAIL_JOINTS + 1)}
+        self.floor_bodies = set(self.foot_body) | {int(b) for b in self.tail_body}
         self.home_key = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_KEY, HOME_KEY)
         spools = spool_indices(m)
         self.spool_qpos, self.spool_dof = spools if spools is not None else (None, None)
@@ -188,6 +193,13 @@ class RobotIndex:
         self.gear = module_gear(m)
         self.cables = spools is not None and is_cable(m, int(self.tendon[0]))
         self.wire_path_sites = wire_free_path_sites(m)
+
+    @staticmethod
+    def side_columns(side: str) -> tuple[slice, slice]:
+        """(joints, wires): where ``side``'s three joints sit in ``leg_qpos``, ``leg_dof`` and ``leg_joint``
+        (``LEG_JOINT_NAMES`` order) and its four wires in ``tendon`` and ``actuator`` (``WIRE_NAMES`` order)."""
+        k, joints, wires = SIDES.index(side), len(LEG_JOINTS), len(LEG_WIRES)
+        return slice(joints * k, joints * (k + 1)), slice(wires * k, wires * (k + 1))
 
     @property
     def spools(self) -> bool:

@@ -312,6 +312,14 @@ def test_robot_index_names_every_part_once(variant, version, slack):
         [f"{s}_foot_touch" for s in robot.SIDES]
     assert [m.body(b).name for b in idx.foot_body] == [f"{s}_foot" for s in robot.SIDES]
     assert [m.body(b).name for b in idx.thigh_body] == [f"{s}_thigh" for s in robot.SIDES]
+    assert [m.body(b).name for b in idx.shank_body] == [f"{s}_shank" for s in robot.SIDES]
+    assert [m.body(b).name for b in idx.hip_mount_body] == [f"{s}_hip_mount" for s in robot.SIDES]
+    assert [m.body(int(b)).name for b in idx.tail_body] == [f"tail_link{i}" for i in range(1, 9)]
+    assert m.body(idx.tail_mount).name == "tail_mount"
+    for side in robot.SIDES:  # where a side's joints and wires sit in the LEG_JOINT_NAMES and WIRE_NAMES arrays
+        joints, wires = idx.side_columns(side)
+        assert [m.joint(int(j)).name for j in idx.leg_joint[joints]] == [f"{side}_{j}" for j in robot.LEG_JOINTS]
+        assert [m.tendon(int(t)).name for t in idx.tendon[wires]] == [f"{side}_{w}" for w in robot.LEG_WIRES]
     assert m.key(idx.home_key).name == robot.HOME_KEY
     assert "torso" in [m.body(int(b)).name for b in idx.link_bodies]
     # The spools: drums (-v1) or slides (-v0 slack wires), none on the -v0 default; the module gear is 1 / radius.

@@ -78,11 +78,13 @@ class TorsoRoutedArrangement:
         self.model = mujoco.MjModel.from_xml_path(model_path("planar"))
         self.data = mujoco.MjData(self.model)
         m = self.model
+        index = robot.RobotIndex(m)
         if geometry is not None:
-            _stretch_leg(m, robot_leg_geometry(), geometry)
-        self._tendons = [m.tendon(f"left_{w}").id for w in self.wire_names]
-        self._dofs = [m.jnt_dofadr[m.joint(f"left_{j}").id] for j in robot.LEG_JOINTS]
-        self._qpos = [m.jnt_qposadr[m.joint(f"left_{j}").id] for j in robot.LEG_JOINTS]
+            _stretch_leg(m, index, robot_leg_geometry(), geometry)
+        joints, wires = index.side_columns("left")  # robot.LEG_JOINTS, robot.LEG_WIRES order
+        self._tendons = index.tendon[wires]
+        self._dofs = index.leg_dof[joints]
+        self._qpos = index.leg_qpos[joints]
         self._dense = np.zeros((m.ntendon, m.nv))
 
     def _set(self, leg: np.ndarray) -> None:
@@ -112,14 +114,15 @@ def _check_scale(scale: float) -> None:
         raise ValueError(f"moment-arm scale must be a positive number, got {scale}")
 
 
-def _stretch_leg(m: mujoco.MjModel, old: LegGeometry, new: LegGeometry) -> None:
+def _stretch_leg(m: mujoco.MjModel, index: robot.RobotIndex, old: LegGeometry, new: LegGeometry) -> None:
     """Give the compiled model's left leg the segment lengths of ``new`` (in place)."""
-    thigh, shank, foot = (m.body(f"left_{b}").id for b in ("thigh", "shank", "foot"))
+    left = robot.SIDES.index("left")
+    thigh, shank, foot = index.thigh_body[left], index.shank_body[left], index.foot_body[left]
     scale_thigh = new.thigh_length / old.thigh_length
     scale_shank = new.shank_length / old.shank_length
     scale_foot = new.foot_length / old.foot_length
-    m.body_pos[m.body("left_shank").id, [0, 2]] = new.thigh
-    m.body_pos[m.body("left_foot").id, [0, 2]] = new.shank
+    m.body_pos[shank, [0, 2]] = new.thigh
+    m.body_pos[foot, [0, 2]] = new.shank
     for i in range(m.nsite):
         if m.site_bodyid[i] == thigh:
             m.site_pos[i, 2] *= scale_thigh

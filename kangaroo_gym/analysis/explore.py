@@ -114,9 +114,11 @@ def _min_heel_clearance(model: AnalysisModel, kin: StanceKinematics) -> float:
 def _joint_range_violations(kin: StanceKinematics) -> dict:
     """Joints whose stance angles leave the robot model's joint range: {joint: [min, max] reached} (rad)."""
     m = mujoco.MjModel.from_xml_path(model_path("planar"))
+    index = robot.RobotIndex(m)
+    ranges = m.jnt_range[index.leg_joint[index.side_columns("left")[0]]]  # the left leg's, robot.LEG_JOINTS order
     out = {}
     for j, name in enumerate(robot.LEG_JOINTS):
-        lo, hi = m.jnt_range[m.joint(f"left_{name}").id]
+        lo, hi = ranges[j]
         q = kin.leg[:, j]
         if q.min() < lo or q.max() > hi:
             out[name] = {"reached_rad": [float(q.min()), float(q.max())], "range_rad": [float(lo), float(hi)]}

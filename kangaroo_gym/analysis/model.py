@@ -24,6 +24,7 @@ import mujoco
 import numpy as np
 
 from ..assets import model_path
+from ..robot import SIDES, RobotIndex
 
 # [P] table "Physical parameters used in analysis by motion trajectory"
 PAPER_BODY_MASS = 14.0  # kg
@@ -96,11 +97,12 @@ def _check_length(name: str, value: float) -> None:
 def robot_leg_geometry() -> LegGeometry:
     """The left leg's geometry as compiled from ``envs_assets/`` (planar model)."""
     m = mujoco.MjModel.from_xml_path(model_path("planar"))
-    hip = m.body_pos[m.body("left_hip_mount").id] + m.body_pos[m.body("left_thigh").id]
-    thigh = m.body_pos[m.body("left_shank").id]
-    shank = m.body_pos[m.body("left_foot").id]
-    foot = m.site_pos[m.site("left_toe").id]
-    sole = m.geom("left_sole").id  # capsule along its local z: the two ends are pos -/+ half-length * axis
+    idx, left = RobotIndex(m), SIDES.index("left")
+    hip = m.body_pos[idx.hip_mount_body[left]] + m.body_pos[idx.thigh_body[left]]
+    thigh = m.body_pos[idx.shank_body[left]]
+    shank = m.body_pos[idx.foot_body[left]]
+    foot = m.site_pos[idx.toe_site[left]]
+    sole = idx.sole_geom[left]  # capsule along its local z: the two ends are pos -/+ half-length * axis
     axis = np.zeros(9)
     mujoco.mju_quat2Mat(axis, m.geom_quat[sole])
     ends = [m.geom_pos[sole] + sign * m.geom_size[sole][1] * axis.reshape(3, 3)[:, 2] for sign in (-1.0, 1.0)]

@@ -77,8 +77,7 @@ def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
     tau = np.asarray(cfg.torques, dtype=float)
     wire_ids = {side: [WIRE_NAMES.index(f"{side}_{w}") for w in LEG_WIRES] for side in SIDES}
     joint_cols = {side: list(range(3 * k, 3 * k + 3)) for k, side in enumerate(SIDES)}  # LEG_JOINT_NAMES order
-    hip_body = [model.body(f"{s}_thigh").id for s in SIDES]
-    sole_geoms = [model.geom(f"{s}_sole").id for s in SIDES]
+    hip_body, sole_geoms = phys.index.thigh_body, phys.index.sole_geom  # per side (robot.RobotIndex)
 
     renderer = None
     frames = []

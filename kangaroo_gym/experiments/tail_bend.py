@@ -37,8 +37,10 @@ class TailRig:
     def __init__(self, variant: str = "planar"):
         self.model = build_model(variant, fixed_torso=True)
         self.phys = KangarooPhysics(self.model)
-        self._tip_body = self.model.body("tail_link8").id
-        self._base_body = self.model.body("tail_mount").id
+        index = self.phys.index  # robot.RobotIndex
+        self._link_bodies = index.tail_body  # base to tip
+        self._tip_body = int(index.tail_body[-1])
+        self._base_body = index.tail_mount
 
     def settle(self, upper: float, lower: float, duration: float = 2.0, tip_load: float = 0.0) -> dict:
         """Hold constant tensions until the tail is at rest; returns its shape."""
@@ -62,7 +64,7 @@ class TailRig:
         tip = self.tip_position()
         d = self.phys.data
         base = d.xpos[self._base_body]
-        points = [d.xpos[self.model.body(f"tail_link{i}").id] - base for i in range(1, 9)] + [tip]
+        points = [d.xpos[b] - base for b in self._link_bodies] + [tip]
         return {
             "points_xz_m": [[float(p[0]), float(p[2])] for p in points],
             "tip_dx_m": float(tip[0]),
