@@ -16,13 +16,16 @@ import math
 import mujoco
 import numpy as np
 
-from kangaroo_gym.model import is_cable, spool_arm, spool_indices
+from kangaroo_gym.robot import RobotIndex
 
 
 class PhysicsProbe:
-    """Worst joint-limit overshoot (rad or m), deepest contact (m) and -v1 delivered wire tension range (N)."""
+    """Worst joint-limit overshoot (rad or m), deepest contact (m) and -v1 delivered wire tension range (N).
 
-    def __init__(self, model: mujoco.MjModel):
+    ``index``: the model's ``kangaroo_gym.robot.RobotIndex`` (an env's ``robot_index``); looked up when None.
+    """
+
+    def __init__(self, model: mujoco.MjModel, index: RobotIndex | None = None):
         self.model = model
         self.stream = ""  # a label the caller sets (what drives the robot now), reported with the worst cases
         self.physics_steps = 0
@@ -39,13 +42,14 @@ class PhysicsProbe:
         self._qpos_index = slice(int(qadr[0]), int(qadr[-1]) + 1) if contiguous else qadr  # a view when it can
         self._lo, self._hi = m.jnt_range[self._limited, 0].copy(), m.jnt_range[self._limited, 1].copy()
         self._below, self._above = np.empty(qadr.size), np.empty(qadr.size)
-        spools = spool_indices(m)
-        self.cables = spools is not None and is_cable(m, 0)
+        index = index if index is not None else RobotIndex(m)
+        self.cables = index.cables
         if self.cables:
             # cable tension = -(drum dof passive force) / drum radius (kangaroo_gym.model.cable_tension)
-            dadr = spools[1]
-            self._spool_dof = slice(int(dadr[0]), int(dadr[-1]) + 1)
-            self._inv_arm = 1.0 / spool_arm(m)
+            if index.spool_dof_slice is None:  # the callback reads the drums through a view of qfrc_passive
+                raise ValueError("the model's spool dofs are not contiguous")
+            self._spool_dof = index.spool_dof_slice
+            self._inv_arm = 1.0 / index.spool_arm
         self._data_id, self._views = None, None
         self._previous = None
 
