@@ -19,6 +19,7 @@ import kangaroo_gym.envs  # noqa: F401  (registers the ids even where `import ka
 from kangaroo_gym.envs import ENV_IDS, ActionFilter, InPhaseLegs, JointTorqueAction, TensionLimit
 from kangaroo_gym.physics import KangarooPhysics
 from kangaroo_gym.robot import LEG_JOINT_NAMES, WIRE_NAMES
+from kangaroo_gym.tasks import TASKS, Task, task_of
 
 REPO = Path(__file__).resolve().parents[1]
 PLANAR_IDS = [i for i in ENV_IDS if "3D" not in i]
@@ -32,16 +33,20 @@ ALLOWED_WARNINGS = (
 
 COMMON_INFO_KEYS = {"wire_tension", "wire_tension_measured", "motor_current", "electrical_power", "torso_height",
                     "torso_pitch", "com_velocity", "foot_contact", "tail_contact", "is_success", "physics_diverged"}
+#: The contract of each task of the registry (kangaroo_gym.tasks), written out here so that a change of the registry
+#: shows: its info keys beyond the common ones, and its time limit (steps at the default 100 Hz control).
 TASK_INFO_KEYS = {
-    "Jump": {"apex_height"},
-    "Hop": {"hop_count", "forward_speed", "cost_of_transport"},
-    "TailSit": {"tail_load_fraction", "peak_contact_force"},
+    "KangarooJump": {"apex_height"},
+    "KangarooHop": {"hop_count", "forward_speed", "cost_of_transport"},
+    "KangarooTailSit": {"tail_load_fraction", "peak_contact_force"},
 }
+MAX_EPISODE_STEPS = {"KangarooJump": 300, "KangarooHop": 1000, "KangarooTailSit": 500}
 
 
-def task_of(env_id: str) -> str:
-    name = env_id.split("/")[1].removeprefix("Kangaroo").split("-")[0]
-    return name.removesuffix("3D")
+def expectation(table: dict, task: Task):
+    """``task``'s entry of one of the tables above; a registry task without one fails, saying where to add it."""
+    assert task.name in table, f"task {task.name} of kangaroo_gym.tasks has no expectation in tests/test_envs.py"
+    return table[task.name]
 
 
 def random_actions(n: int, seed: int = 0) -> np.ndarray:
@@ -76,12 +81,27 @@ def make_planar_hop(**kwargs) -> gym.Env:
 
 # -- registration -----------------------------------------------------------------------------------------------
 
+@pytest.mark.parametrize("table", [TASK_INFO_KEYS, MAX_EPISODE_STEPS], ids=["info_keys", "max_episode_steps"])
+def test_every_registry_task_has_its_expectations(table):
+    for task in TASKS.values():
+        expectation(table, task)
+    extra = table.keys() - TASKS.keys()
+    assert not extra, f"expectations for tasks that kangaroo_gym.tasks does not have: {extra}"
+
+
 def test_registered_with_time_limits():
-    steps = {"Jump": 300, "Hop": 1000, "TailSit": 500}
-    for env_id in ENV_IDS:
-        spec = gym.spec(env_id)
-        assert spec.max_episode_steps == steps[task_of(env_id)]
-        assert spec.kwargs["variant"] == ("3d" if "3D" in env_id else "planar")
+    """Every id of every registry task is registered with Gymnasium with its time limit, and no other kangaroo id."""
+    registered = set()
+    for task in TASKS.values():
+        assert task.max_episode_steps == expectation(MAX_EPISODE_STEPS, task)
+        for env_id, kwargs in task.registrations():
+            spec = gym.spec(env_id)
+            assert spec.max_episode_steps == expectation(MAX_EPISODE_STEPS, task), env_id
+            assert spec.kwargs["variant"] == ("3d" if "3D" in env_id else "planar") == kwargs["variant"]
+            assert spec.kwargs["version"] == kwargs["version"] == env_id.rpartition("-")[2]
+            registered.add(env_id)
+    assert {i for i in gym.registry if i.startswith("kangaroo_gym/")} == registered
+    assert set(ENV_IDS) <= registered
 
 
 def test_make_with_module_prefix_in_a_fresh_interpreter():
@@ -204,12 +224,14 @@ def test_reset_noise_keeps_the_soles_on_the_floor():
 def test_reward_terms_sum_to_reward_and_info_keys(env_id):
     env = gym.make(env_id)
     base = env.unwrapped
-    expected = COMMON_INFO_KEYS | TASK_INFO_KEYS[task_of(env_id)] | {f"reward_{t}" for t in base._reward_names}
+    task = task_of(env_id)
+    expected_keys = COMMON_INFO_KEYS | expectation(TASK_INFO_KEYS, task) | {f"reward_{t}" for t in base._reward_names}
+    assert task.info_key in expected_keys  # the key that tells the task's episodes apart (kangaroo_gym.tasks)
     record = run(env, random_actions(200, seed=1), seed=1)
-    assert expected <= record[0][4].keys()
+    assert expected_keys <= record[0][4].keys()
     previous = record[0][4]
     for obs, reward, terminated, truncated, info in record[1:]:
-        assert expected <= info.keys()
+        assert expected_keys <= info.keys()
         assert isinstance(reward, float) and isinstance(terminated, bool) and isinstance(truncated, bool)
         assert reward == sum(info[f"reward_{t}"] for t in base._reward_names)
         for key, value in info.items():  # copies: nothing shared with the previous step's info
@@ -857,10 +879,11 @@ def test_env_reads_its_indices_from_the_robot_layer():
     env.close()
 
 
-def test_env_modules_stay_small():
-    """Issue 20: the env base is split by concern; no file of the env package or the robot layer over 450 lines."""
+def test_package_modules_stay_small():
+    """Issue 20: no file of the package over 450 lines (the env base split by concern, the robot layer, the
+    controllers, the experiments and the analysis alike)."""
     package = REPO / "kangaroo_gym"
-    files = sorted((package / "envs").glob("*.py"))
-    files += [package / f"{name}.py" for name in ("robot", "model", "physics", "wire_module", "allocation")]
-    long = {f.name: n for f in files if (n := len(f.read_text().splitlines())) > 450}
+    files = sorted(package.rglob("*.py"))
+    assert package / "envs" / "base.py" in files and package / "controllers" / "raibert.py" in files
+    long = {str(f.relative_to(package)): n for f in files if (n := len(f.read_text().splitlines())) > 450}
     assert not long, f"files over 450 lines: {long}"
