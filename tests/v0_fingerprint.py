@@ -9,16 +9,20 @@ import gymnasium as gym
 import numpy as np
 
 import kangaroo_gym  # noqa: F401
+from kangaroo_gym.tasks import TASKS, VARIANTS
 
-TASKS = ("Jump", "Hop", "TailSit", "Jump3D", "Hop3D", "TailSit3D")
+#: (run name, -v0 id) of every task of the registry that has a -v0, planar ones first: ("Jump",
+#: "kangaroo_gym/KangarooJump-v0"), ..., ("TailSit3D", "kangaroo_gym/KangarooTailSit3D-v0").
+RUNS = tuple((f"{task.short}{suffix}", task.env_id(variant, "v0")) for suffix, variant in VARIANTS
+             for task in TASKS.values() if "v0" in task.versions and (suffix, variant) in task.variants)
 STEPS = 100
 
 
 def fingerprint() -> dict[str, dict]:
     out = {}
-    for task in TASKS:
+    for name, env_id in RUNS:
         for slack in (False, True):
-            env = gym.make(f"kangaroo_gym/Kangaroo{task}-v0", slack_wires=slack)
+            env = gym.make(env_id, slack_wires=slack)
             obs, _ = env.reset(seed=5)
             rng = np.random.default_rng(5)
             total = 0.0
@@ -27,7 +31,7 @@ def fingerprint() -> dict[str, dict]:
                 total += reward
                 if terminated or truncated:
                     break
-            out[f"{task}{'-slack' if slack else ''}"] = {"return": total, "obs": obs.astype(float).tolist(),
+            out[f"{name}{'-slack' if slack else ''}"] = {"return": total, "obs": obs.astype(float).tolist(),
                                                           "info_keys": sorted(info)}
             env.close()
     return out
