@@ -1,6 +1,8 @@
 """The MJCF models: the paper's numbers, naming, stability, the wire Jacobian and positive spanning."""
 
 import itertools
+import re
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -340,3 +342,32 @@ def test_robot_index_names_every_part_once(variant, version, slack):
         zero = idx.encoder_zero(m, wire_module.SPOOL_STORE)
         assert zero == pytest.approx(phys.wire_lengths(), abs=1e-12)
         assert np.all((zero > 0.1) & (zero < 1.5))  # m: 0.43 (tail) to 1.15 (iliopsoas_tibialis)
+
+
+#: A lookup of a model part by name: mj_name2id, or model.joint("...") / data.body(name) / ... with a name (an
+#: id -> name lookup such as ``m.joint(int(j)).name`` or ``m.body(b)`` is not one).
+NAME_LOOKUP = re.compile(r"mj_name2id|(?<![\w])(m|model|data|d|spec|self\.model|self\.data|phys\.model|phys\.data)"
+                         r"\.(joint|body|site|geom|sensor|tendon|actuator|key|camera)\((?!int\()(?![a-z]\))")
+#: The files that may look parts up by name, and why.
+NAME_LOOKUPS_ALLOWED = {
+    "kangaroo_gym/robot.py": "the robot layer's index (RobotIndex)",
+    "kangaroo_gym/model.py": "builds and edits the model (MjSpec) by name",
+    "kangaroo_gym/physics.py": "named accessors: joint_angle(name), reset(keyframe)",
+    "kangaroo_gym/envs/base.py": "checks a render camera name, not a robot part",
+    "kangaroo_gym/analysis/model.py": "the analysis model's own MJCF (a toe-ankle-knee-hip chain), not the robot",
+    "kangaroo_gym/analysis/dynamics.py": "the analysis model's own MJCF",
+    "evaluation/benchmark_qp.py": "to move onto the robot layer (phys.index.tail_dof[0])",
+}
+
+
+def test_robot_parts_are_looked_up_by_name_only_in_the_robot_layer():
+    """Issue 20: one robot layer owns every name -> index lookup; the rest of the code reads robot.RobotIndex."""
+    repo = Path(__file__).resolve().parents[1]
+    found = {}
+    for folder in ("kangaroo_gym", "evaluation", "training"):
+        for path in sorted((repo / folder).rglob("*.py")):
+            rel = path.relative_to(repo).as_posix()
+            lines = [n for n, line in enumerate(path.read_text().splitlines(), 1) if NAME_LOOKUP.search(line)]
+            if lines and rel not in NAME_LOOKUPS_ALLOWED:
+                found[rel] = lines
+    assert not found, f"name lookups outside the robot layer (file: lines); use robot.RobotIndex: {found}"
