@@ -135,9 +135,11 @@ def _as_slice(indices: np.ndarray) -> slice | None:
 
 
 class RobotIndex:
-    """Every name -> index lookup of a compiled kangaroo model, resolved once: the envs, ``KangarooPhysics`` and
-    the controllers' ``Kinematics`` all read their indices here. Holds ids only (no reference to the model), so it
-    pickles small and stays valid when a randomization draw changes the model's parameters.
+    """Every name -> index lookup of a compiled kangaroo model, resolved once: the envs, ``KangarooPhysics``, the
+    controllers' ``Kinematics``, the paper experiments, the analysis and the evaluation's physics probe all read
+    their indices here (tests/test_model.py checks that no other file looks a part up by name). Holds ids only (no
+    reference to the model), so it pickles small and stays valid when a randomization draw changes the model's
+    parameters.
 
     Attributes (numpy int arrays in the order of the names in this module):
         is_planar: the model's root is the planar one (slides x, z and the pitch hinge), not a free joint.
