@@ -20,7 +20,7 @@ import daqp
 import numpy as np
 import qpsolvers
 
-from kangaroo_gym import robot
+from kangaroo_gym.controllers.base import PLANNING_MAX_TENSION
 from kangaroo_gym.allocation import TensionAllocator
 from kangaroo_gym.physics import KangarooPhysics
 
@@ -44,20 +44,20 @@ def main(argv=None):
     rng = np.random.default_rng(0)
     leg = phys.leg_moment_arm_matrix()[:4, :3]
     # the whole body: the six leg joints and the first tail joint (MuJoCo's named access for its dof)
-    tail_dof = int(phys.model.joint(robot.TAIL_JOINTS[0]).dofadr[0])
+    tail_dof = int(phys.index.tail_dof[0])
     body = np.column_stack([phys.leg_moment_arm_matrix(), phys.moment_arm_matrix()[:, tail_dof]])
     out = {}
     for name, G, n_wires in (("leg_4_wires", leg, 4), ("whole_body_10_wires", body, 10)):
-        allocator = TensionAllocator(n_wires, 0.0, 450.0)
+        allocator = TensionAllocator(n_wires, 0.0, PLANNING_MAX_TENSION)
         taus = rng.normal(0.0, 10.0, (4 * args.n, G.shape[1]))
         feasible = np.array([allocator.solve(G, tau).feasible for tau in taus])
         eye, zeros = np.eye(n_wires), np.zeros(n_wires)
-        lb, ub = np.zeros(n_wires), np.full(n_wires, 450.0)
+        lb, ub = np.zeros(n_wires), np.full(n_wires, PLANNING_MAX_TENSION)
         raw = _median_us(lambda tau: qpsolvers.solve_qp(eye, zeros, A=-G.T, b=tau, lb=lb, ub=ub,
                                                         solver="daqp"), taus[feasible][: args.n])
-        through = TensionAllocator(n_wires, 0.0, 450.0, solver="qpsolvers:daqp")
-        bare = TensionAllocator(n_wires, 0.0, 450.0)  # the allocator's own daqp arrays, for the bare call
-        closed = TensionAllocator(n_wires, 0.0, 450.0, solver="closed-form")
+        through = TensionAllocator(n_wires, 0.0, PLANNING_MAX_TENSION, solver="qpsolvers:daqp")
+        bare = TensionAllocator(n_wires, 0.0, PLANNING_MAX_TENSION)  # the allocator's own daqp arrays, for the bare call
+        closed = TensionAllocator(n_wires, 0.0, PLANNING_MAX_TENSION, solver="closed-form")
         A, upper, lower, sense = bare.daqp_arrays(G.shape[1])
         np.negative(G.T, out=A)
 

@@ -356,7 +356,6 @@ NAME_LOOKUPS_ALLOWED = {
     "kangaroo_gym/envs/base.py": "checks a render camera name, not a robot part",
     "kangaroo_gym/analysis/model.py": "the analysis model's own MJCF (a toe-ankle-knee-hip chain), not the robot",
     "kangaroo_gym/analysis/dynamics.py": "the analysis model's own MJCF",
-    "evaluation/benchmark_qp.py": "to move onto the robot layer (phys.index.tail_dof[0])",
 }
 
 
