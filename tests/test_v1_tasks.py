@@ -215,15 +215,27 @@ def test_tailsit_v1_pays_sitting_after_a_hard_contact_shrunk_by_the_excess():
     assert totals["support"] == 0.0 and totals["still"] == 0.0  # -v0: the gate
 
 
-def test_tailsit_v1_approach_is_potential_based_on_the_tail_clearance():
-    """`approach` = gamma Phi(s') - Phi(s), Phi = 20 (0.25 m - clearance): with gamma = 1 an episode's sum is
-    Phi(end) - Phi(start) (Phi = 0 at a fall); the scripted sit brings the tail from 0.23 m to the floor."""
-    env = gym.make("kangaroo_gym/KangarooTailSit-v1", approach_discount=1.0)
-    totals, info, start, end, terminated = _tailsit_episode(env)
-    assert 0.2 < start < 0.25 and end < 0.005 and not terminated
-    assert totals["approach"] == pytest.approx(20.0 * (start - max(end, -1.0)), abs=1e-9)
-    totals, info, start, end, terminated = _tailsit_episode(env, "zero")  # action 0 falls: Phi ends at 0
-    assert terminated and totals["approach"] == pytest.approx(-20.0 * (0.25 - start), abs=1e-9)
+def test_tailsit_v1_approach_pays_the_tail_near_the_floor():
+    """`approach` = 0.5 (feet down / 2) (1 - min(c, 0.25 m) / 0.25 m), c the tail's clearance: about 0 standing
+    (the tail 0.23 m up), 0.5 in the scripted sit (tail on the floor), never more than `healthy_reward`."""
+    from kangaroo_gym.controllers import make_controller
+
+    env = gym.make("kangaroo_gym/KangarooTailSit-v1")
+    base = env.unwrapped
+    controller = make_controller("tailsit", env)
+    obs, _ = env.reset(seed=0)
+    assert 0.2 < base.tail_clearance() < 0.25
+    state, paid = None, []
+    for _ in range(500):
+        action, state = controller.predict(obs, state)
+        obs, _, terminated, truncated, info = env.step(action)
+        near = 1.0 - min(max(base.tail_clearance(), 0.0), 0.25) / 0.25
+        assert info["reward_approach"] == pytest.approx(0.25 * base._feet_in_contact() * near, abs=1e-12)
+        paid.append(info["reward_approach"])
+        if terminated or truncated:
+            break
+    assert paid[0] < 0.1 and paid[-1] == pytest.approx(0.5, abs=0.01) and max(paid) <= 0.5
+    assert info["is_success"]
 
 
 def test_tailsit_v1_fresh_policy_returns_vary_with_what_it_does():

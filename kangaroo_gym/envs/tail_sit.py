@@ -19,7 +19,7 @@ from .base import KangarooEnv
 #: does. 0.1 s lets that transient die out. CHOSEN.
 SETTLE_TIME = 0.1
 
-#: -v1: the tail clearance (m, lowest point of its links above the floor) at which the `approach` potential is 0.
+#: -v1: the tail clearance (m, lowest point of its links above the floor) at and above which `approach` pays 0.
 #: The home posture holds the tail 0.23 m up (seeds 0-9 of the reset noise: 0.22-0.24 m); 0.25 m puts every start
 #: at or near 0. CHOSEN.
 TAIL_CLEARANCE_REF = 0.25
@@ -59,11 +59,13 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
       seeds 0-9), after which the -v0 gate left it no signal for sitting at all. A hard sit (3.6 body weights,
       E = 1.4) keeps 17 % of the pay, less than a soft sit earns even if it takes twice as long; a cost instead of
       the factor (tried: 100 per body weight of E) made PPO's episodes end in a fall within 0.2 s, which avoids it;
-    - `approach = gamma * Phi(s') - Phi(s)` (-v1), potential-based shaping (Ng, Harada and Russell 1999) with
-      `Phi = approach_reward_weight * (c_ref - min(c, c_ref))`, `c` the tail's clearance (lowest point of its links
-      above the floor, m), `c_ref` 0.25 m (the home posture holds the tail 0.23 m up), `gamma = approach_discount`;
-      `Phi = 0` on the falling step. It pays the way down to the floor (0.23 m of it), which nothing else does before
-      the tail touches, and leaves the best policy unchanged for a learner whose discount is `approach_discount`;
+    - `approach = approach_reward_weight * (feet on the floor / 2) * (1 - min(c, c_ref) / c_ref)` (-v1), `c` the
+      tail's clearance (lowest point of its links above the floor, m, at least 0), `c_ref` 0.25 m (the home posture
+      holds the tail 0.23 m up): it pays the way down to the floor, a crouch that brings the tail near it, which
+      nothing else does before the tail touches, and no more than `healthy_reward` by default, so that sitting
+      (which adds `support` and `still`) pays most. (A potential-based form, 20 per metre of clearance, left PPO
+      standing tall with the tail raised to 0.52 m after 7e5 steps: the credit of the way down was small against
+      the risk of a fall.)
     - `impact = -impact_cost_weight * (max(0, F_peak - soft_contact_force) / (m g))^2`, F_peak the total ground
       contact force (feet + tail touch sensors) of this control step (-v1: its mean, -v0: its largest): standing and a
       soft settle (up to 1.5 body weights by default) cost nothing, a hard landing a lot (3.7 body weights: 1.2);
@@ -110,8 +112,7 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
     | `tail_load_target`       | float | 0.3         | tail load fraction at which `support` saturates      |
     | `still_reward_weight`    | float | 1.0         | weight of `still`                                    |
     | `still_speed_scale`      | float | 0.1         | speed scale of `still` (m/s)                         |
-    | `approach_reward_weight` | float | 20.0        | weight of the `approach` potential per metre of clearance (-v1) |
-    | `approach_discount`      | float | 0.99        | the shaping's gamma: the learner's discount (SB3's default, training/hyperparams) |
+    | `approach_reward_weight` | float | 0.5         | weight of `approach` (-v1; per step with the tail on the floor) |
     | `impact_cost_weight`     | float | 0.25        | weight of `impact`                                   |
     | `soft_contact_force`     | float | 270.0       | total contact force (N) below which `impact` is 0 (1.5 body weights) |
     | `healthy_reward`         | float | 0.5         | reward per step without a fall (larger than the costs random tensions incur, so that falling early never pays) |
@@ -131,8 +132,8 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
       `KangarooHopEnv`); reward terms `action_rate` and `overload`; success needs no overload; the contact force
       of a control step is the mean over its physics steps (was: their maximum); the episode starts after 0.1 s of
       settling. Learnability (success unchanged): `support` and `still` no longer stop at the first contact over
-      `max_contact_force` but shrink with how far the running peak passed it; `approach` shapes the way down to
-      the tail.
+      `max_contact_force` but shrink with how far the running peak passed it; `approach` pays the way down to
+      the floor.
     - v0: initial release (kangaroo_gym 0.1). Before the release `support` and `still` were made conditional on
       a soft sit (peak contact force within `max_contact_force`).
     """
@@ -144,7 +145,7 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
 
     def __init__(self, *, support_reward_weight: float = 1.0, tail_load_target: float = 0.3,
                  still_reward_weight: float = 1.0, still_speed_scale: float = 0.1,
-                 approach_reward_weight: float = 20.0, approach_discount: float = 0.99, impact_cost_weight: float = 0.25,
+                 approach_reward_weight: float = 0.5, impact_cost_weight: float = 0.25,
                  soft_contact_force: float = 270.0, healthy_reward: float = 0.5, ctrl_cost_weight: float = 0.01,
                  min_tail_load_fraction: float = 0.2, still_speed: float = 0.05, hold_time: float = 1.0,
                  max_contact_force: float = 400.0, settle_time: float | None = None,
@@ -152,7 +153,7 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
                  max_roll: float = 0.6, **kwargs):
         utils.EzPickle.__init__(self, support_reward_weight=support_reward_weight, tail_load_target=tail_load_target,
                                 still_reward_weight=still_reward_weight, still_speed_scale=still_speed_scale,
-                                approach_reward_weight=approach_reward_weight, approach_discount=approach_discount,
+                                approach_reward_weight=approach_reward_weight,
                                 impact_cost_weight=impact_cost_weight, soft_contact_force=soft_contact_force,
                                 healthy_reward=healthy_reward,
                                 ctrl_cost_weight=ctrl_cost_weight, min_tail_load_fraction=min_tail_load_fraction,
@@ -164,8 +165,7 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
         self._tail_load_target = checks.number("tail_load_target", tail_load_target, 0.0, 1.0, lo_open=True)
         self._still_reward_weight = checks.number("still_reward_weight", still_reward_weight)
         self._still_speed_scale = checks.number("still_speed_scale", still_speed_scale, 0.0, lo_open=True)  # m/s
-        self._approach_reward_weight = checks.number("approach_reward_weight", approach_reward_weight, 0.0)  # 1/m
-        self._approach_discount = checks.number("approach_discount", approach_discount, 0.0, 1.0)
+        self._approach_reward_weight = checks.number("approach_reward_weight", approach_reward_weight, 0.0)
         self._impact_cost_weight = checks.number("impact_cost_weight", impact_cost_weight, 0.0)
         self._soft_contact_force = checks.number("soft_contact_force", soft_contact_force, 0.0, lo_open=True)  # N
         self._healthy_reward = checks.number("healthy_reward", healthy_reward)
@@ -194,17 +194,12 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
         low = d.geom_xpos[ids, 2] - self._tail_half_length * np.abs(d.geom_xmat[ids, 8]) - self._tail_radius
         return float(low.min())
 
-    def _approach_phi(self) -> float:
-        """The `approach` shaping potential: the tail's clearance below `TAIL_CLEARANCE_REF`, weighted (-v1)."""
-        return self._approach_reward_weight * (TAIL_CLEARANCE_REF - min(self.tail_clearance(), TAIL_CLEARANCE_REF))
-
     def _task_reset(self, options: dict[str, Any]) -> None:
         self.peak_contact_force = self.step_contact_peak
         self.tail_load_fraction = self.tail_force / self.body_weight
         self.hold_elapsed = 0.0
         self.three_point = False
         self.fallen = False
-        self._approach_potential = self._approach_phi() if self.version != "v0" else 0.0
 
     def _task_step(self, com_x_before: float) -> tuple[dict[str, float], bool]:
         weight = self.body_weight
@@ -236,9 +231,8 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
                       if three_point else 0.0),
         }
         if self.version != "v0":
-            phi = 0.0 if fallen else self._approach_phi()
-            terms["approach"] = self._approach_discount * phi - self._approach_potential
-            self._approach_potential = phi
+            near = 1.0 - min(max(self.tail_clearance(), 0.0), TAIL_CLEARANCE_REF) / TAIL_CLEARANCE_REF
+            terms["approach"] = 0.0 if fallen else self._approach_reward_weight * 0.5 * feet * near
         terms["impact"] = -self._impact_cost_weight * excess * excess
         terms["healthy"] = 0.0 if fallen else self._healthy_reward
         terms["ctrl"] = -self._ctrl_cost_weight * self._ctrl_cost()
