@@ -61,8 +61,9 @@ def _record(env: gym.Env, actions: np.ndarray, seed: int):
     return ctrls, segments
 
 
-def _time_interleaved(env: gym.Env, actions: np.ndarray, seed: int, ctrls: np.ndarray, segments,
-                      physics_data: mujoco.MjData) -> tuple[float, float]:
+def _time_interleaved(
+    env: gym.Env, actions: np.ndarray, seed: int, ctrls: np.ndarray, segments, physics_data: mujoco.MjData
+) -> tuple[float, float]:
     """Seconds in env.step and in the bare physics loop, episode by episode in turns, so that both see the same
     load on a shared machine. Resets (env.reset, mj_setState) are not timed."""
     base = env.unwrapped
@@ -103,10 +104,15 @@ def benchmark(env_id: str, steps: int, repeats: int, seed: int = 0, env_kwargs: 
         physics_rates.append(steps / physics_time)
         ratios.append(physics_time / env_time)
     env.close()
-    return {"env_steps_per_s": statistics.median(env_rates),
-            "physics_steps_per_s": statistics.median(physics_rates),
-            "ratio": statistics.median(ratios),
-            "frame_skip": env.unwrapped.frame_skip, "episodes": len(segments), "repeats": repeats, "steps": steps}
+    return {
+        "env_steps_per_s": statistics.median(env_rates),
+        "physics_steps_per_s": statistics.median(physics_rates),
+        "ratio": statistics.median(ratios),
+        "frame_skip": env.unwrapped.frame_skip,
+        "episodes": len(segments),
+        "repeats": repeats,
+        "steps": steps,
+    }
 
 
 def benchmark_resets(env_id: str, resets: int, repeats: int) -> dict:
@@ -145,8 +151,10 @@ def main(argv=None) -> None:
         per_mj_step = per_control * results[old]["frame_skip"] / results[new]["frame_skip"]
         cost[new.split("/")[-1]] = {"per_control_step": per_control, "per_mj_step": per_mj_step}
     if args.json:
-        out = {env_id: {k: r[k] for k in ("env_steps_per_s", "physics_steps_per_s", "ratio")}
-               for env_id, r in results.items()}
+        out = {
+            env_id: {k: r[k] for k in ("env_steps_per_s", "physics_steps_per_s", "ratio")}
+            for env_id, r in results.items()
+        }
         out["hopper_v5_ratio"] = hopper["ratio"]
         out["v1_over_v0_physics_per_control_step"] = {k: v["per_control_step"] for k, v in cost.items()}
         out["v1_over_v0_physics_per_mj_step"] = {k: v["per_mj_step"] for k, v in cost.items()}
@@ -155,15 +163,23 @@ def main(argv=None) -> None:
         return
     print(f"{'env':40s} {'frame_skip':>10s} {'env steps/s':>12s} {'physics steps/s':>16s} {'ratio':>6s}")
     for env_id, r in [*results.items(), (REFERENCE_ID, hopper)]:
-        print(f"{env_id:40s} {r['frame_skip']:>10d} {r['env_steps_per_s']:>12.0f} {r['physics_steps_per_s']:>16.0f} "
-              f"{r['ratio']:>6.3f}")
+        print(
+            f"{env_id:40s} {r['frame_skip']:>10d} {r['env_steps_per_s']:>12.0f} {r['physics_steps_per_s']:>16.0f} "
+            f"{r['ratio']:>6.3f}"
+        )
     for name, c in cost.items():
-        print(f"{name} physics / its -v0's: {c['per_control_step']:.2f} per control step, "
-              f"{c['per_mj_step']:.2f} per mj_step")
-    print(f"({args.steps} pre-generated random actions per measurement, median of {args.repeats} repeats; "
-          f"resets not timed)")
-    print(f"{KANGAROO_IDS[0]} reset(): nominal {resets['nominal_reset_ms']:.2f} ms, randomize=True "
-          f"{resets['randomized_reset_ms']:.2f} ms ({resets['ratio']:.1f}x; 200 resets, median of {args.repeats})")
+        print(
+            f"{name} physics / its -v0's: {c['per_control_step']:.2f} per control step, "
+            f"{c['per_mj_step']:.2f} per mj_step"
+        )
+    print(
+        f"({args.steps} pre-generated random actions per measurement, median of {args.repeats} repeats; "
+        f"resets not timed)"
+    )
+    print(
+        f"{KANGAROO_IDS[0]} reset(): nominal {resets['nominal_reset_ms']:.2f} ms, randomize=True "
+        f"{resets['randomized_reset_ms']:.2f} ms ({resets['ratio']:.1f}x; 200 resets, median of {args.repeats})"
+    )
 
 
 if __name__ == "__main__":

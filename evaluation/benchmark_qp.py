@@ -20,8 +20,8 @@ import daqp
 import numpy as np
 import qpsolvers
 
-from kangaroo_gym.controllers.base import PLANNING_MAX_TENSION
 from kangaroo_gym.allocation import TensionAllocator
+from kangaroo_gym.controllers.base import PLANNING_MAX_TENSION
 from kangaroo_gym.physics import KangarooPhysics
 
 
@@ -53,10 +53,14 @@ def main(argv=None):
         feasible = np.array([allocator.solve(G, tau).feasible for tau in taus])
         eye, zeros = np.eye(n_wires), np.zeros(n_wires)
         lb, ub = np.zeros(n_wires), np.full(n_wires, PLANNING_MAX_TENSION)
-        raw = _median_us(lambda tau: qpsolvers.solve_qp(eye, zeros, A=-G.T, b=tau, lb=lb, ub=ub,
-                                                        solver="daqp"), taus[feasible][: args.n])
+        raw = _median_us(
+            lambda tau: qpsolvers.solve_qp(eye, zeros, A=-G.T, b=tau, lb=lb, ub=ub, solver="daqp"),
+            taus[feasible][: args.n],
+        )
         through = TensionAllocator(n_wires, 0.0, PLANNING_MAX_TENSION, solver="qpsolvers:daqp")
-        bare = TensionAllocator(n_wires, 0.0, PLANNING_MAX_TENSION)  # the allocator's own daqp arrays, for the bare call
+        bare = TensionAllocator(
+            n_wires, 0.0, PLANNING_MAX_TENSION
+        )  # the allocator's own daqp arrays, for the bare call
         closed = TensionAllocator(n_wires, 0.0, PLANNING_MAX_TENSION, solver="closed-form")
         A, upper, lower, sense = bare.daqp_arrays(G.shape[1])
         np.negative(G.T, out=A)
@@ -64,13 +68,21 @@ def main(argv=None):
         def bare_daqp(tau):
             upper[n_wires:] = tau
             return daqp.solve(eye, zeros, A, upper, lower, sense)
+
         out[name] = {
             "backend": allocator.solver,
-            **({} if n_wires != 4 else {  # the closed form is for one leg only
-                "median_us_closed_form_feasible": _median_us(lambda tau: closed.solve(G, tau),
-                                                             taus[feasible][: args.n]),
-                "median_us_closed_form_infeasible": _median_us(lambda tau: closed.solve(G, tau),
-                                                               taus[~feasible][: args.n])}),
+            **(
+                {}
+                if n_wires != 4
+                else {  # the closed form is for one leg only
+                    "median_us_closed_form_feasible": _median_us(
+                        lambda tau: closed.solve(G, tau), taus[feasible][: args.n]
+                    ),
+                    "median_us_closed_form_infeasible": _median_us(
+                        lambda tau: closed.solve(G, tau), taus[~feasible][: args.n]
+                    ),
+                }
+            ),
             "median_us_feasible": _median_us(lambda tau: allocator.solve(G, tau), taus[feasible][: args.n]),
             "median_us_infeasible": _median_us(lambda tau: allocator.solve(G, tau), taus[~feasible][: args.n]),
             "median_us_via_qpsolvers": _median_us(lambda tau: through.solve(G, tau), taus[feasible][: args.n]),
@@ -81,13 +93,17 @@ def main(argv=None):
         print(json.dumps(out))
     else:
         for name, r in out.items():
-            print(f"{name:20s} backend {r['backend']}: median {r['median_us_feasible']:5.1f} us per feasible solve, "
-                  f"{r['median_us_infeasible']:5.1f} us when infeasible (least-squares fallback); feasible, "
-                  f"through qpsolvers {r['median_us_via_qpsolvers']:5.1f} us; bare calls: qpsolvers.solve_qp "
-                  f"{r['median_us_raw_solve_qp']:5.1f} us, daqp.solve {r['median_us_raw_daqp']:5.1f} us")
+            print(
+                f"{name:20s} backend {r['backend']}: median {r['median_us_feasible']:5.1f} us per feasible solve, "
+                f"{r['median_us_infeasible']:5.1f} us when infeasible (least-squares fallback); feasible, "
+                f"through qpsolvers {r['median_us_via_qpsolvers']:5.1f} us; bare calls: qpsolvers.solve_qp "
+                f"{r['median_us_raw_solve_qp']:5.1f} us, daqp.solve {r['median_us_raw_daqp']:5.1f} us"
+            )
             if "median_us_closed_form_feasible" in r:
-                print(f"{'':20s} closed form: median {r['median_us_closed_form_feasible']:5.1f} us per feasible solve, "
-                      f"{r['median_us_closed_form_infeasible']:5.1f} us when infeasible (the same daqp fallback)")
+                print(
+                    f"{'':20s} closed form: median {r['median_us_closed_form_feasible']:5.1f} us per feasible solve, "
+                    f"{r['median_us_closed_form_infeasible']:5.1f} us when infeasible (the same daqp fallback)"
+                )
     return 0
 
 

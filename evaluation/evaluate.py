@@ -46,8 +46,8 @@ from kangaroo_gym.tasks import task_of
 
 from .probe import PhysicsProbe
 
-
 # -- policies -------------------------------------------------------------------------------------------------------
+
 
 class RandomPolicy:
     """Uniform random actions (seeded)."""
@@ -146,8 +146,12 @@ RLLIB_PREFIX = "rllib:"
 
 def _is_model(name: str) -> bool:
     """An SB3 model file (not an RLlib checkpoint: those are named with ``rllib:``)."""
-    return name not in CONTROLLERS and name not in ("random", "pretension") and not name.startswith(RLLIB_PREFIX) and (
-        name.endswith(".zip") or Path(name).exists())
+    return (
+        name not in CONTROLLERS
+        and name not in ("random", "pretension")
+        and not name.startswith(RLLIB_PREFIX)
+        and (name.endswith(".zip") or Path(name).exists())
+    )
 
 
 def load_policy(name: str, env: gym.Env, seed: int = 0, vecnormalize: str | None = None):
@@ -161,24 +165,39 @@ def load_policy(name: str, env: gym.Env, seed: int = 0, vecnormalize: str | None
     if name.startswith(RLLIB_PREFIX):  # an RLlib checkpoint (training/rllib.py): needs the rllib extra
         from training.rllib import RLlibPolicy
 
-        return RLlibPolicy(name[len(RLLIB_PREFIX):], env)
+        return RLlibPolicy(name[len(RLLIB_PREFIX) :], env)
     if _is_model(name):
         return SB3Policy(name, env, vecnormalize)
-    raise ValueError(f"unknown policy {name!r}: a controller ({', '.join(CONTROLLERS)}), 'random', "
-                     "'pretension', an SB3 .zip path or rllib:CHECKPOINT")
+    raise ValueError(
+        f"unknown policy {name!r}: a controller ({', '.join(CONTROLLERS)}), 'random', "
+        "'pretension', an SB3 .zip path or rllib:CHECKPOINT"
+    )
 
 
 # -- episodes -------------------------------------------------------------------------------------------------------
 
-def run_episode(env: gym.Env, policy, seed: int, reset_options: dict | None = None, record: bool = False,
-                render: bool = False) -> tuple[dict[str, float], dict[str, np.ndarray] | None, list]:
+
+def run_episode(
+    env: gym.Env, policy, seed: int, reset_options: dict | None = None, record: bool = False, render: bool = False
+) -> tuple[dict[str, float], dict[str, np.ndarray] | None, list]:
     """One episode. Returns (metrics, time series or None, video frames)."""
     base = env.unwrapped
     obs, info = env.reset(seed=seed, options=dict(reset_options or {}))
     recorder = EpisodeRecorder(base.dt, task=base)
     state, start = None, np.ones(1, bool)
-    series: dict[str, list] = {k: [] for k in ("t", "wire_tension", "torso_height", "forward_speed",
-                                                "torso_pitch", "phase_id", "foot_contact", "tail_contact")}
+    series: dict[str, list] = {
+        k: []
+        for k in (
+            "t",
+            "wire_tension",
+            "torso_height",
+            "forward_speed",
+            "torso_pitch",
+            "phase_id",
+            "foot_contact",
+            "tail_contact",
+        )
+    }
     frames = []
     if render:
         frames.append(env.render())
@@ -216,13 +235,27 @@ def run_episode(env: gym.Env, policy, seed: int, reset_options: dict | None = No
     return metrics, out, frames
 
 
-def evaluate(env_id: str, policies: list[str], episodes: int = 10, seed: int = 0, env_kwargs: dict | None = None,
-             reset_options: dict | None = None, plot_dir: str | None = None, video_dir: str | None = None,
-             vecnormalize: str | None = None, progress: bool = True) -> dict[str, Any]:
+def evaluate(
+    env_id: str,
+    policies: list[str],
+    episodes: int = 10,
+    seed: int = 0,
+    env_kwargs: dict | None = None,
+    reset_options: dict | None = None,
+    plot_dir: str | None = None,
+    video_dir: str | None = None,
+    vecnormalize: str | None = None,
+    progress: bool = True,
+) -> dict[str, Any]:
     """Run every policy over the same seeded episodes; returns ``{"env", "episodes", "summary"}``."""
     env_kwargs = dict(env_kwargs or {})
-    results: dict[str, Any] = {"env": env_id, "env_kwargs": env_kwargs, "reset_options": reset_options or {},
-                               "episodes": [], "summary": {}}
+    results: dict[str, Any] = {
+        "env": env_id,
+        "env_kwargs": env_kwargs,
+        "reset_options": reset_options or {},
+        "episodes": [],
+        "summary": {},
+    }
     total = episodes * len(policies)
     bar = tqdm(total=total, desc="episodes", disable=not progress, file=sys.stderr)
     for name in policies:
@@ -240,8 +273,9 @@ def evaluate(env_id: str, policies: list[str], episodes: int = 10, seed: int = 0
                 policy_env = render_env
             else:
                 policy_env = env
-            metrics, series, frames = run_episode(policy_env, policy, seed + k, reset_options, record=record,
-                                                  render=render_env is not None)
+            metrics, series, frames = run_episode(
+                policy_env, policy, seed + k, reset_options, record=record, render=render_env is not None
+            )
             if render_env is not None:
                 render_env.close()
             metrics = {"policy": label, "episode": k, "seed": seed + k, **metrics}
@@ -265,7 +299,7 @@ def policy_label(name: str, taken: list[str] = ()) -> str:
     -> ``ppo/KangarooHop-v0/best``), with ``#2``, ``#3`` ... when the same label is already taken."""
     label = name
     if name.startswith(RLLIB_PREFIX):  # rllib:runs/rllib/<run>/checkpoint -> rllib:<run>
-        parts = Path(name[len(RLLIB_PREFIX):]).parts
+        parts = Path(name[len(RLLIB_PREFIX) :]).parts
         if parts and parts[-1] == "checkpoint" and len(parts) > 1:
             parts = parts[:-1]
         label = RLLIB_PREFIX + "/".join(parts[-1:])
@@ -344,6 +378,7 @@ def plot_episode(series: dict, path: Path, title: str = "") -> Path:
 
 # -- table ------------------------------------------------------------------------------------------------------------
 
+
 def format_table(results: dict[str, Any]) -> str:
     """Mean ± std per metric (rows) and policy (columns)."""
     summary = results["summary"]
@@ -370,11 +405,17 @@ def _fmt(mean: float, std: float) -> str:
 
 
 def main(argv: list[str] | None = None) -> dict[str, Any]:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--env", required=True, help="env id, e.g. kangaroo_gym/KangarooHop-v0")
-    parser.add_argument("--policy", action="extend", nargs="+", required=True,
-                        help="controller name, 'random', 'pretension', an SB3 .zip or rllib:CHECKPOINT (repeatable)")
+    parser.add_argument(
+        "--policy",
+        action="extend",
+        nargs="+",
+        required=True,
+        help="controller name, 'random', 'pretension', an SB3 .zip or rllib:CHECKPOINT (repeatable)",
+    )
     parser.add_argument("--episodes", type=int, default=10)
     parser.add_argument("--seed", type=int, default=0, help="episode k uses seed + k")
     parser.add_argument("--target-speed", type=float, default=None, help="Hop: target speed (m/s) of every episode")
@@ -386,10 +427,22 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
     args = parser.parse_args(argv)
     options = {"target_speed": args.target_speed} if args.target_speed is not None else None
-    results = evaluate(args.env, args.policy, args.episodes, args.seed, args.env_kwargs, options, args.plot,
-                       args.video, args.vecnormalize, progress=not args.no_progress)
-    print(f"{args.env}: {args.episodes} episodes, seeds {args.seed}..{args.seed + args.episodes - 1}"
-          + (f", target speed {args.target_speed} m/s" if args.target_speed is not None else ""))
+    results = evaluate(
+        args.env,
+        args.policy,
+        args.episodes,
+        args.seed,
+        args.env_kwargs,
+        options,
+        args.plot,
+        args.video,
+        args.vecnormalize,
+        progress=not args.no_progress,
+    )
+    print(
+        f"{args.env}: {args.episodes} episodes, seeds {args.seed}..{args.seed + args.episodes - 1}"
+        + (f", target speed {args.target_speed} m/s" if args.target_speed is not None else "")
+    )
     print(format_table(results))
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)

@@ -25,7 +25,6 @@ import traceback
 from pathlib import Path
 
 import gymnasium as gym
-import mujoco
 import numpy as np
 
 import kangaroo_gym.envs  # noqa: F401  (registers the ids)
@@ -58,8 +57,9 @@ def stream_actions(name: str, steps: int, n: int, dt: float, rng: np.random.Gene
     raise ValueError(f"unknown stream {name!r}; streams: {', '.join(STREAMS)}")
 
 
-def fuzz(env_id: str, steps: int, seed: int = 0, episode_steps: int = 250, streams=STREAMS,
-         env_kwargs: dict | None = None) -> dict:
+def fuzz(
+    env_id: str, steps: int, seed: int = 0, episode_steps: int = 250, streams=STREAMS, env_kwargs: dict | None = None
+) -> dict:
     """Run the streams on one env for ``steps`` control steps in all; returns the report (see the module docstring)."""
     for name in streams:
         if name not in STREAMS:
@@ -69,8 +69,16 @@ def fuzz(env_id: str, steps: int, seed: int = 0, episode_steps: int = 250, strea
     env = gym.make(env_id, disable_env_checker=True, **(env_kwargs or {})).unwrapped  # steps on past a fall
     probe = PhysicsProbe(env.model)
     rng = np.random.default_rng(seed)
-    report = {"env": env_id, "steps": 0, "episodes": 0, "exceptions": [], "warnings": 0, "divergences": 0,
-              "overload_steps": 0, "falls": 0}
+    report = {
+        "env": env_id,
+        "steps": 0,
+        "episodes": 0,
+        "exceptions": [],
+        "warnings": 0,
+        "divergences": 0,
+        "overload_steps": 0,
+        "falls": 0,
+    }
     with probe:
         episode = 0
         while report["steps"] < steps:
@@ -86,8 +94,13 @@ def fuzz(env_id: str, steps: int, seed: int = 0, episode_steps: int = 250, strea
                 try:
                     _, _, terminated, truncated, info = env.step(a.astype(np.float32))
                 except Exception as exc:  # noqa: BLE001  (reported, then the next episode)
-                    report["exceptions"].append({"stream": name, "error": f"{type(exc).__name__}: {exc}",
-                                                 "where": traceback.format_exc(limit=3).splitlines()[-3:]})
+                    report["exceptions"].append(
+                        {
+                            "stream": name,
+                            "error": f"{type(exc).__name__}: {exc}",
+                            "where": traceback.format_exc(limit=3).splitlines()[-3:],
+                        }
+                    )
                     break
                 report["warnings"] += int(np.sum(env.data.warning.number))
                 env.data.warning.number[:] = 0
@@ -100,36 +113,49 @@ def fuzz(env_id: str, steps: int, seed: int = 0, episode_steps: int = 250, strea
                     report["falls"] += 1
             report["episodes"] += 1
     env.close()
-    report.update({
-        "physics_steps": probe.physics_steps,
-        "wire_tension_min_N": probe.tension_min if probe.cables else None,
-        "wire_tension_max_N": probe.tension_max if probe.cables else None,
-        "joint_limit_overshoot_rad": probe.overshoot, "joint_limit_overshoot_at": probe.overshoot_at,
-        "contact_depth_m": probe.depth, "contact_depth_at": probe.depth_at,
-        "wire_rated_load_N": getattr(env, "wire_rated_load", None),
-    })
+    report.update(
+        {
+            "physics_steps": probe.physics_steps,
+            "wire_tension_min_N": probe.tension_min if probe.cables else None,
+            "wire_tension_max_N": probe.tension_max if probe.cables else None,
+            "joint_limit_overshoot_rad": probe.overshoot,
+            "joint_limit_overshoot_at": probe.overshoot_at,
+            "contact_depth_m": probe.depth,
+            "contact_depth_at": probe.depth_at,
+            "wire_rated_load_N": getattr(env, "wire_rated_load", None),
+        }
+    )
     return report
 
 
 def _print(report: dict) -> None:
     t_min, t_max = report["wire_tension_min_N"], report["wire_tension_max_N"]
     tension = "n/a (no cables)" if t_min is None else f"{t_min:.1f} .. {t_max:.0f} N"
-    print(f"{report['env']}: {report['steps']} steps ({report['physics_steps']} physics steps), "
-          f"{report['episodes']} episodes, {report['falls']} falls")
-    print(f"  exceptions {len(report['exceptions'])}, MuJoCo warnings {report['warnings']}, "
-          f"divergences {report['divergences']}")
-    print(f"  delivered wire tension {tension}; overload steps {report['overload_steps']} "
-          f"(rated load {report['wire_rated_load_N']} N)")
-    print(f"  worst joint-limit overshoot {report['joint_limit_overshoot_rad']:.4f} rad "
-          f"at {report['joint_limit_overshoot_at'] or '-'}")
+    print(
+        f"{report['env']}: {report['steps']} steps ({report['physics_steps']} physics steps), "
+        f"{report['episodes']} episodes, {report['falls']} falls"
+    )
+    print(
+        f"  exceptions {len(report['exceptions'])}, MuJoCo warnings {report['warnings']}, "
+        f"divergences {report['divergences']}"
+    )
+    print(
+        f"  delivered wire tension {tension}; overload steps {report['overload_steps']} "
+        f"(rated load {report['wire_rated_load_N']} N)"
+    )
+    print(
+        f"  worst joint-limit overshoot {report['joint_limit_overshoot_rad']:.4f} rad "
+        f"at {report['joint_limit_overshoot_at'] or '-'}"
+    )
     print(f"  deepest contact {1000 * report['contact_depth_m']:.2f} mm at {report['contact_depth_at'] or '-'}")
     for exc in report["exceptions"][:5]:
         print(f"  exception in {exc['stream']}: {exc['error']}")
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--env", required=True, help="env id, or 'all' for the six -v1 ids")
     parser.add_argument("--steps", type=int, required=True, help="control steps in all (split evenly with 'all')")
     parser.add_argument("--episode-steps", type=int, default=250, help="control steps per stream episode")

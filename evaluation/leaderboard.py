@@ -39,7 +39,8 @@ from kangaroo_gym.metrics import json_default, summarize
 #: The planar tasks of the registry (``kangaroo_gym.tasks``) by short name: env id, the baselines to compare
 #: against, and the task metric of the table (key, label, better direction).
 TASKS: dict[str, dict[str, Any]] = {
-    t.short: {"env": t.env_id("planar"), "baselines": t.baselines, "metric": t.score} for t in tasks.TASKS.values()}
+    t.short: {"env": t.env_id("planar"), "baselines": t.baselines, "metric": t.score} for t in tasks.TASKS.values()
+}
 #: Extra columns of the table: (metric key, label).
 EXTRA = (("duration_s", "time up (s)"),)
 MARK_START, MARK_END = "<!-- leaderboard:start -->", "<!-- leaderboard:end -->"
@@ -62,8 +63,10 @@ def published_runs(results: Path, env_id: str) -> dict[str, list[Path]]:
     name = env_id.split("/")[-1]
     out: dict[str, list[Path]] = {}
     for algo_dir in sorted(p for p in Path(results).iterdir() if p.is_dir()) if Path(results).exists() else []:
-        seeds = sorted((d for d in (algo_dir / name).glob("seed*") if (d / "final_model.zip").exists()),
-                       key=lambda d: int(re.sub(r"\D", "", d.name) or 0))
+        seeds = sorted(
+            (d for d in (algo_dir / name).glob("seed*") if (d / "final_model.zip").exists()),
+            key=lambda d: int(re.sub(r"\D", "", d.name) or 0),
+        )
         if seeds:
             out[algo_dir.name] = seeds
     return out
@@ -73,11 +76,16 @@ def _entry(episodes: list[dict[str, float]], seeds: dict[str, list[dict[str, flo
     entry: dict[str, Any] = {"n_episodes": len(episodes), "summary": summarize(episodes), "episodes": episodes}
     if seeds is not None:
         entry["n_seeds"] = len(seeds)
-        entry["per_seed"] = {name: {"success": float(np.mean([e["success"] for e in eps])),
-                                    "return": float(np.mean([e["return"] for e in eps]))}
-                             for name, eps in seeds.items()}
-        entry["best_seed"] = max(entry["per_seed"], key=lambda s: (entry["per_seed"][s]["success"],
-                                                                  entry["per_seed"][s]["return"]))
+        entry["per_seed"] = {
+            name: {
+                "success": float(np.mean([e["success"] for e in eps])),
+                "return": float(np.mean([e["return"] for e in eps])),
+            }
+            for name, eps in seeds.items()
+        }
+        entry["best_seed"] = max(
+            entry["per_seed"], key=lambda s: (entry["per_seed"][s]["success"], entry["per_seed"][s]["return"])
+        )
     return entry
 
 
@@ -86,12 +94,18 @@ RANDOMIZED = {"randomize": True}
 
 
 def _randomized(episodes: list[dict[str, float]]) -> dict[str, Any]:
-    return {"env_kwargs": RANDOMIZED, "n_episodes": len(episodes), "summary": summarize(episodes),
-            "episodes": episodes}
+    return {"env_kwargs": RANDOMIZED, "n_episodes": len(episodes), "summary": summarize(episodes), "episodes": episodes}
 
 
-def run_task(task: str, results: Path, episodes: int, seed: int, progress: bool = True,
-             baselines: tuple[str, ...] | None = None, randomized: bool = False) -> dict[str, Any]:
+def run_task(
+    task: str,
+    results: Path,
+    episodes: int,
+    seed: int,
+    progress: bool = True,
+    baselines: tuple[str, ...] | None = None,
+    randomized: bool = False,
+) -> dict[str, Any]:
     """Evaluate the baselines and the published runs of one task (with ``randomized``, each also under
     ``randomize=True``, as the entry's ``"randomized"``); returns ``{"env", "entries"}``."""
     spec = TASKS[task]
@@ -100,8 +114,11 @@ def run_task(task: str, results: Path, episodes: int, seed: int, progress: bool 
     names = spec["baselines"] if baselines is None else baselines
     if names:
         res = evaluate(env_id, list(names), episodes, seed, progress=progress)
-        rand = evaluate(env_id, list(names), episodes, seed, env_kwargs=RANDOMIZED, progress=progress) \
-            if randomized else None
+        rand = (
+            evaluate(env_id, list(names), episodes, seed, env_kwargs=RANDOMIZED, progress=progress)
+            if randomized
+            else None
+        )
         for name in names:
             entries[name] = {"kind": "baseline", **_entry([e for e in res["episodes"] if e["policy"] == name])}
             if rand is not None:
@@ -111,12 +128,17 @@ def run_task(task: str, results: Path, episodes: int, seed: int, progress: bool 
         rand_episodes: list[dict[str, float]] = []
         dynamics = run_dynamics(seed_dirs[0])  # one label = one training setup (training.publish.run_label)
         for d in seed_dirs:
-            res = evaluate(env_id, [str(d / "final_model.zip")], episodes, seed, env_kwargs=dynamics,
-                           progress=progress)
+            res = evaluate(env_id, [str(d / "final_model.zip")], episodes, seed, env_kwargs=dynamics, progress=progress)
             per_seed[d.name] = [{**e, "run": d.name} for e in res["episodes"]]
             if randomized:
-                res = evaluate(env_id, [str(d / "final_model.zip")], episodes, seed,
-                               env_kwargs={**dynamics, **RANDOMIZED}, progress=progress)
+                res = evaluate(
+                    env_id,
+                    [str(d / "final_model.zip")],
+                    episodes,
+                    seed,
+                    env_kwargs={**dynamics, **RANDOMIZED},
+                    progress=progress,
+                )
                 rand_episodes += [{**e, "run": d.name} for e in res["episodes"]]
         pooled = [e for eps in per_seed.values() for e in eps]
         entries[algo] = {"kind": "learned", "runs": [str(d) for d in seed_dirs], **_entry(pooled, per_seed)}
@@ -136,22 +158,32 @@ def _fmt(s: dict[str, float] | None, digits: int) -> str:
 def format_markdown(board: dict[str, Any]) -> str:
     """One markdown table: a row per task and policy (and a randomized-robot column when the board has one)."""
     randomized = any("randomized" in e for tb in board["tasks"].values() for e in tb["entries"].values())
-    lines = ["| task | policy | seeds × episodes | success rate | "
-             + ("success, randomized robot | " if randomized else "") + "task metric | "
-             + " | ".join(l for _, l in EXTRA) + " | per-seed success |",
-             "|---|---|---|---|" + ("---|" if randomized else "") + "---|" + "---|" * len(EXTRA) + "---|"]
+    lines = [
+        "| task | policy | seeds × episodes | success rate | "
+        + ("success, randomized robot | " if randomized else "")
+        + "task metric | "
+        + " | ".join(label for _, label in EXTRA)
+        + " | per-seed success |",
+        "|---|---|---|---|" + ("---|" if randomized else "") + "---|" + "---|" * len(EXTRA) + "---|",
+    ]
     for task, tb in board["tasks"].items():
         key, label, better = TASKS[task]["metric"]
         for name, e in tb["entries"].items():
             s = e["summary"]
             seeds = e.get("n_seeds", 1)
             per_seed = ", ".join(f"{v['success']:.1f}" for v in e.get("per_seed", {}).values()) or "—"
-            rand = (_fmt(e["randomized"]["summary"].get("success"), 2) if "randomized" in e else "—") + " | " \
-                if randomized else ""
-            lines.append(f"| {task} | {name}{' (learned)' if e['kind'] == 'learned' else ''} | "
-                         f"{seeds} × {tb['episodes']} | {_fmt(s.get('success'), 2)} | {rand}"
-                         f"{label}: {_fmt(s.get(key), 3)} ({better} is better) | "
-                         + " | ".join(_fmt(s.get(k), 2) for k, _ in EXTRA) + f" | {per_seed} |")
+            rand = (
+                (_fmt(e["randomized"]["summary"].get("success"), 2) if "randomized" in e else "—") + " | "
+                if randomized
+                else ""
+            )
+            lines.append(
+                f"| {task} | {name}{' (learned)' if e['kind'] == 'learned' else ''} | "
+                f"{seeds} × {tb['episodes']} | {_fmt(s.get('success'), 2)} | {rand}"
+                f"{label}: {_fmt(s.get(key), 3)} ({better} is better) | "
+                + " | ".join(_fmt(s.get(k), 2) for k, _ in EXTRA)
+                + f" | {per_seed} |"
+            )
     return "\n".join(lines)
 
 
@@ -168,7 +200,7 @@ def write_readme(path: Path, table: str, command: str) -> None:
 def write_best(board: dict[str, Any], results: Path) -> list[Path]:
     """Point ``results/{algo}/{env name}/best`` (a relative symlink) at each learned entry's best seed."""
     out = []
-    for task, tb in board["tasks"].items():
+    for tb in board["tasks"].values():
         for algo, e in tb["entries"].items():
             if e["kind"] != "learned":
                 continue
@@ -183,8 +215,9 @@ def write_best(board: dict[str, Any], results: Path) -> list[Path]:
 
 
 def main(argv: list[str] | None = None) -> dict[str, Any]:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--tasks", nargs="+", default=list(TASKS), choices=list(TASKS))
     parser.add_argument("--results", default="results", help="published runs (training.publish)")
     parser.add_argument("--episodes", type=int, default=10, help="per policy and seed")
@@ -192,10 +225,14 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser.add_argument("--json", default=None, help="write the leaderboard here")
     parser.add_argument("--readme", default=None, help="rewrite the leaderboard block of this markdown file")
     parser.add_argument("--write-best", action="store_true", help="link .../best to each best seed")
-    parser.add_argument("--merge", action="store_true",
-                        help="keep the other tasks of an existing --json file (re-evaluate only --tasks)")
-    parser.add_argument("--randomized", action="store_true",
-                        help="also evaluate every entry under randomize=True (its own column)")
+    parser.add_argument(
+        "--merge",
+        action="store_true",
+        help="keep the other tasks of an existing --json file (re-evaluate only --tasks)",
+    )
+    parser.add_argument(
+        "--randomized", action="store_true", help="also evaluate every entry under randomize=True (its own column)"
+    )
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args(argv)
     if args.episodes < 1:
@@ -204,17 +241,22 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         parser.error("--merge needs an existing --json file")
     board = json.loads(Path(args.json).read_text()) if args.merge else {"tasks": {}}
     if args.merge and (board.get("episodes"), board.get("seed")) != (args.episodes, args.seed):
-        parser.error(f"--merge: {args.json} was made with --episodes {board.get('episodes')} --seed "
-                     f"{board.get('seed')}; use the same")
+        parser.error(
+            f"--merge: {args.json} was made with --episodes {board.get('episodes')} --seed "
+            f"{board.get('seed')}; use the same"
+        )
     for t in args.tasks:
-        board["tasks"][t] = run_task(t, Path(args.results), args.episodes, args.seed, not args.no_progress,
-                                     randomized=args.randomized)
+        board["tasks"][t] = run_task(
+            t, Path(args.results), args.episodes, args.seed, not args.no_progress, randomized=args.randomized
+        )
     board["tasks"] = {t: board["tasks"][t] for t in TASKS if t in board["tasks"]}  # table order
     board["episodes"], board["seed"] = args.episodes, args.seed
     table = format_markdown(board)
     print(table)
-    command = (f"python -m evaluation.leaderboard --tasks {' '.join(board['tasks'])} --episodes {args.episodes} "
-               f"--seed {args.seed}" + (" --randomized" if args.randomized else ""))
+    command = (
+        f"python -m evaluation.leaderboard --tasks {' '.join(board['tasks'])} --episodes {args.episodes} "
+        f"--seed {args.seed}" + (" --randomized" if args.randomized else "")
+    )
     board["command"] = command
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)

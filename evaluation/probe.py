@@ -53,7 +53,7 @@ class PhysicsProbe:
         self._data_id, self._views = None, None
         self._previous = None
 
-    def __enter__(self) -> "PhysicsProbe":
+    def __enter__(self) -> PhysicsProbe:
         self._previous = mujoco.get_mjcb_control()
         mujoco.set_mjcb_control(self)
         return self
@@ -67,8 +67,10 @@ class PhysicsProbe:
         self.physics_steps += 1
         if self._data_id != id(d):  # views into this data's arrays, made once per data
             self._data_id = id(d)
-            self._views = (d.qpos[self._qpos_index] if isinstance(self._qpos_index, slice) else None,
-                           d.qfrc_passive[self._spool_dof] if self.cables else None)
+            self._views = (
+                d.qpos[self._qpos_index] if isinstance(self._qpos_index, slice) else None,
+                d.qfrc_passive[self._spool_dof] if self.cables else None,
+            )
         qpos_view, passive = self._views
         if self.cables:
             tension = passive * self._inv_arm  # minus the tension
@@ -89,7 +91,7 @@ class PhysicsProbe:
                 self.overshoot = worst
                 self.overshoot_at = f"{m.joint(int(self._limited[k])).name} ({self.stream})"
         if d.ncon:
-            dist = d.contact.dist[:d.ncon]
+            dist = d.contact.dist[: d.ncon]
             k = int(np.argmin(dist))
             if -dist[k] > self.depth:
                 self.depth = float(-dist[k])

@@ -53,8 +53,17 @@ REFERENCE_ID = "Hopper-v5"
 MODEL_FILES = {"kangaroo_gym/KangarooHop-v1": "kangaroo_planar.xml", "kangaroo_gym/KangarooHop3D-v1": "kangaroo_3d.xml"}
 _STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 #: The timers of mj_step in the order of its pipeline (mjtTimer names without the prefix).
-STAGES = ("POS_KINEMATICS", "POS_INERTIA", "POS_COLLISION", "POS_MAKE", "POS_PROJECT", "VELOCITY", "ACTUATION",
-          "CONSTRAINT", "ADVANCE")
+STAGES = (
+    "POS_KINEMATICS",
+    "POS_INERTIA",
+    "POS_COLLISION",
+    "POS_MAKE",
+    "POS_PROJECT",
+    "VELOCITY",
+    "ACTUATION",
+    "CONSTRAINT",
+    "ADVANCE",
+)
 #: issue 19's bounds on the replay: joint past its stop (rad), contact depth (m)
 LIMIT_BOUND, CONTACT_BOUND = 0.05, 0.010
 
@@ -99,7 +108,7 @@ def record(env_id: str, steps: int, seed: int = 0) -> tuple[mujoco.MjModel, int,
     controller = None if env_id == REFERENCE_ID else make_controller("raibert", env)
     states, ctrls = [], []
     buf = np.empty(mujoco.mj_stateSize(model, _STATE))
-    for driven in ((True, False) if controller is not None else (False,)):
+    for driven in (True, False) if controller is not None else (False,):
         obs, _ = env.reset(seed=seed)
         state = None
         for _ in range(steps):
@@ -119,8 +128,15 @@ def record(env_id: str, steps: int, seed: int = 0) -> tuple[mujoco.MjModel, int,
     return model, frame_skip, states, np.array(ctrls)
 
 
-def replay(model: mujoco.MjModel, frame_skip: int, states, ctrls, data: mujoco.MjData | None = None,
-           after: Callable[[mujoco.MjData, int], None] | None = None, sensors_every_step: bool = False) -> float:
+def replay(
+    model: mujoco.MjModel,
+    frame_skip: int,
+    states,
+    ctrls,
+    data: mujoco.MjData | None = None,
+    after: Callable[[mujoco.MjData, int], None] | None = None,
+    sensors_every_step: bool = False,
+) -> float:
     """Seconds per mj_step over one control step from every recorded state, stepped as the env steps: sensors
     off but on the last physics step (``sensors_every_step``: on every step, as the env stepped before issue 25);
     ``after(data, k)`` (untimed) sees the data after control step k."""
@@ -133,8 +149,14 @@ def replay(model: mujoco.MjModel, frame_skip: int, states, ctrls, data: mujoco.M
     return total / (len(states) * frame_skip)
 
 
-def _control_step(model: mujoco.MjModel, data: mujoco.MjData, frame_skip: int, state: np.ndarray, ctrl: np.ndarray,
-                  sensors_every_step: bool) -> float:
+def _control_step(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    frame_skip: int,
+    state: np.ndarray,
+    ctrl: np.ndarray,
+    sensors_every_step: bool,
+) -> float:
     """Seconds of one control step from ``state`` with ``ctrl``, stepped as ``replay`` describes (untimed set-up)."""
     mujoco.mj_setState(model, data, state, _STATE)
     data.ctrl[:] = ctrl
@@ -179,8 +201,10 @@ def stages(model, frame_skip, states, ctrls) -> dict[str, float]:
     finally:
         mujoco.set_mjcb_time(None)  # the timers cost a clock call per stage: only here
     steps = max(1, data.timer[mujoco.mjtTimer.mjTIMER_STEP].number)
-    out = {name.lower(): 1e6 * data.timer[getattr(mujoco.mjtTimer, f"mjTIMER_{name}")].duration / steps
-           for name in ("STEP", *STAGES)}
+    out = {
+        name.lower(): 1e6 * data.timer[getattr(mujoco.mjtTimer, f"mjTIMER_{name}")].duration / steps
+        for name in ("STEP", *STAGES)
+    }
     # mj_tendon is inside POS_KINEMATICS: time it on the recorded states (minus the empty loop)
     tendon = 0.0
     for state in states:
@@ -241,9 +265,12 @@ def compare_options(model, frame_skip, states, ctrls, rounds: int) -> dict[str, 
         q = np.array(tally["qpos"])
         if reference is None:
             reference = q
-        out[name] = {"us_per_mj_step": 1e6 * statistics.median(times[name]),
-                     "max_dqpos": float(np.max(np.abs(q - reference))),
-                     "steps_past_stop": tally["past_stop"], "steps_deep_contact": tally["deep_contact"]}
+        out[name] = {
+            "us_per_mj_step": 1e6 * statistics.median(times[name]),
+            "max_dqpos": float(np.max(np.abs(q - reference))),
+            "steps_past_stop": tally["past_stop"],
+            "steps_deep_contact": tally["deep_contact"],
+        }
     base = out["as shipped"]["us_per_mj_step"]
     for r in out.values():
         r["ratio"] = r["us_per_mj_step"] / base
@@ -255,9 +282,12 @@ def main(argv=None) -> dict:
     parser.add_argument("--steps", type=int, default=300, help="control steps per trajectory (driven, random)")
     parser.add_argument("--rounds", type=int, default=5, help="interleaved timing rounds (the median is shown)")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--before", metavar="ASSETS_DIR",
-                        help="also time the model files of an earlier checkout (its envs_assets/), e.g. "
-                             "`git worktree add /tmp/before v0.3.0` then --before /tmp/before/envs_assets")
+    parser.add_argument(
+        "--before",
+        metavar="ASSETS_DIR",
+        help="also time the model files of an earlier checkout (its envs_assets/), e.g. "
+        "`git worktree add /tmp/before v0.3.0` then --before /tmp/before/envs_assets",
+    )
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args(argv)
     clock = install_timer()  # which clock the stages will use
@@ -287,21 +317,27 @@ def main(argv=None) -> dict:
         return results
     print(f"timer clock: {clock}; {args.steps} driven + {args.steps} random control steps per kangaroo model")
     names = ("step", *[s.lower() for s in STAGES], "of which tendons", "other")
-    print(f"\nus per mj_step by stage     " + "".join(f"{e.split('/')[-1]:>22s}" for e in recorded))
+    print("\nus per mj_step by stage     " + "".join(f"{e.split('/')[-1]:>22s}" for e in recorded))
     for name in names:
         print(f"{name:28s}" + "".join(f"{results[e]['stages_us'][name]:22.1f}" for e in recorded))
     for env_id in KANGAROO_IDS:
         print(f"\n{env_id}: options (median of {args.rounds} interleaved rounds)")
-        print(f"{'option':26s} {'us/mj_step':>10s} {'ratio':>6s} {'max |dq| 1 ctrl step':>21s} "
-              f"{'> stop+0.05':>11s} {'> 10 mm':>8s}")
+        print(
+            f"{'option':26s} {'us/mj_step':>10s} {'ratio':>6s} {'max |dq| 1 ctrl step':>21s} "
+            f"{'> stop+0.05':>11s} {'> 10 mm':>8s}"
+        )
         for name, r in results[env_id]["options"].items():
-            print(f"{name:26s} {r['us_per_mj_step']:10.1f} {r['ratio']:6.2f} {r['max_dqpos']:21.2e} "
-                  f"{r['steps_past_stop']:11d} {r['steps_deep_contact']:8d}")
+            print(
+                f"{name:26s} {r['us_per_mj_step']:10.1f} {r['ratio']:6.2f} {r['max_dqpos']:21.2e} "
+                f"{r['steps_past_stop']:11d} {r['steps_deep_contact']:8d}"
+            )
     print(f"\nmj_step ({args.rounds} rounds, the cases taking turns control step by control step, same run):")
     for name, us in results["mj_step_us"].items():
         rec = recorded[name.removesuffix(" before")]
-        print(f"  {name:40s} {us:6.1f} us  ({results['over_hopper_v5'][name]:.2f} x Hopper-v5; nv {rec[0].nv}, "
-              f"frame_skip {rec[1]})")
+        print(
+            f"  {name:40s} {us:6.1f} us  ({results['over_hopper_v5'][name]:.2f} x Hopper-v5; nv {rec[0].nv}, "
+            f"frame_skip {rec[1]})"
+        )
     return results
 
 

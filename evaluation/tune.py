@@ -51,8 +51,9 @@ import json
 import math
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -118,6 +119,7 @@ class TuneError(ValueError):
 
 # -- input ----------------------------------------------------------------------------------------------------------
 
+
 def parse_seeds(text: str) -> list[int]:
     """``"100-105"`` (inclusive), ``"100,102,107"`` or a mix (``"100-102,110"``) -> a list of distinct seeds."""
     seeds: list[int] = []
@@ -125,8 +127,11 @@ def parse_seeds(text: str) -> list[int]:
         for part in str(text).split(","):
             part = part.strip()
             if "-" in part[1:]:
-                lo, hi = part.split("-", 1) if not part.startswith("-") else ("-" + part[1:].split("-", 1)[0],
-                                                                              part[1:].split("-", 1)[1])
+                lo, hi = (
+                    part.split("-", 1)
+                    if not part.startswith("-")
+                    else ("-" + part[1:].split("-", 1)[0], part[1:].split("-", 1)[1])
+                )
                 lo, hi = int(lo), int(hi)
                 if hi < lo:
                     raise TuneError(f"seed range {part!r} runs backwards")
@@ -166,8 +171,13 @@ def argument_defaults(factory: Callable, env: gym.Env) -> dict[str, Any]:
     if hasattr(factory, "defaults") and hasattr(factory, "parameter_names"):
         return factory.defaults(getattr(env.unwrapped, "version", None))
     params = inspect.signature(factory).parameters
-    return {n: p.default for n, p in params.items() if n != "env" and p.default is not inspect.Parameter.empty
-            and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)}
+    return {
+        n: p.default
+        for n, p in params.items()
+        if n != "env"
+        and p.default is not inspect.Parameter.empty
+        and p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY)
+    }
 
 
 def split_name(name: str) -> tuple[str, str, int | None]:
@@ -193,8 +203,9 @@ def check_space(space: dict[str, tuple[float, float]], defaults: dict[str, Any])
     for name, (low, high) in space.items():
         arg, kind, index = split_name(name)
         if arg not in defaults:
-            raise TuneError(f"unknown controller argument {arg!r} (searched as {name!r}); known: "
-                            f"{', '.join(sorted(defaults))}")
+            raise TuneError(
+                f"unknown controller argument {arg!r} (searched as {name!r}); known: {', '.join(sorted(defaults))}"
+            )
         if not (math.isfinite(low) and math.isfinite(high) and low < high):
             raise TuneError(f"the box of {name!r} must be finite with low < high; got [{low}, {high}]")
         if kinds.setdefault(arg, kind) != kind:
@@ -207,8 +218,10 @@ def check_space(space: dict[str, tuple[float, float]], defaults: dict[str, Any])
             if np.ndim(base) != 1 or not 0 <= index < len(base):
                 raise TuneError(f"{name!r}: {arg} is {base!r}, no element {index}")
         elif base is not None and (np.ndim(base) > 0 or isinstance(base, (bool, str))):
-            raise TuneError(f"{arg!r} is not a scalar ({base!r}): search it as {arg}*=LOW:HIGH (a factor) or "
-                            f"{arg}[i]=LOW:HIGH (an element)")
+            raise TuneError(
+                f"{arg!r} is not a scalar ({base!r}): search it as {arg}*=LOW:HIGH (a factor) or "
+                f"{arg}[i]=LOW:HIGH (an element)"
+            )
 
 
 def to_kwargs(point: dict[str, float], defaults: dict[str, Any]) -> dict[str, Any]:
@@ -227,8 +240,9 @@ def to_kwargs(point: dict[str, float], defaults: dict[str, Any]) -> dict[str, An
     return out
 
 
-def start_point(space: dict[str, tuple[float, float]], defaults: dict[str, Any],
-                init: dict[str, float]) -> dict[str, float]:
+def start_point(
+    space: dict[str, tuple[float, float]], defaults: dict[str, Any], init: dict[str, float]
+) -> dict[str, float]:
     """The start: ``init``'s values, else the controller's own (factors 1; an argument that is None: the box's
     centre), clipped into the box."""
     unknown = sorted(set(init) - set(space))
@@ -252,6 +266,7 @@ def start_point(space: dict[str, tuple[float, float]], defaults: dict[str, Any],
 
 # -- scoring --------------------------------------------------------------------------------------------------------
 
+
 def run_episode(env: gym.Env, controller, seed: int, target_speed: float | None, seconds: float) -> dict[str, Any]:
     """One episode of at most ``seconds``: the env's return, success on the last step, overload steps, the peak
     delivered wire tension (N, -v1; 0 on -v0), the mean forward speed of the centre of mass."""
@@ -259,7 +274,7 @@ def run_episode(env: gym.Env, controller, seed: int, target_speed: float | None,
     options = {} if target_speed is None else {"target_speed": float(target_speed)}
     obs, _ = env.reset(seed=int(seed), options=options)
     x0, state, total, overloads, peak, info, steps = base.com_x, None, 0.0, 0, 0.0, {}, 0
-    for steps in range(1, max(1, int(round(seconds / base.dt))) + 1):
+    for steps in range(1, max(1, int(round(seconds / base.dt))) + 1):  # noqa: B007 (steps: the count afterwards)
         action, state = controller.predict(obs, state)
         obs, reward, terminated, truncated, info = env.step(action)
         total += float(reward)
@@ -269,17 +284,34 @@ def run_episode(env: gym.Env, controller, seed: int, target_speed: float | None,
         if terminated or truncated:
             break
     t = steps * base.dt
-    return dict(seed=int(seed), target_speed=target_speed, return_=total, success=bool(info.get("is_success")),
-                fell=bool(terminated), time=round(t, 4), speed=(base.com_x - x0) / max(t, 1e-9),
-                overload_steps=overloads, peak_tension=peak)
+    return dict(
+        seed=int(seed),
+        target_speed=target_speed,
+        return_=total,
+        success=bool(info.get("is_success")),
+        fell=bool(terminated),
+        time=round(t, 4),
+        speed=(base.com_x - x0) / max(t, 1e-9),
+        overload_steps=overloads,
+        peak_tension=peak,
+    )
 
 
 class Objective:
     """Scores a search point on every (env, target speed, seed): see the module docstring."""
 
-    def __init__(self, factory: Callable, envs: dict[str, gym.Env], defaults: dict[str, dict[str, Any]],
-                 fixed: dict[str, Any], target_speeds: list[float | None], seeds: list[int], seconds: float,
-                 success_weight: float = 1.0, overload_weight: float = 0.5):
+    def __init__(
+        self,
+        factory: Callable,
+        envs: dict[str, gym.Env],
+        defaults: dict[str, dict[str, Any]],
+        fixed: dict[str, Any],
+        target_speeds: list[float | None],
+        seeds: list[int],
+        seconds: float,
+        success_weight: float = 1.0,
+        overload_weight: float = 0.5,
+    ):
         self.factory, self.envs, self.defaults, self.fixed = factory, envs, defaults, fixed
         self.target_speeds, self.seeds, self.seconds = target_speeds, seeds, float(seconds)
         self.success_weight, self.overload_weight = float(success_weight), float(overload_weight)
@@ -316,6 +348,7 @@ def summary(runs: list[dict[str, Any]]) -> str:
 
 # -- the search -----------------------------------------------------------------------------------------------------
 
+
 def _write(path: Path, data: dict[str, Any]) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
@@ -331,12 +364,22 @@ def _point(x: np.ndarray, space) -> dict[str, float]:
     return {n: float(lo + xi * (hi - lo)) for xi, (n, (lo, hi)) in zip(x, space.items())}
 
 
-def cross_entropy(objective: Callable[[dict[str, float]], tuple[float, list]], space: dict[str, tuple[float, float]],
-                  start: dict[str, float], iterations: int, population: int, elite: float = 0.25,
-                  sigma: float = 0.1, min_sigma: float = 0.02, rng_seed: int = 0, out: Path | None = None,
-                  config: dict[str, Any] | None = None, resume: bool = False,
-                  log: Callable[[str], None] = print,
-                  to_params: Callable[[dict[str, float]], dict[str, Any]] = dict) -> dict[str, Any]:
+def cross_entropy(
+    objective: Callable[[dict[str, float]], tuple[float, list]],
+    space: dict[str, tuple[float, float]],
+    start: dict[str, float],
+    iterations: int,
+    population: int,
+    elite: float = 0.25,
+    sigma: float = 0.1,
+    min_sigma: float = 0.02,
+    rng_seed: int = 0,
+    out: Path | None = None,
+    config: dict[str, Any] | None = None,
+    resume: bool = False,
+    log: Callable[[str], None] = print,
+    to_params: Callable[[dict[str, float]], dict[str, Any]] = dict,
+) -> dict[str, Any]:
     """Maximise ``objective(point) -> (score, runs)`` over the box ``space``; see the module docstring. Returns the
     final state (also written to ``out`` after every candidate). ``config`` is stored and, on ``resume``, must match
     the stored one (but for ``iterations``); ``to_params`` maps the best point to the written ``"params"``."""
@@ -357,16 +400,26 @@ def cross_entropy(objective: Callable[[dict[str, float]], tuple[float, list]], s
         mine = {k: v for k, v in json.loads(json.dumps(config)).items() if k != "iterations"}
         if saved != mine:
             diff = sorted(k for k in set(saved) | set(mine) if saved.get(k) != mine.get(k))
-            raise TuneError(f"--resume: {out} was made with other settings ({', '.join(diff)}); "
-                            "rerun with the same ones (only --iterations may change)")
+            raise TuneError(
+                f"--resume: {out} was made with other settings ({', '.join(diff)}); "
+                "rerun with the same ones (only --iterations may change)"
+            )
         state = data["state"]
         rng = np.random.default_rng()
         rng.bit_generator.state = state["rng"]
     else:
         rng = np.random.default_rng(rng_seed)
-        state = dict(iteration=0, mean=_unit(start, space).tolist(), std=[float(sigma)] * len(names),
-                     candidates=None, scores=[], best_score=-math.inf, best_point=None, best_runs=None,
-                     final_mean=None)
+        state = dict(
+            iteration=0,
+            mean=_unit(start, space).tolist(),
+            std=[float(sigma)] * len(names),
+            candidates=None,
+            scores=[],
+            best_score=-math.inf,
+            best_point=None,
+            best_runs=None,
+            final_mean=None,
+        )
         data = dict(history=[])
     data["config"] = config
     history = data["history"]
@@ -375,10 +428,16 @@ def cross_entropy(objective: Callable[[dict[str, float]], tuple[float, list]], s
         if out is None:
             return
         best, mean = state["best_point"], _point(np.array(state["mean"]), space)
-        data.update(complete=complete, state={**state, "rng": rng.bit_generator.state},
-                    point=mean, params=to_params(mean), best_score=state["best_score"], best_point=best,
-                    best_params=None if best is None else to_params(best),
-                    final_mean_score=None if state["final_mean"] is None else state["final_mean"]["score"])
+        data.update(
+            complete=complete,
+            state={**state, "rng": rng.bit_generator.state},
+            point=mean,
+            params=to_params(mean),
+            best_score=state["best_score"],
+            best_point=best,
+            best_params=None if best is None else to_params(best),
+            final_mean_score=None if state["final_mean"] is None else state["final_mean"]["score"],
+        )
         _write(out, data)
 
     t0 = time.time()
@@ -403,11 +462,15 @@ def cross_entropy(objective: Callable[[dict[str, float]], tuple[float, list]], s
             save(False)
         scores = np.array(state["scores"])
         top = xs[np.argsort(scores)[-n_elite:]]
-        history.append(dict(iteration=it, best=float(scores.max()), mean=float(scores.mean()),
-                            scores=state["scores"]))
-        state.update(iteration=it + 1, mean=top.mean(axis=0).tolist(),
-                     std=np.maximum(top.std(axis=0), min_sigma).tolist(), candidates=None, scores=[],
-                     final_mean=None)
+        history.append(dict(iteration=it, best=float(scores.max()), mean=float(scores.mean()), scores=state["scores"]))
+        state.update(
+            iteration=it + 1,
+            mean=top.mean(axis=0).tolist(),
+            std=np.maximum(top.std(axis=0), min_sigma).tolist(),
+            candidates=None,
+            scores=[],
+            final_mean=None,
+        )
         log(f"it {it} done: best {scores.max():.3f} mean {scores.mean():.3f}, overall {state['best_score']:.3f}")
         save(False)
     if state["final_mean"] is None:
@@ -420,6 +483,7 @@ def cross_entropy(objective: Callable[[dict[str, float]], tuple[float, list]], s
 
 
 # -- command line ---------------------------------------------------------------------------------------------------
+
 
 def _load_json_arg(text: str, what: str) -> dict[str, Any]:
     path = Path(text)
@@ -437,16 +501,28 @@ def _load_json_arg(text: str, what: str) -> dict[str, Any]:
 
 def tune(argv: list[str] | None = None, log: Callable[[str], None] = print) -> dict[str, Any]:
     """The command (``argv`` as on the command line); returns the written output (a dict)."""
-    ap = argparse.ArgumentParser(prog="python -m evaluation.tune", description=__doc__.split("\n\n")[0],
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        prog="python -m evaluation.tune",
+        description=__doc__.split("\n\n")[0],
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     ap.add_argument("controller", help=f"built-in controller: {', '.join(sorted(CONTROLLERS))}")
-    ap.add_argument("--env", action="append", required=True,
-                    help="env id (repeatable: the score is the mean over them), e.g. kangaroo_gym/KangarooHop-v1")
+    ap.add_argument(
+        "--env",
+        action="append",
+        required=True,
+        help="env id (repeatable: the score is the mean over them), e.g. kangaroo_gym/KangarooHop-v1",
+    )
     ap.add_argument("--target-speed", type=float, nargs="+", default=None, help="Hop: target speeds (m/s)")
     ap.add_argument("--seeds", default="100-103", help="episode seeds, e.g. 100-103 or 100,105")
     ap.add_argument("--seconds", type=float, default=10.0, help="episode horizon (s)")
-    ap.add_argument("--param", action="append", default=None, metavar="NAME=LOW:HIGH",
-                    help="a searched argument and its box (NAME*=LOW:HIGH: a factor on its start value)")
+    ap.add_argument(
+        "--param",
+        action="append",
+        default=None,
+        metavar="NAME=LOW:HIGH",
+        help="a searched argument and its box (NAME*=LOW:HIGH: a factor on its start value)",
+    )
     ap.add_argument("--init", default=None, help="start point: JSON {search name: value} or a previous --out file")
     ap.add_argument("--fixed", default=None, help="JSON {argument: value} held fixed")
     ap.add_argument("--env-kwargs", default=None, help="JSON gym.make keyword arguments")
@@ -495,24 +571,54 @@ def tune(argv: list[str] | None = None, log: Callable[[str], None] = print) -> d
         raise TuneError(f"--fixed and --param both name {clash}")
     init = _load_json_arg(a.init, "--init") if a.init else {}
     start = start_point(space, first, init)
-    config = dict(controller=a.controller, env=a.env, env_kwargs=env_kwargs, target_speed=speeds, seeds=seeds,
-                  seconds=a.seconds, space={n: list(b) for n, b in space.items()}, start=start, fixed=fixed,
-                  population=a.population, elite=a.elite, sigma=a.sigma, min_sigma=a.min_sigma, rng=a.rng,
-                  success_weight=a.success_weight, overload_weight=a.overload_weight, iterations=a.iterations)
-    objective = Objective(factory, envs, defaults, fixed, speeds, seeds, a.seconds, a.success_weight,
-                          a.overload_weight)
+    config = dict(
+        controller=a.controller,
+        env=a.env,
+        env_kwargs=env_kwargs,
+        target_speed=speeds,
+        seeds=seeds,
+        seconds=a.seconds,
+        space={n: list(b) for n, b in space.items()},
+        start=start,
+        fixed=fixed,
+        population=a.population,
+        elite=a.elite,
+        sigma=a.sigma,
+        min_sigma=a.min_sigma,
+        rng=a.rng,
+        success_weight=a.success_weight,
+        overload_weight=a.overload_weight,
+        iterations=a.iterations,
+    )
+    objective = Objective(factory, envs, defaults, fixed, speeds, seeds, a.seconds, a.success_weight, a.overload_weight)
     out = Path(a.out)
     # The result: the Gaussian's mean as the controller's arguments (for the first env), with the fixed ones.
-    data = cross_entropy(objective, space, start, a.iterations, a.population, a.elite, a.sigma, a.min_sigma, a.rng,
-                         out, config, a.resume, log, to_params=lambda p: {**to_kwargs(p, first), **fixed})
+    data = cross_entropy(
+        objective,
+        space,
+        start,
+        a.iterations,
+        a.population,
+        a.elite,
+        a.sigma,
+        a.min_sigma,
+        a.rng,
+        out,
+        config,
+        a.resume,
+        log,
+        to_params=lambda p: {**to_kwargs(p, first), **fixed},
+    )
     data["command"] = "python -m evaluation.tune " + " ".join(argv if argv is not None else sys.argv[1:])
     if hasattr(factory, "defaults"):  # a controller with presets: the whole gain set, the start's with "params"
         data["gains"] = {**first, **data["params"]}
     _write(out, data)
     for env in envs.values():
         env.close()
-    log(f"final mean score {data['final_mean_score']:.3f} (best candidate {data['best_score']:.3f}): "
-        f"{json.dumps(data['params'])}")
+    log(
+        f"final mean score {data['final_mean_score']:.3f} (best candidate {data['best_score']:.3f}): "
+        f"{json.dumps(data['params'])}"
+    )
     return data
 
 

@@ -59,6 +59,7 @@ def parse_args(argv=None):
 
 def make_env(env_id: str, gamma: float):
     """A thunk for one worker: built in a spawned interpreter, so the id carries its module prefix."""
+
     def thunk():
         env = gym.make(f"kangaroo_gym:{env_id}")
         env = gym.wrappers.RecordEpisodeStatistics(env)
@@ -68,6 +69,7 @@ def make_env(env_id: str, gamma: float):
         env = gym.wrappers.NormalizeReward(env, gamma=gamma)
         env = gym.wrappers.TransformReward(env, lambda r: float(np.clip(r, -10, 10)))
         return env
+
     return thunk
 
 
@@ -80,10 +82,20 @@ def layer_init(layer, std=np.sqrt(2), bias_const=0.0):
 class Agent(nn.Module):
     def __init__(self, obs_dim: int, act_dim: int):
         super().__init__()
-        self.critic = nn.Sequential(layer_init(nn.Linear(obs_dim, 64)), nn.Tanh(), layer_init(nn.Linear(64, 64)),
-                                    nn.Tanh(), layer_init(nn.Linear(64, 1), std=1.0))
-        self.actor_mean = nn.Sequential(layer_init(nn.Linear(obs_dim, 64)), nn.Tanh(), layer_init(nn.Linear(64, 64)),
-                                        nn.Tanh(), layer_init(nn.Linear(64, act_dim), std=0.01))
+        self.critic = nn.Sequential(
+            layer_init(nn.Linear(obs_dim, 64)),
+            nn.Tanh(),
+            layer_init(nn.Linear(64, 64)),
+            nn.Tanh(),
+            layer_init(nn.Linear(64, 1), std=1.0),
+        )
+        self.actor_mean = nn.Sequential(
+            layer_init(nn.Linear(obs_dim, 64)),
+            nn.Tanh(),
+            layer_init(nn.Linear(64, 64)),
+            nn.Tanh(),
+            layer_init(nn.Linear(64, act_dim), std=0.01),
+        )
         self.actor_logstd = nn.Parameter(torch.zeros(1, act_dim))
 
     def get_value(self, x):
@@ -110,8 +122,11 @@ def main(argv=None) -> int:
     np.random.seed(args.seed)
     torch.manual_seed(args.seed)
     torch.set_num_threads(1)
-    envs = gym.vector.AsyncVectorEnv([make_env(args.env, args.gamma) for _ in range(args.num_envs)],
-                                     context="spawn", autoreset_mode=gym.vector.AutoresetMode.SAME_STEP)
+    envs = gym.vector.AsyncVectorEnv(
+        [make_env(args.env, args.gamma) for _ in range(args.num_envs)],
+        context="spawn",
+        autoreset_mode=gym.vector.AutoresetMode.SAME_STEP,
+    )
     assert isinstance(envs.single_action_space, gym.spaces.Box), "continuous actions only"
     obs_dim = int(np.prod(envs.single_observation_space.shape))
     act_dim = int(np.prod(envs.single_action_space.shape))
@@ -173,13 +188,14 @@ def main(argv=None) -> int:
         for _epoch in range(args.update_epochs):
             np.random.shuffle(b_inds)
             for start in range(0, args.batch_size, args.minibatch_size):
-                mb = b_inds[start:start + args.minibatch_size]
+                mb = b_inds[start : start + args.minibatch_size]
                 _, newlogprob, entropy, newvalue = agent.get_action_and_value(b_obs[mb], b_actions[mb])
                 ratio = (newlogprob - b_logprobs[mb]).exp()
                 mb_adv = b_advantages[mb]
                 mb_adv = (mb_adv - mb_adv.mean()) / (mb_adv.std() + 1e-8)
-                pg_loss = torch.max(-mb_adv * ratio,
-                                    -mb_adv * torch.clamp(ratio, 1 - args.clip_coef, 1 + args.clip_coef)).mean()
+                pg_loss = torch.max(
+                    -mb_adv * ratio, -mb_adv * torch.clamp(ratio, 1 - args.clip_coef, 1 + args.clip_coef)
+                ).mean()
                 newvalue = newvalue.view(-1)
                 v_clipped = b_values[mb] + torch.clamp(newvalue - b_values[mb], -args.clip_coef, args.clip_coef)
                 v_loss = 0.5 * torch.max((newvalue - b_returns[mb]) ** 2, (v_clipped - b_returns[mb]) ** 2).mean()
@@ -189,14 +205,26 @@ def main(argv=None) -> int:
                 nn.utils.clip_grad_norm_(agent.parameters(), args.max_grad_norm)
                 optimizer.step()
         recent = returns[-10:]
-        print(f"iteration {iteration}/{args.num_iterations}  env steps {global_step}  episodes {episodes}  "
-              f"return (last 10) {np.mean(recent) if recent else float('nan'):.2f}  "
-              f"{global_step / (time.time() - t_start):.0f} steps/s", flush=True)
+        print(
+            f"iteration {iteration}/{args.num_iterations}  env steps {global_step}  episodes {episodes}  "
+            f"return (last 10) {np.mean(recent) if recent else float('nan'):.2f}  "
+            f"{global_step / (time.time() - t_start):.0f} steps/s",
+            flush=True,
+        )
     envs.close()
     if args.save:
         torch.save(agent.state_dict(), args.save)
-    print(json.dumps({"example": "cleanrl_ppo", "env": args.env, "env_steps": global_step, "episodes": episodes,
-                      "seconds": round(time.time() - t_start, 1)}))
+    print(
+        json.dumps(
+            {
+                "example": "cleanrl_ppo",
+                "env": args.env,
+                "env_steps": global_step,
+                "episodes": episodes,
+                "seconds": round(time.time() - t_start, 1),
+            }
+        )
+    )
     return 0
 
 

@@ -52,16 +52,22 @@ def main(argv=None) -> int:
         algo = config.build_algo()
         for _ in range(args.iterations):
             result = algo.train()
-            print(f"iteration {algo.iteration}  env steps {result['num_env_steps_sampled_lifetime']}  return mean "
-                  f"{result['env_runners'].get('episode_return_mean')}", flush=True)
+            print(
+                f"iteration {algo.iteration}  env steps {result['num_env_steps_sampled_lifetime']}  return mean "
+                f"{result['env_runners'].get('episode_return_mean')}",
+                flush=True,
+            )
         steps = int(result["num_env_steps_sampled_lifetime"])
         algo.stop()
         if os.path.isdir(algo.logdir) and not os.listdir(algo.logdir):  # the empty dir RLlib makes in ~/ray_results
             os.rmdir(algo.logdir)
     finally:
         ray.shutdown()
-    print(json.dumps({"example": "rllib_ppo", "env": args.env, "env_steps": steps,
-                      "seconds": round(time.time() - t_start, 1)}))
+    print(
+        json.dumps(
+            {"example": "rllib_ppo", "env": args.env, "env_steps": steps, "seconds": round(time.time() - t_start, 1)}
+        )
+    )
     return 0
 
 

@@ -54,8 +54,13 @@ class Policy(GaussianMixin, Model):
     def __init__(self, observation_space, action_space, device):
         Model.__init__(self, observation_space=observation_space, action_space=action_space, device=device)
         GaussianMixin.__init__(self, clip_actions=True, clip_log_std=True, min_log_std=-20, max_log_std=2)
-        self.net = nn.Sequential(nn.Linear(self.num_observations, 64), nn.Tanh(), nn.Linear(64, 64), nn.Tanh(),
-                                 nn.Linear(64, self.num_actions))
+        self.net = nn.Sequential(
+            nn.Linear(self.num_observations, 64),
+            nn.Tanh(),
+            nn.Linear(64, 64),
+            nn.Tanh(),
+            nn.Linear(64, self.num_actions),
+        )
         self.log_std_parameter = nn.Parameter(torch.zeros(self.num_actions))
 
     def compute(self, inputs, role=""):
@@ -66,8 +71,9 @@ class Value(DeterministicMixin, Model):
     def __init__(self, observation_space, action_space, device):
         Model.__init__(self, observation_space=observation_space, action_space=action_space, device=device)
         DeterministicMixin.__init__(self, clip_actions=False)
-        self.net = nn.Sequential(nn.Linear(self.num_observations, 64), nn.Tanh(), nn.Linear(64, 64), nn.Tanh(),
-                                 nn.Linear(64, 1))
+        self.net = nn.Sequential(
+            nn.Linear(self.num_observations, 64), nn.Tanh(), nn.Linear(64, 64), nn.Tanh(), nn.Linear(64, 1)
+        )
 
     def compute(self, inputs, role=""):
         return self.net(inputs["observations"]), {}
@@ -82,10 +88,12 @@ class KangarooPPO(PPO):
         if done.any() and isinstance(infos, dict) and "final_obs" in infos:
             next_observations = next_observations.clone()
             for i in torch.nonzero(done).view(-1).tolist():
-                next_observations[i] = torch.as_tensor(np.asarray(infos["final_obs"][i]), dtype=torch.float32,
-                                                       device=next_observations.device).view(-1)
-        super().record_transition(next_observations=next_observations, terminated=terminated, truncated=truncated,
-                                  infos=infos, **kwargs)
+                next_observations[i] = torch.as_tensor(
+                    np.asarray(infos["final_obs"][i]), dtype=torch.float32, device=next_observations.device
+                ).view(-1)
+        super().record_transition(
+            next_observations=next_observations, terminated=terminated, truncated=truncated, infos=infos, **kwargs
+        )
         self.recorded += int(terminated.numel())
         self.episode_ends += int(done.sum())
 
@@ -98,8 +106,12 @@ def main(argv=None) -> int:
     p.add_argument("--rollouts", type=int, default=1024, help="vector steps per PPO update")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--experiment-dir", default="runs/skrl")
-    p.add_argument("--autoreset", choices=("same-step", "next-step"), default="same-step",
-                   help="next-step (Gymnasium's default) only to see the fake transitions it makes: fake_transitions")
+    p.add_argument(
+        "--autoreset",
+        choices=("same-step", "next-step"),
+        default="same-step",
+        help="next-step (Gymnasium's default) only to see the fake transitions it makes: fake_transitions",
+    )
     p.add_argument("--smoke", action="store_true", help="a tiny run (2 envs x 256 steps) and the autoreset check")
     args = p.parse_args(argv)
     if args.smoke:
@@ -114,35 +126,69 @@ def main(argv=None) -> int:
     set_seed(args.seed)
     torch.set_num_threads(1)
     mode = gym.vector.AutoresetMode.SAME_STEP if args.autoreset == "same-step" else gym.vector.AutoresetMode.NEXT_STEP
-    vec = gym.make_vec(f"kangaroo_gym:{args.env}", num_envs=args.num_envs, vectorization_mode="async",
-                       vector_kwargs={"autoreset_mode": mode, "context": "spawn"},
-                       wrappers=[StepCount])
+    vec = gym.make_vec(
+        f"kangaroo_gym:{args.env}",
+        num_envs=args.num_envs,
+        vectorization_mode="async",
+        vector_kwargs={"autoreset_mode": mode, "context": "spawn"},
+        wrappers=[StepCount],
+    )
     env = wrap_env(vec, wrapper="gymnasium")
     device = env.device
     memory = RandomMemory(memory_size=args.rollouts, num_envs=env.num_envs, device=device)
-    models = {"policy": Policy(env.observation_space, env.action_space, device),
-              "value": Value(env.observation_space, env.action_space, device)}
+    models = {
+        "policy": Policy(env.observation_space, env.action_space, device),
+        "value": Value(env.observation_space, env.action_space, device),
+    }
     cfg = PPO_CFG(
-        rollouts=args.rollouts, learning_epochs=2 if args.smoke else 10, mini_batches=4 if args.smoke else 32,
-        discount_factor=0.99, gae_lambda=0.95, learning_rate=3e-4, grad_norm_clip=0.5, ratio_clip=0.2,
-        value_clip=0.2, entropy_loss_scale=0.0, value_loss_scale=0.5, time_limit_bootstrap=True,
+        rollouts=args.rollouts,
+        learning_epochs=2 if args.smoke else 10,
+        mini_batches=4 if args.smoke else 32,
+        discount_factor=0.99,
+        gae_lambda=0.95,
+        learning_rate=3e-4,
+        grad_norm_clip=0.5,
+        ratio_clip=0.2,
+        value_clip=0.2,
+        entropy_loss_scale=0.0,
+        value_loss_scale=0.5,
+        time_limit_bootstrap=True,
         observation_preprocessor=RunningStandardScaler,
         observation_preprocessor_kwargs={"size": env.observation_space, "device": device},
-        experiment=ExperimentCfg(directory=args.experiment_dir, write_interval="auto",
-                                 checkpoint_interval="auto"),
+        experiment=ExperimentCfg(directory=args.experiment_dir, write_interval="auto", checkpoint_interval="auto"),
     )
-    agent = KangarooPPO(models=models, memory=memory, observation_space=env.observation_space,
-                        action_space=env.action_space, device=device, cfg=cfg)
+    agent = KangarooPPO(
+        models=models,
+        memory=memory,
+        observation_space=env.observation_space,
+        action_space=env.action_space,
+        device=device,
+        cfg=cfg,
+    )
     agent.recorded = agent.episode_ends = 0
-    trainer = SequentialTrainer(env=env, agents=agent, cfg={"timesteps": args.timesteps, "headless": True,
-                                                            "disable_progressbar": args.smoke,
-                                                            "close_environment_at_exit": False})
+    trainer = SequentialTrainer(
+        env=env,
+        agents=agent,
+        cfg={
+            "timesteps": args.timesteps,
+            "headless": True,
+            "disable_progressbar": args.smoke,
+            "close_environment_at_exit": False,
+        },
+    )
     trainer.train()
     real_steps = int(sum(vec.get_attr("real_steps")))
     env.close()
-    out = {"example": "skrl_ppo", "env": args.env, "env_steps": agent.recorded, "sub_env_steps": real_steps,
-           "episode_ends": agent.episode_ends, "fake_transitions": agent.recorded - real_steps,
-           "autoreset_mode": args.autoreset, "seconds": round(time.time() - t_start, 1)}
+    out = {
+        "example": "skrl_ppo",
+        "env": args.env,
+        "env_steps": agent.recorded,
+        "sub_env_steps": real_steps,
+        "episode_ends": agent.episode_ends,
+        "fake_transitions": agent.recorded - real_steps,
+        "autoreset_mode": args.autoreset,
+        "seconds": round(time.time() - t_start, 1),
+    }
     if args.smoke and args.autoreset == "same-step":
         assert agent.episode_ends > 0, "no episode ended: the check below proves nothing"
         assert agent.recorded == real_steps, out  # every recorded transition is a real env step

@@ -30,8 +30,9 @@ def main(argv=None) -> int:
     p.add_argument("--num-envs", type=int, default=2)
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--log-dir", default="runs/tianshou")
-    p.add_argument("--smoke", action="store_true",
-                   help="a tiny run: 1 epoch of 256 env steps (one update), 1 test episode")
+    p.add_argument(
+        "--smoke", action="store_true", help="a tiny run: 1 epoch of 256 env steps (one update), 1 test episode"
+    )
     args = p.parse_args(argv)
     os.environ.setdefault("MUJOCO_GL", "egl")  # inherited by the env workers
     t_start = time.time()
@@ -45,7 +46,8 @@ def main(argv=None) -> int:
     training = OnPolicyTrainingConfig(
         max_epochs=1 if args.smoke else args.epochs,
         epoch_num_steps=256 if args.smoke else args.epoch_steps,
-        num_training_envs=args.num_envs, num_test_envs=1,
+        num_training_envs=args.num_envs,
+        num_test_envs=1,
         test_step_num_episodes=1,
         collection_step_num_env_steps=256 if args.smoke else 2048,
         batch_size=128 if args.smoke else 64,
@@ -57,19 +59,27 @@ def main(argv=None) -> int:
             ExperimentConfig(seed=args.seed, device="cpu", persistence_base_dir=args.log_dir, watch=False),
             training,
         )
-        .with_ppo_params(PPOParams(gamma=0.99, gae_lambda=0.95, eps_clip=0.2, vf_coef=0.5, ent_coef=0.0,
-                                   max_grad_norm=0.5, lr=3e-4))
+        .with_ppo_params(
+            PPOParams(gamma=0.99, gae_lambda=0.95, eps_clip=0.2, vf_coef=0.5, ent_coef=0.0, max_grad_norm=0.5, lr=3e-4)
+        )
         .with_actor_factory_default((64, 64))
         .with_critic_factory_default((64, 64))
         .build()
     )
     result = experiment.run(run_name=f"{args.env.replace('/', '_')}__ppo__{args.seed}__{int(time.time())}")
     stats = result.trainer_result
-    print(json.dumps({"example": "tianshou_ppo", "env": args.env,
-                      "env_steps": None if stats is None else int(stats.train_step),
-                      "episodes": None if stats is None else int(stats.train_episode),
-                      "best_reward": None if stats is None else float(stats.best_reward),
-                      "seconds": round(time.time() - t_start, 1)}))
+    print(
+        json.dumps(
+            {
+                "example": "tianshou_ppo",
+                "env": args.env,
+                "env_steps": None if stats is None else int(stats.train_step),
+                "episodes": None if stats is None else int(stats.train_episode),
+                "best_reward": None if stats is None else float(stats.best_reward),
+                "seconds": round(time.time() - t_start, 1),
+            }
+        )
+    )
     return 0
 
 

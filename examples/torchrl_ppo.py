@@ -79,21 +79,40 @@ def main(argv=None) -> int:
     obs_dim = env.observation_spec["observation"].shape[-1]
     act_spec = env.action_spec_unbatched if hasattr(env, "action_spec_unbatched") else env.action_spec
     act_dim = act_spec.shape[-1]
-    actor_net = nn.Sequential(MLP(in_features=obs_dim, out_features=2 * act_dim, num_cells=[64, 64],
-                                  activation_class=nn.Tanh), NormalParamExtractor())
+    actor_net = nn.Sequential(
+        MLP(in_features=obs_dim, out_features=2 * act_dim, num_cells=[64, 64], activation_class=nn.Tanh),
+        NormalParamExtractor(),
+    )
     policy = ProbabilisticActor(
         module=TensorDictModule(actor_net, in_keys=["observation"], out_keys=["loc", "scale"]),
-        spec=act_spec, in_keys=["loc", "scale"], distribution_class=TanhNormal,
-        distribution_kwargs={"low": act_spec.space.low, "high": act_spec.space.high}, return_log_prob=True)
-    value = ValueOperator(MLP(in_features=obs_dim, out_features=1, num_cells=[64, 64], activation_class=nn.Tanh),
-                          in_keys=["observation"])
+        spec=act_spec,
+        in_keys=["loc", "scale"],
+        distribution_class=TanhNormal,
+        distribution_kwargs={"low": act_spec.space.low, "high": act_spec.space.high},
+        return_log_prob=True,
+    )
+    value = ValueOperator(
+        MLP(in_features=obs_dim, out_features=1, num_cells=[64, 64], activation_class=nn.Tanh), in_keys=["observation"]
+    )
 
-    collector = Collector(env, policy, frames_per_batch=args.frames_per_batch, total_frames=args.total_frames,
-                          **({"auto_register_policy_transforms": False} if _has_auto_register() else {}))
+    collector = Collector(
+        env,
+        policy,
+        frames_per_batch=args.frames_per_batch,
+        total_frames=args.total_frames,
+        **({"auto_register_policy_transforms": False} if _has_auto_register() else {}),
+    )
     buffer = ReplayBuffer(storage=LazyTensorStorage(args.frames_per_batch), sampler=SamplerWithoutReplacement())
     advantage = GAE(gamma=0.99, lmbda=0.95, value_network=value, average_gae=True)
-    loss_module = ClipPPOLoss(actor_network=policy, critic_network=value, clip_epsilon=0.2, entropy_bonus=True,
-                              entropy_coeff=1e-4, critic_coeff=1.0, loss_critic_type="smooth_l1")
+    loss_module = ClipPPOLoss(
+        actor_network=policy,
+        critic_network=value,
+        clip_epsilon=0.2,
+        entropy_bonus=True,
+        entropy_coeff=1e-4,
+        critic_coeff=1.0,
+        loss_critic_type="smooth_l1",
+    )
     optim = torch.optim.Adam(loss_module.parameters(), args.lr)
 
     frames, episodes, returns = 0, 0, []
@@ -118,14 +137,26 @@ def main(argv=None) -> int:
                 optim.step()
         collector.update_policy_weights_()
         recent = returns[-10:]
-        print(f"frames {frames}  episodes {episodes}  return (last 10) "
-              f"{sum(recent) / len(recent) if recent else float('nan'):.2f}  "
-              f"{frames / (time.time() - t_start):.0f} frames/s", flush=True)
+        print(
+            f"frames {frames}  episodes {episodes}  return (last 10) "
+            f"{sum(recent) / len(recent) if recent else float('nan'):.2f}  "
+            f"{frames / (time.time() - t_start):.0f} frames/s",
+            flush=True,
+        )
     collector.shutdown()
     if not env.is_closed:
         env.close()
-    print(json.dumps({"example": "torchrl_ppo", "env": args.env, "env_steps": frames, "episodes": episodes,
-                      "seconds": round(time.time() - t_start, 1)}))
+    print(
+        json.dumps(
+            {
+                "example": "torchrl_ppo",
+                "env": args.env,
+                "env_steps": frames,
+                "episodes": episodes,
+                "seconds": round(time.time() - t_start, 1),
+            }
+        )
+    )
     return 0
 
 

@@ -44,9 +44,19 @@ import numpy as np
 from .tasks import TASKS, Task, task_of, task_of_info
 
 #: Metrics shown by default in the harness table, before the task's own (``Task.metrics``, kangaroo_gym.tasks).
-COMMON_METRICS = ("return", "success", "length", "duration_s", "peak_wire_tension_measured_N",
-                  "peak_wire_tension_delivered_N", "wire_overload_steps", "electrical_energy_J", "wire_push_impulse_Ns",
-                  "joint_limit_overshoot_rad", "contact_depth_m")
+COMMON_METRICS = (
+    "return",
+    "success",
+    "length",
+    "duration_s",
+    "peak_wire_tension_measured_N",
+    "peak_wire_tension_delivered_N",
+    "wire_overload_steps",
+    "electrical_energy_J",
+    "wire_push_impulse_Ns",
+    "joint_limit_overshoot_rad",
+    "contact_depth_m",
+)
 #: The task metrics of the harness table, by task key ("jump", "hop", "tailsit"), from the registry.
 TASK_METRICS = {t.key: t.metrics for t in TASKS.values()}
 
@@ -92,10 +102,18 @@ class EpisodeRecorder:
     def metrics(self) -> dict[str, float]:
         infos = self.infos
         n = len(infos)
-        out = {"return": float(np.sum(self.rewards)), "length": float(n), "duration_s": n * self.dt,
-               "success": 0.0, "fell": float(self.terminated), "peak_wire_tension_measured_N": 0.0,
-               "peak_wire_tension_delivered_N": 0.0, "wire_overload_steps": 0.0, "electrical_energy_J": 0.0,
-               "wire_push_impulse_Ns": 0.0}
+        out = {
+            "return": float(np.sum(self.rewards)),
+            "length": float(n),
+            "duration_s": n * self.dt,
+            "success": 0.0,
+            "fell": float(self.terminated),
+            "peak_wire_tension_measured_N": 0.0,
+            "peak_wire_tension_delivered_N": 0.0,
+            "wire_overload_steps": 0.0,
+            "electrical_energy_J": 0.0,
+            "wire_push_impulse_Ns": 0.0,
+        }
         if n == 0:
             return out
         last = infos[-1]
@@ -110,8 +128,7 @@ class EpisodeRecorder:
         if "electrical_power" in last:
             out["electrical_energy_J"] = float(sum(max(0.0, i["electrical_power"]) for i in infos) * self.dt)
         if "wire_tension" in last:
-            out["wire_push_impulse_Ns"] = float(sum(-np.minimum(i["wire_tension"], 0.0).sum() for i in infos)
-                                                * self.dt)
+            out["wire_push_impulse_Ns"] = float(sum(-np.minimum(i["wire_tension"], 0.0).sum() for i in infos) * self.dt)
         task = self.task or task_of_info(last)
         if task is not None:
             out.update(task.episode_metrics(infos, self.dt, self.hold))
@@ -128,8 +145,11 @@ def summarize(episodes: list[dict[str, float]]) -> dict[str, dict[str, float]]:
     for k in keys:
         values = np.array([ep[k] for ep in episodes if k in ep], dtype=float)
         finite = values[np.isfinite(values)]
-        out[k] = {"mean": float(finite.mean()) if finite.size else math.nan,
-                  "std": float(finite.std()) if finite.size else math.nan, "n": int(finite.size)}
+        out[k] = {
+            "mean": float(finite.mean()) if finite.size else math.nan,
+            "std": float(finite.std()) if finite.size else math.nan,
+            "n": int(finite.size),
+        }
     return out
 
 

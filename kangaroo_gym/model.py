@@ -14,9 +14,23 @@ import numpy as np
 
 from . import wire_module
 from .assets import model_path
-from .robot import LEG_JOINT_NAMES, SIDES, STANDING_PITCH, STANDING_POSTURE, WIRE_NAMES, RobotIndex, has_name
+
 # The spool lookups live in the robot layer (robot.py); importable from here too, where they always were.
-from .robot import is_cable, module_gear, spool_arm, spool_indices, wire_free_length, wire_tendons  # noqa: F401
+from .robot import (  # noqa: F401
+    LEG_JOINT_NAMES,
+    SIDES,
+    STANDING_PITCH,
+    STANDING_POSTURE,
+    WIRE_NAMES,
+    RobotIndex,
+    has_name,
+    is_cable,
+    module_gear,
+    spool_arm,
+    spool_indices,
+    wire_free_length,
+    wire_tendons,
+)
 
 #: Belt anchors on the torso (envs_assets/parts/torso.xml) for the hung experiments ([P] §VI).
 BELT_SITES = ("belt_waist", "belt_chest")
@@ -53,15 +67,24 @@ def standing_qpos(model: mujoco.MjModel, posture=STANDING_POSTURE, pitch: float 
         lowest = min(lowest, data.geom_xpos[toe][2] - model.geom_size[toe][0])
         sole = model.geom(f"{side}_sole").id
         axis_z = data.geom_xmat[sole].reshape(3, 3)[2, 2]  # the capsule's lowest point is at an end cap
-        lowest = min(lowest, data.geom_xpos[sole][2] - abs(axis_z) * model.geom_size[sole][1]
-                     - model.geom_size[sole][0])
+        lowest = min(
+            lowest, data.geom_xpos[sole][2] - abs(axis_z) * model.geom_size[sole][1] - model.geom_size[sole][0]
+        )
     data.qpos[z_index] -= lowest
     return data.qpos.copy()
 
 
-def build_spec(variant: str = "planar", *, version: str = "v1", command_delay: float = 0.0,
-               belts: float | None = None, fixed_torso: bool = False, timestep: float | None = None,
-               start_posture=None, slack_wires: bool = False) -> mujoco.MjSpec:
+def build_spec(
+    variant: str = "planar",
+    *,
+    version: str = "v1",
+    command_delay: float = 0.0,
+    belts: float | None = None,
+    fixed_torso: bool = False,
+    timestep: float | None = None,
+    start_posture=None,
+    slack_wires: bool = False,
+) -> mujoco.MjSpec:
     """The MjSpec of a model variant and version with options applied.
 
     Args:
@@ -127,8 +150,9 @@ def build_spec(variant: str = "planar", *, version: str = "v1", command_delay: f
         for site in BELT_SITES:
             anchor = home[site] + np.array([0.0, 0.0, 1.0])
             spec.worldbody.add_site(name=f"{site}_anchor", pos=anchor, size=[0.01])
-            belt = spec.add_tendon(name=site, limited=True, range=[0.0, 1.0 + belts], width=0.006,
-                                   rgba=[0.2, 0.2, 0.8, 1])
+            belt = spec.add_tendon(
+                name=site, limited=True, range=[0.0, 1.0 + belts], width=0.006, rgba=[0.2, 0.2, 0.8, 1]
+            )
             belt.wrap_site(f"{site}_anchor")
             belt.wrap_site(site)
     if fixed_torso:
@@ -171,20 +195,35 @@ def _add_spools(spec: mujoco.MjSpec, variant: str, qpos: np.ndarray | None) -> N
         u /= np.linalg.norm(u)
         u_local = R_torso.T @ u
         pos_local = R_torso.T @ (data.site_xpos[exit_site] - p_torso) + SPOOL_STORE * u_local
-        body = torso_spec.add_body(name=f"{name}_spool_carrier", pos=pos_local, mass=SPOOL_BODY_MASS,
-                                   inertia=[1e-8, 1e-8, 1e-8], explicitinertial=True)
-        joint = body.add_joint(name=f"{name}_spool", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=u_local,
-                               actfrclimited=mujoco.mjtLimited.mjLIMITED_TRUE,
-                               actfrcrange=[0.0, wire_module.MAX_TENSION + 1e-3])
+        body = torso_spec.add_body(
+            name=f"{name}_spool_carrier",
+            pos=pos_local,
+            mass=SPOOL_BODY_MASS,
+            inertia=[1e-8, 1e-8, 1e-8],
+            explicitinertial=True,
+        )
+        joint = body.add_joint(
+            name=f"{name}_spool",
+            type=mujoco.mjtJoint.mjJNT_SLIDE,
+            axis=u_local,
+            actfrclimited=mujoco.mjtLimited.mjLIMITED_TRUE,
+            actfrcrange=[0.0, wire_module.MAX_TENSION + 1e-3],
+        )
         joint.frictionloss = float(model.tendon_frictionloss[t])
         body.add_site(name=f"{name}_spool_point", pos=[0.0, 0.0, 0.0], size=[0.004])
         # The tendon again, the spool point first, as a rope: limited to its length at home (s = 0).
         old = spec.tendon(name)
         width, rgba = float(old.width), np.array(old.rgba)
         spec.delete(old)
-        rope = spec.add_tendon(name=name, limited=mujoco.mjtLimited.mjLIMITED_TRUE,
-                               range=[0.0, float(data.ten_length[t]) + SPOOL_STORE], width=width, rgba=rgba,
-                               frictionloss=0.0, solref_limit=list(WIRE_SOLREF))
+        rope = spec.add_tendon(
+            name=name,
+            limited=mujoco.mjtLimited.mjLIMITED_TRUE,
+            range=[0.0, float(data.ten_length[t]) + SPOOL_STORE],
+            width=width,
+            rgba=rgba,
+            frictionloss=0.0,
+            solref_limit=list(WIRE_SOLREF),
+        )
         rope.wrap_site(f"{name}_spool_point")
         for site in sites:
             rope.wrap_site(model.site(site).name)
@@ -198,14 +237,6 @@ def _add_spools(spec: mujoco.MjSpec, variant: str, qpos: np.ndarray | None) -> N
             key.qvel = np.concatenate([np.asarray(key.qvel, float), np.zeros(len(WIRE_NAMES))])
 
 
-
-
-
-
-
-
-
-
 def set_relay_friction(model: mujoco.MjModel, friction: float, wires=WIRE_NAMES) -> None:
     """Set the relay pulleys' friction (N along the wire) of ``wires``: on their spools (-v1, -v0 slack wires: the
     spool joint's frictionloss, x the drum radius) or their tendons (-v0)."""
@@ -215,8 +246,6 @@ def set_relay_friction(model: mujoco.MjModel, friction: float, wires=WIRE_NAMES)
         model.tendon_frictionloss[wire_tendons(model)[index]] = friction
     else:
         model.dof_frictionloss[spools[1][index]] = friction * spool_arm(model)[index]
-
-
 
 
 def tighten_wires(model: mujoco.MjModel, data: mujoco.MjData, tension=0.0, index: RobotIndex | None = None) -> None:
@@ -259,7 +288,7 @@ def rope_tension(model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
     """(ntendon,) N: the length-limit force of every tendon (a -v0 slack-able wire's rope, or a belt) at the last
     step, 0 where the tendon is slack; the tension such a wire delivers to the leg or tail."""
     tension = np.zeros(model.ntendon)
-    rows = np.flatnonzero(data.efc_type[:data.nefc] == mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON)
+    rows = np.flatnonzero(data.efc_type[: data.nefc] == mujoco.mjtConstraint.mjCNSTR_LIMIT_TENDON)
     tension[data.efc_id[rows]] = data.efc_force[rows]
     return tension
 
@@ -280,8 +309,9 @@ def build_model(variant: str = "planar", **options) -> mujoco.MjModel:
     return build_spec(variant, **options).compile()
 
 
-def _home_data(variant: str, version: str = "v1",
-               qpos: np.ndarray | None = None) -> tuple[mujoco.MjModel, mujoco.MjData]:
+def _home_data(
+    variant: str, version: str = "v1", qpos: np.ndarray | None = None
+) -> tuple[mujoco.MjModel, mujoco.MjData]:
     """The variant's MJCF model (no options) and its data posed at the home keyframe (or ``qpos``), forward done."""
     model = mujoco.MjModel.from_xml_path(model_path(variant, version))
     data = mujoco.MjData(model)

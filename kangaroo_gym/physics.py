@@ -34,8 +34,13 @@ class KangarooPhysics:
         version: ``"v1"`` or ``"v0"`` when ``model`` is None.
     """
 
-    def __init__(self, model: mujoco.MjModel | None = None, data: mujoco.MjData | None = None,
-                 variant: str = "planar", version: str = "v1"):
+    def __init__(
+        self,
+        model: mujoco.MjModel | None = None,
+        data: mujoco.MjData | None = None,
+        variant: str = "planar",
+        version: str = "v1",
+    ):
         self.model = model if model is not None else build_model(variant, version=version)
         self.data = data if data is not None else mujoco.MjData(self.model)
         m = self.model
@@ -199,8 +204,9 @@ class KangarooPhysics:
         Dense copy of MuJoCo's sparse tendon Jacobian. A tension vector f >= 0 produces the generalized force
         ``-G.T @ f``; the moment arm of wire i about joint j (+ = extension) is ``-G[i, j]``.
         """
-        mujoco.mju_sparse2dense(self._G, self.data.ten_J, self.model.ten_J_rownnz, self.model.ten_J_rowadr,
-                                self.model.ten_J_colind)
+        mujoco.mju_sparse2dense(
+            self._G, self.data.ten_J, self.model.ten_J_rownnz, self.model.ten_J_rowadr, self.model.ten_J_colind
+        )
         return self._G[self._tendon].copy()
 
     def leg_moment_arm_matrix(self) -> np.ndarray:
@@ -256,8 +262,9 @@ class KangarooPhysics:
         wire_acceleration = self.moment_arm_matrix() @ self.data.qacc
         return self.measured_tension() + self._reflected_mass * wire_acceleration - self.relay_friction()
 
-    def standing_tensions(self, min_tension: float = wire_module.PRETENSION,
-                          max_tension: float = wire_module.PAPER_MAX_TENSION) -> np.ndarray:
+    def standing_tensions(
+        self, min_tension: float = wire_module.PRETENSION, max_tension: float = wire_module.PAPER_MAX_TENSION
+    ) -> np.ndarray:
         """(10,) N that hold the current (standing) posture at rest: each foot carries half the weight under the
         centre of mass, and each leg's joint torques against gravity and that support come from the paper's QP
         (min ||f||^2, ``min_tension`` <= f <= ``max_tension``; the least-squares answer where out of reach); the tail
@@ -281,7 +288,7 @@ class KangarooPhysics:
         n = len(robot.LEG_WIRES)
         for k in range(len(robot.SIDES)):
             rows = slice(n * k, n * (k + 1))
-            tension[rows] = allocator.solve(G[rows, 3 * k:3 * k + 3], needed[3 * k:3 * k + 3]).tensions
+            tension[rows] = allocator.solve(G[rows, 3 * k : 3 * k + 3], needed[3 * k : 3 * k + 3]).tensions
         d.qvel[:] = saved
         mujoco.mj_forward(m, d)
         return tension
@@ -294,4 +301,3 @@ class KangarooPhysics:
         """(10,) W, electrical power drawn by each module: I^2 R + Ke I w (negative when regenerating)."""
         current = self.motor_current()
         return current**2 * self._resistance + self._kt * current * self.data.actuator_velocity
-

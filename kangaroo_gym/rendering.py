@@ -26,15 +26,16 @@ def has_drums(model: mujoco.MjModel) -> bool:
     return bool(np.any(model.wrap_type == mujoco.mjtWrap.mjWRAP_SPOOL))
 
 
-def wire_segments(model: mujoco.MjModel, data: mujoco.MjData,
-                  min_length: float = 1e-6) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+def wire_segments(
+    model: mujoco.MjModel, data: mujoco.MjData, min_length: float = 1e-6
+) -> Iterator[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
     """(pos, mat (9,), size (3,), rgba) of one capsule per straight piece of every tendon's current path."""
     points = data.wrap_xpos.reshape(-1, 3)
     for t in range(model.ntendon):
         start, count = int(data.ten_wrapadr[t]), int(data.ten_wrapnum[t])
         radius = float(model.tendon_width[t])
         rgba = model.tendon_rgba[t]
-        for a, b in zip(points[start:start + count - 1], points[start + 1:start + count]):
+        for a, b in zip(points[start : start + count - 1], points[start + 1 : start + count]):
             axis = b - a
             length = float(np.linalg.norm(axis))
             if length < min_length:  # the two tangent points of a wire leaving a drum, a site on a site

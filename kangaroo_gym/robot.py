@@ -49,6 +49,7 @@ HOME_KEY = "home"
 # Every lookup of a robot part by name in the package goes through these functions or ``RobotIndex``; the spool
 # knowledge (which joints the drums are, their radius, the module gear, whether a wire is a cable) lives here once.
 
+
 def has_name(model: mujoco.MjModel, objtype: mujoco.mjtObj, name: str) -> bool:
     """Whether ``model`` has an object of type ``objtype`` called ``name``."""
     return mujoco.mj_name2id(model, objtype, name) >= 0
@@ -97,8 +98,11 @@ def module_gear(model: mujoco.MjModel) -> np.ndarray:
 
 def is_cable(model: mujoco.MjModel, tendon: int) -> bool:
     """Whether a tendon is a MuJoCo cable (``springlength="0 L"``, L > 0, stiffness > 0): a pull-only wire."""
-    return bool(model.tendon_lengthspring[tendon, 0] == 0.0 and model.tendon_lengthspring[tendon, 1] > 0.0
-                and model.tendon_stiffness[tendon] > 0.0)
+    return bool(
+        model.tendon_lengthspring[tendon, 0] == 0.0
+        and model.tendon_lengthspring[tendon, 1] > 0.0
+        and model.tendon_stiffness[tendon] > 0.0
+    )
 
 
 def wire_free_path_sites(model: mujoco.MjModel) -> list[list[int]]:
@@ -108,8 +112,9 @@ def wire_free_path_sites(model: mujoco.MjModel) -> list[list[int]]:
     for name in WIRE_NAMES:
         t = model.tendon(name).id
         adr, num = model.tendon_adr[t], model.tendon_num[t]
-        sites = [int(model.wrap_objid[adr + k]) for k in range(num)
-                 if model.wrap_type[adr + k] == mujoco.mjtWrap.mjWRAP_SITE]
+        sites = [
+            int(model.wrap_objid[adr + k]) for k in range(num) if model.wrap_type[adr + k] == mujoco.mjtWrap.mjWRAP_SITE
+        ]
         first = next((k for k, s in enumerate(sites) if model.site(s).name.endswith("_exit")), 0)
         out.append(sites[first:])
     return out

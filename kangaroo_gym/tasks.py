@@ -76,17 +76,23 @@ class Task:
 
     def registrations(self) -> list[tuple[str, dict[str, str]]]:
         """Every (env id, ``gym.make`` keyword arguments) of the task: per variant, the current version first."""
-        return [(f"{NAMESPACE}/{self.name}{suffix}-{version}", {"variant": variant, "version": version})
-                for suffix, variant in self.variants for version in self.versions]
+        return [
+            (f"{NAMESPACE}/{self.name}{suffix}-{version}", {"variant": variant, "version": version})
+            for suffix, variant in self.variants
+            for version in self.versions
+        ]
 
 
 # -- the tasks' own episode metrics (definitions: kangaroo_gym/metrics.py) ---------------------------------------------
 
+
 def _jump_metrics(infos: Sequence[dict[str, Any]], dt: float, hold: float) -> dict[str, float]:
     """apex_height_m: the highest torso rise while airborne (``info["apex_height"]``); flight_time_s:
     ``info["flight_time"]`` at the last step."""
-    return {"apex_height_m": float(max(i["apex_height"] for i in infos)),
-            "flight_time_s": float(infos[-1].get("flight_time", 0.0))}
+    return {
+        "apex_height_m": float(max(i["apex_height"] for i in infos)),
+        "flight_time_s": float(infos[-1].get("flight_time", 0.0)),
+    }
 
 
 def _hop_metrics(infos: Sequence[dict[str, Any]], dt: float, hold: float) -> dict[str, float]:
@@ -97,37 +103,66 @@ def _hop_metrics(infos: Sequence[dict[str, Any]], dt: float, hold: float) -> dic
     last = infos[-1]
     hops = float(last["hop_count"])
     speed = float(np.mean([i["forward_speed"] for i in infos]))
-    return {"hop_count": hops, "hop_rate_per_s": hops / (len(infos) * dt), "mean_speed_m_s": speed,
-            "speed_error_m_s": abs(speed - float(last["target_speed"])),
-            "cost_of_transport": float(last["cost_of_transport"])}
+    return {
+        "hop_count": hops,
+        "hop_rate_per_s": hops / (len(infos) * dt),
+        "mean_speed_m_s": speed,
+        "speed_error_m_s": abs(speed - float(last["target_speed"])),
+        "cost_of_transport": float(last["cost_of_transport"]),
+    }
 
 
 def _tail_sit_metrics(infos: Sequence[dict[str, Any]], dt: float, hold: float) -> dict[str, float]:
     """tail_load_fraction: its mean over the last ``hold`` s of the episode; peak_contact_force_N: the largest total
     ground force, every physics step (``info["peak_contact_force"]`` at the last step)."""
     window = max(1, int(round(hold / dt)))
-    return {"tail_load_fraction": float(np.mean([i["tail_load_fraction"] for i in infos[-window:]])),
-            "peak_contact_force_N": float(infos[-1]["peak_contact_force"])}
+    return {
+        "tail_load_fraction": float(np.mean([i["tail_load_fraction"] for i in infos[-window:]])),
+        "peak_contact_force_N": float(infos[-1]["peak_contact_force"]),
+    }
 
 
 # -- the registry ----------------------------------------------------------------------------------------------------
 
 #: Every task by name, in the order of the docs and the leaderboard.
-TASKS: dict[str, Task] = {t.name: t for t in (
-    Task(name="KangarooJump", entry_point="kangaroo_gym.envs.jump:KangarooJumpEnv", max_episode_steps=300,
-         metrics=("apex_height_m", "flight_time_s"), episode_metrics=_jump_metrics, info_key="apex_height",
-         info_keywords=("is_success", "apex_height", "flight_time"), baselines=("jump-land", "jump-max"),
-         score=("apex_height_m", "apex height (m)", "higher")),
-    Task(name="KangarooHop", entry_point="kangaroo_gym.envs.hop:KangarooHopEnv", max_episode_steps=1000,
-         metrics=("hop_count", "mean_speed_m_s", "speed_error_m_s", "cost_of_transport"),
-         episode_metrics=_hop_metrics, info_key="hop_count",
-         info_keywords=("is_success", "hop_count", "cost_of_transport"), baselines=("raibert", "hop-cycle"),
-         score=("speed_error_m_s", "speed error (m/s)", "lower")),
-    Task(name="KangarooTailSit", entry_point="kangaroo_gym.envs.tail_sit:KangarooTailSitEnv", max_episode_steps=500,
-         metrics=("tail_load_fraction", "peak_contact_force_N"), episode_metrics=_tail_sit_metrics,
-         info_key="tail_load_fraction", info_keywords=("is_success", "peak_contact_force", "hold_time"),
-         baselines=("tailsit",), score=("tail_load_fraction", "tail load fraction", "higher")),
-)}
+TASKS: dict[str, Task] = {
+    t.name: t
+    for t in (
+        Task(
+            name="KangarooJump",
+            entry_point="kangaroo_gym.envs.jump:KangarooJumpEnv",
+            max_episode_steps=300,
+            metrics=("apex_height_m", "flight_time_s"),
+            episode_metrics=_jump_metrics,
+            info_key="apex_height",
+            info_keywords=("is_success", "apex_height", "flight_time"),
+            baselines=("jump-land", "jump-max"),
+            score=("apex_height_m", "apex height (m)", "higher"),
+        ),
+        Task(
+            name="KangarooHop",
+            entry_point="kangaroo_gym.envs.hop:KangarooHopEnv",
+            max_episode_steps=1000,
+            metrics=("hop_count", "mean_speed_m_s", "speed_error_m_s", "cost_of_transport"),
+            episode_metrics=_hop_metrics,
+            info_key="hop_count",
+            info_keywords=("is_success", "hop_count", "cost_of_transport"),
+            baselines=("raibert", "hop-cycle"),
+            score=("speed_error_m_s", "speed error (m/s)", "lower"),
+        ),
+        Task(
+            name="KangarooTailSit",
+            entry_point="kangaroo_gym.envs.tail_sit:KangarooTailSitEnv",
+            max_episode_steps=500,
+            metrics=("tail_load_fraction", "peak_contact_force_N"),
+            episode_metrics=_tail_sit_metrics,
+            info_key="tail_load_fraction",
+            info_keywords=("is_success", "peak_contact_force", "hold_time"),
+            baselines=("tailsit",),
+            score=("tail_load_fraction", "tail load fraction", "higher"),
+        ),
+    )
+}
 
 #: Every registered id -> its task.
 _BY_ID: dict[str, Task] = {env_id: t for t in TASKS.values() for env_id, _ in t.registrations()}
@@ -135,8 +170,9 @@ _BY_ID: dict[str, Task] = {env_id: t for t in TASKS.values() for env_id, _ in t.
 
 def env_ids(version: str = VERSIONS[0]) -> tuple[str, ...]:
     """The ids of one version, task by task, planar before 3D."""
-    return tuple(t.env_id(variant, version) for t in TASKS.values() for _, variant in t.variants
-                 if version in t.versions)
+    return tuple(
+        t.env_id(variant, version) for t in TASKS.values() for _, variant in t.variants if version in t.versions
+    )
 
 
 def task_of(source: Any) -> Task | None:

@@ -14,8 +14,7 @@ import pytest
 
 from kangaroo_gym import robot, wire_module
 from kangaroo_gym.analysis import cli
-from kangaroo_gym.analysis.arrangements import (PAPER_SIMPLIFIED_ARMS, ConstantArmArrangement,
-                                                TorsoRoutedArrangement)
+from kangaroo_gym.analysis.arrangements import PAPER_SIMPLIFIED_ARMS, ConstantArmArrangement, TorsoRoutedArrangement
 from kangaroo_gym.analysis.dynamics import StanceDynamics, forward_check
 from kangaroo_gym.analysis.explore import DesignConfig, run_analysis, summarize, sweep
 from kangaroo_gym.analysis.kinematics import differentiate, differentiation_change, stance_kinematics
@@ -37,10 +36,10 @@ def summary(analysis):
 
 # -- step 1: trajectory ------------------------------------------------------------------------------------------
 
+
 def test_gait_closed_form_matches_physics_reference():
     g = Gait()  # the paper's 2 m/s, 0.4 m, 0.6 m
-    expected = {"stance_time": 0.2, "flight_time": 0.3, "liftoff_speed": 1.47, "stance_dip": 0.094,
-                "apex_rise": 0.110}
+    expected = {"stance_time": 0.2, "flight_time": 0.3, "liftoff_speed": 1.47, "stance_dip": 0.094, "apex_rise": 0.110}
     for name, value in expected.items():
         assert getattr(g, name) == pytest.approx(value, rel=0.01), name
     peak, mean = g.ground_force(15.2)
@@ -68,14 +67,21 @@ def test_gait_path_is_continuous_periodic_and_ballistic_in_flight():
     assert stance.mean() == pytest.approx(g.stance_time / g.period, abs=1e-3)
 
 
-@pytest.mark.parametrize("kwargs, word", [({"speed": -2.0}, "speed"), ({"stance_shift": 0.0}, "stance_shift"),
-                                          ({"touchdown_height": 0.05}, "cannot be realized")])
+@pytest.mark.parametrize(
+    "kwargs, word",
+    [
+        ({"speed": -2.0}, "speed"),
+        ({"stance_shift": 0.0}, "stance_shift"),
+        ({"touchdown_height": 0.05}, "cannot be realized"),
+    ],
+)
 def test_gait_rejects_bad_input_by_name(kwargs, word):
     with pytest.raises(ValueError, match=word):
         Gait(**kwargs)
 
 
 # -- analysis model ----------------------------------------------------------------------------------------------
+
 
 def test_analysis_chain_is_the_robot_leg_with_the_paper_masses():
     am = AnalysisModel()
@@ -93,13 +99,18 @@ def test_analysis_chain_is_the_robot_leg_with_the_paper_masses():
         toe = d.site("left_toe").xpos
         am.set_state(am.to_chain(am.toe_angle(pitch, leg), leg))
         p = am.points()
-        for body, point in (("torso", "torso_centre"), ("left_thigh", "hip"), ("left_shank", "knee"),
-                            ("left_foot", "ankle")):
+        for body, point in (
+            ("torso", "torso_centre"),
+            ("left_thigh", "hip"),
+            ("left_shank", "knee"),
+            ("left_foot", "ankle"),
+        ):
             assert np.allclose(d.body(body).xpos[[0, 2]] - toe[[0, 2]], p[point], atol=1e-12), point
         assert am.torso_pitch() == pytest.approx(pitch, abs=1e-12)
 
 
 # -- step 2: inverse kinematics and differentiation --------------------------------------------------------------
+
 
 def test_ik_puts_the_cog_on_the_plan_with_the_given_pitch_and_foot(analysis):
     kin, am = analysis.kinematics, analysis.model
@@ -126,17 +137,19 @@ def test_finite_differences_have_their_order(order, ratio):
         t = np.linspace(0.0, 1.0, n + 1)
         q = np.sin(3 * t) + t**3
         v, a = differentiate(q, t[1], order)
-        errors.append((np.abs(v - (3 * np.cos(3 * t) + 3 * t**2)).max(),
-                       np.abs(a - (-9 * np.sin(3 * t) + 6 * t)).max()))
+        errors.append(
+            (np.abs(v - (3 * np.cos(3 * t) + 3 * t**2)).max(), np.abs(a - (-9 * np.sin(3 * t) + 6 * t)).max())
+        )
     assert errors[0][0] / errors[1][0] == pytest.approx(ratio, rel=0.25)
     assert errors[0][1] / errors[1][1] > 0.75 * ratio
 
 
 def test_stance_differentiation_converges_in_the_number_of_divisions(analysis):
     am, gait = AnalysisModel(), Gait()
-    changes = [differentiation_change(stance_kinematics(am, gait, n, order=2), stance_kinematics(am, gait, 2 * n,
-                                                                                                order=2))[1]
-               for n in (10, 40, 80, 160)]
+    changes = [
+        differentiation_change(stance_kinematics(am, gait, n, order=2), stance_kinematics(am, gait, 2 * n, order=2))[1]
+        for n in (10, 40, 80, 160)
+    ]
     assert changes[0] > 0.05  # the paper's warning: too few divisions, a large differentiation error
     # second order: the change shrinks by about 4 per doubling once N is large enough
     assert changes[1] / changes[2] > 2.8 and changes[2] / changes[3] > 2.8
@@ -144,6 +157,7 @@ def test_stance_differentiation_converges_in_the_number_of_divisions(analysis):
 
 
 # -- step 3: inverse dynamics ------------------------------------------------------------------------------------
+
 
 def test_inverse_dynamics_has_zero_toe_torque_and_the_planned_ground_force(analysis):
     dyn, kin = analysis.dynamics, analysis.kinematics
@@ -164,18 +178,21 @@ def test_forward_simulation_reproduces_the_planned_stance(analysis):
 
 def test_forward_check_detects_a_missing_tail_moment(analysis):
     dyn = analysis.dynamics
-    no_tail = StanceDynamics(dyn.torque, np.zeros_like(dyn.tail_moment), dyn.toe_residual, dyn.ground_force,
-                             dyn.generalized_force)
+    no_tail = StanceDynamics(
+        dyn.torque, np.zeros_like(dyn.tail_moment), dyn.toe_residual, dyn.ground_force, dyn.generalized_force
+    )
     fwd = forward_check(analysis.model, analysis.kinematics, no_tail, substeps=5)
     assert fwd.max_cog_error > 0.01
 
 
 # -- step 4: muscles ---------------------------------------------------------------------------------------------
 
+
 def test_qp_tensions_reproduce_the_torques_within_bounds(analysis):
     kin, dyn = analysis.kinematics, analysis.dynamics
-    light = StanceDynamics(dyn.torque * 0.02, dyn.tail_moment, dyn.toe_residual, dyn.ground_force,
-                           dyn.generalized_force)
+    light = StanceDynamics(
+        dyn.torque * 0.02, dyn.tail_moment, dyn.toe_residual, dyn.ground_force, dyn.generalized_force
+    )
     for arr in (ConstantArmArrangement("paper", PAPER_SIMPLIFIED_ARMS), TorsoRoutedArrangement()):
         res = muscle_trajectories(arr, kin, light, f_max=500.0)
         ok = res.qp_feasible
@@ -196,8 +213,7 @@ def test_muscle_speed_from_lengths_matches_jacobian_times_joint_speed(analysis):
     kin = analysis.kinematics
     for res in analysis.arrangements:
         via_jacobian = np.einsum("nwj,nj->nw", res.jacobian, kin.leg_vel)
-        assert np.abs(res.velocity - via_jacobian).max() < 1e-3 * max(1.0, np.abs(via_jacobian).max()), \
-            res.arrangement
+        assert np.abs(res.velocity - via_jacobian).max() < 1e-3 * max(1.0, np.abs(via_jacobian).max()), res.arrangement
 
 
 def test_torso_routed_jacobian_is_the_derivative_of_the_model_wire_lengths():
@@ -218,6 +234,7 @@ def test_speed_dependent_limit_is_applied():
 
 
 # -- step 5/6: arrangements, exploration -------------------------------------------------------------------------
+
 
 def test_summary_has_both_arrangements_and_the_paper_comparison(summary):
     assert set(summary["arrangements"]) == {"paper_simplified", "torso_routed"}
@@ -257,6 +274,7 @@ def test_stretched_leg_is_the_same_in_the_analysis_and_the_robot_model():
 
 # -- command line ------------------------------------------------------------------------------------------------
 
+
 def _run_cli(argv):
     out, err = io.StringIO(), io.StringIO()
     with redirect_stdout(out), redirect_stderr(err):
@@ -265,8 +283,13 @@ def _run_cli(argv):
 
 
 def test_cli_json_is_one_object_with_the_required_keys():
-    proc = subprocess.run([sys.executable, "-m", "kangaroo_gym.analysis", "--json", "--divisions", "60"],
-                          capture_output=True, text=True, timeout=120, check=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "kangaroo_gym.analysis", "--json", "--divisions", "60"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=True,
+    )
     data = json.loads(proc.stdout)  # exactly one JSON document, nothing else on stdout
     assert data["gait"]["stance_time_s"] == pytest.approx(0.2)
     assert data["gait"]["liftoff_vertical_speed_m_s"] == pytest.approx(1.47, rel=0.01)
@@ -287,9 +310,15 @@ def test_cli_table_and_plots(tmp_path):
     assert json.loads((tmp_path / "analysis.json").read_text())["arrangements"]
 
 
-@pytest.mark.parametrize("argv, word", [(["--speed", "-1"], "speed"), (["--f-max", "0"], "f_max"),
-                                        (["--touchdown-height", "0.9"], "cannot put the COG"),
-                                        (["--sweep", "colour", "1", "2", "3"], "cannot sweep")])
+@pytest.mark.parametrize(
+    "argv, word",
+    [
+        (["--speed", "-1"], "speed"),
+        (["--f-max", "0"], "f_max"),
+        (["--touchdown-height", "0.9"], "cannot put the COG"),
+        (["--sweep", "colour", "1", "2", "3"], "cannot sweep"),
+    ],
+)
 def test_cli_rejects_bad_input_with_a_clear_message(argv, word):
     rc, out, err = _run_cli(argv + ["--no-plots", "--divisions", "20"])
     assert rc == 2 and word in err and out == ""

@@ -31,8 +31,19 @@ ALLOWED_WARNINGS = (
     "A Box observation space maximum value is infinity",
 )
 
-COMMON_INFO_KEYS = {"wire_tension", "wire_tension_measured", "motor_current", "electrical_power", "torso_height",
-                    "torso_pitch", "com_velocity", "foot_contact", "tail_contact", "is_success", "physics_diverged"}
+COMMON_INFO_KEYS = {
+    "wire_tension",
+    "wire_tension_measured",
+    "motor_current",
+    "electrical_power",
+    "torso_height",
+    "torso_pitch",
+    "com_velocity",
+    "foot_contact",
+    "tail_contact",
+    "is_success",
+    "physics_diverged",
+}
 #: The contract of each task of the registry (kangaroo_gym.tasks), written out here so that a change of the registry
 #: shows: its info keys beyond the common ones, and its time limit (steps at the default 100 Hz control).
 TASK_INFO_KEYS = {
@@ -81,6 +92,7 @@ def make_planar_hop(**kwargs) -> gym.Env:
 
 # -- registration -----------------------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("table", [TASK_INFO_KEYS, MAX_EPISODE_STEPS], ids=["info_keys", "max_episode_steps"])
 def test_every_registry_task_has_its_expectations(table):
     for task in TASKS.values():
@@ -106,16 +118,19 @@ def test_registered_with_time_limits():
 
 def test_make_with_module_prefix_in_a_fresh_interpreter():
     """gym.make("kangaroo_gym:...") imports the package itself: no prior import needed."""
-    code = ("import gymnasium as gym\n"
-            "env = gym.make('kangaroo_gym:kangaroo_gym/KangarooHop-v1')\n"
-            "obs, _ = env.reset(seed=0)\n"
-            "print(obs.shape)\n")
+    code = (
+        "import gymnasium as gym\n"
+        "env = gym.make('kangaroo_gym:kangaroo_gym/KangarooHop-v1')\n"
+        "obs, _ = env.reset(seed=0)\n"
+        "print(obs.shape)\n"
+    )
     out = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "(77,)"
 
 
 # -- the checkers -------------------------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_gymnasium_and_sb3_check_env(env_id):
@@ -132,6 +147,7 @@ def test_gymnasium_and_sb3_check_env(env_id):
 
 
 # -- vector envs --------------------------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_sync_vector_env(env_id):
@@ -168,6 +184,7 @@ def test_sb3_subproc_vec_env():
 
 
 # -- reproducibility ----------------------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_pickled_env_reproduces_reset_and_step(env_id):
@@ -220,6 +237,7 @@ def test_reset_noise_keeps_the_soles_on_the_floor():
 
 # -- rewards, info, observation -----------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_reward_terms_sum_to_reward_and_info_keys(env_id):
     env = gym.make(env_id)
@@ -264,7 +282,7 @@ def test_tail_contact_reads_the_tail_on_the_floor():
     # Lower the robot's rear onto its tail: pitch the torso nose-up, lift it clear of the (hard) floor, let it settle.
     base.data.qpos[2] += 0.5
     mujoco.mj_forward(base.model, base.data)
-    base.data.qpos[1] -= min(0.0, float(base.data.contact.dist[:base.data.ncon].min())) if base.data.ncon else 0.0
+    base.data.qpos[1] -= min(0.0, float(base.data.contact.dist[: base.data.ncon].min())) if base.data.ncon else 0.0
     mujoco.mj_forward(base.model, base.data)
     tail = []
     for _ in range(20):
@@ -348,13 +366,16 @@ def test_action_maps_to_tension_through_the_neutral_and_clips():
         make_planar_hop(neutral_tension="rest")
 
 
-@pytest.mark.parametrize("bad, message", [
-    (np.full(10, np.nan), "NaN or inf"),
-    (np.r_[np.zeros(9), np.inf], "tail_lower=inf"),
-    (np.zeros(9), r"shape \(10,\)"),
-    (np.zeros((1, 10)), r"shape \(10,\)"),
-    (0.0, r"shape \(10,\)"),
-])
+@pytest.mark.parametrize(
+    "bad, message",
+    [
+        (np.full(10, np.nan), "NaN or inf"),
+        (np.r_[np.zeros(9), np.inf], "tail_lower=inf"),
+        (np.zeros(9), r"shape \(10,\)"),
+        (np.zeros((1, 10)), r"shape \(10,\)"),
+        (0.0, r"shape \(10,\)"),
+    ],
+)
 def test_bad_actions_raise(bad, message):
     env = make_planar_hop()
     env.reset(seed=0)
@@ -363,6 +384,7 @@ def test_bad_actions_raise(bad, message):
 
 
 # -- divergence ---------------------------------------------------------------------------------------------------
+
 
 class DivergeAt(gym.Wrapper):
     """Poison the physics state before step ``at`` (test helper; module level so that it pickles)."""
@@ -419,7 +441,7 @@ def test_divergence_with_non_finite_state_and_no_mujoco_warning(in_tmp_dir):
 @pytest.mark.parametrize("vector", ["sync", "async"])
 def test_divergence_inside_a_vector_env(vector, in_tmp_dir):
     fns = [lambda: DivergeAt(make_planar_hop(), at=4), lambda: make_planar_hop()]
-    envs = (gym.vector.SyncVectorEnv(fns) if vector == "sync" else gym.vector.AsyncVectorEnv(fns))
+    envs = gym.vector.SyncVectorEnv(fns) if vector == "sync" else gym.vector.AsyncVectorEnv(fns)
     envs.reset(seed=0)
     zeros = np.zeros((2, 10), np.float32)
     for _ in range(4):
@@ -432,6 +454,7 @@ def test_divergence_inside_a_vector_env(vector, in_tmp_dir):
 
 
 # -- options ------------------------------------------------------------------------------------------------------
+
 
 def test_target_speed_argument_and_reset_option():
     env = make_planar_hop(target_speed=1.0)
@@ -486,6 +509,7 @@ def test_frame_skip_sets_the_control_period():
 
 
 # -- task bookkeeping ---------------------------------------------------------------------------------------------
+
 
 def launch(env: gym.Env, up_speed: float) -> None:
     """Give the robot (just reset) a vertical speed, as if it had pushed off."""
@@ -584,7 +608,6 @@ def test_tail_sit_peak_contact_covers_every_physics_step():
     assert peaks[-1] > base.body_weight
 
 
-
 def test_a_hard_sit_ends_the_support_reward_on_v0():
     """-v0: support and stillness are paid while success is possible: after a contact above max_contact_force,
     never."""
@@ -613,7 +636,9 @@ def test_a_hard_sit_ends_the_support_reward_on_v0():
             break
     assert hard and not info["is_success"]
 
+
 # -- the joint-torque wrapper -------------------------------------------------------------------------------------
+
 
 def test_joint_torque_wrapper_produces_the_requested_torques():
     env = JointTorqueAction(make_planar_hop(reset_noise_scale=0.0), normalized=False)
@@ -641,11 +666,16 @@ def test_joint_torque_wrapper_normalized_passes_check_env():
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         check_env(env, skip_render_check=True)
-    assert not [w for w in caught if not any(a in str(w.message) for a in ALLOWED_WARNINGS)
-                and "different from the unwrapped" not in str(w.message)]
+    assert not [
+        w
+        for w in caught
+        if not any(a in str(w.message) for a in ALLOWED_WARNINGS)
+        and "different from the unwrapped" not in str(w.message)
+    ]
 
 
 # -- the action filter --------------------------------------------------------------------------------------------
+
 
 def test_action_filter_is_a_first_order_lag_seen_in_the_observation():
     env = ActionFilter(make_planar_hop(reset_noise_scale=0.0), time_constant=0.03)
@@ -678,6 +708,7 @@ def test_action_filter_is_a_first_order_lag_seen_in_the_observation():
 
 def test_action_filter_takes_the_chatter_out_of_the_wire_tensions():
     """A bang-bang command (all wires +-1 every other step): the tensions the wires feel swing far less."""
+
     def swing(env):
         env.reset(seed=0)
         tension = []
@@ -757,14 +788,17 @@ def test_in_phase_legs_drives_both_legs_with_one_command():
 
 # -- rendering ----------------------------------------------------------------------------------------------------
 
+
 def test_render_rgb_array():
-    code = ("import gymnasium as gym, kangaroo_gym.envs, numpy as np\n"
-            "env = gym.make('kangaroo_gym/KangarooHop3D-v1', render_mode='rgb_array', width=320, height=240)\n"
-            "env.reset(seed=0)\n"
-            "frames = [env.render() for _ in range(2) if env.step(env.action_space.sample())]\n"
-            "assert frames[0].shape == (240, 320, 3) and frames[0].std() > 0\n"
-            "env.close()\n"
-            "print('ok')\n")
+    code = (
+        "import gymnasium as gym, kangaroo_gym.envs, numpy as np\n"
+        "env = gym.make('kangaroo_gym/KangarooHop3D-v1', render_mode='rgb_array', width=320, height=240)\n"
+        "env.reset(seed=0)\n"
+        "frames = [env.render() for _ in range(2) if env.step(env.action_space.sample())]\n"
+        "assert frames[0].shape == (240, 320, 3) and frames[0].std() > 0\n"
+        "env.close()\n"
+        "print('ok')\n"
+    )
     env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
     out = subprocess.run([sys.executable, "-c", code], cwd=REPO, env=env, capture_output=True, text=True, timeout=120)
     if out.returncode != 0 and ("EGL" in out.stderr or "OpenGL" in out.stderr or "GL" in out.stderr):
@@ -775,37 +809,41 @@ def test_render_rgb_array():
 def test_render_draws_the_wires_as_mujoco_would_without_its_drum_turns():
     """-v1 renders hide MuJoCo's tendons (60 turns on each drum: 5,209 scene geoms) and draw each wire as capsules
     along its path: the picture is MuJoCo's own to anti-aliasing, with a few dozen geoms instead of thousands."""
-    code = ("import gymnasium as gym, kangaroo_gym.envs, mujoco, numpy as np\n"
-            "from kangaroo_gym import rendering\n"
-            "env = gym.make('kangaroo_gym/KangarooHop-v1', render_mode='rgb_array', width=160, height=120)\n"
-            "env.reset(seed=0)\n"
-            "env.step(np.zeros(10, np.float32))\n"
-            "ours = env.render().astype(int)\n"
-            "u = env.unwrapped\n"
-            "scene = env.unwrapped.mujoco_renderer.viewer.scn\n"
-            "assert rendering.has_drums(u.model) and scene.ngeom < 200, scene.ngeom\n"
-            "r = mujoco.Renderer(u.model, 120, 160)\n"
-            "cam = env.unwrapped.mujoco_renderer.viewer.cam\n"
-            "r.update_scene(u.data, camera=cam)\n"
-            "assert r.scene.ngeom > 1000, r.scene.ngeom\n"
-            "theirs = r.render().astype(int)\n"
-            "diff = np.abs(ours - theirs).sum(axis=2)\n"
-            "assert diff.mean() < 0.2 and np.mean(diff > 60) < 0.001, (diff.mean(), np.mean(diff > 60))\n"  # no wires: 0.57, 0.0045
-            "segments = list(rendering.wire_segments(u.model, u.data))\n"
-            "assert 40 < len(segments) < 100\n"
-            "end = u.data.site_xpos[u.model.site('left_gastrocnemius_heel_insertion').id]\n"
-            "assert min(np.linalg.norm(p + m.reshape(3, 3)[:, 2] * s[1] - end) for p, m, s, _ in segments) < 1e-9\n"
-            "assert not rendering.has_drums(gym.make('kangaroo_gym/KangarooHop-v0').unwrapped.model)\n"
-            "print('ok')\n")
+    code = (
+        "import gymnasium as gym, kangaroo_gym.envs, mujoco, numpy as np\n"
+        "from kangaroo_gym import rendering\n"
+        "env = gym.make('kangaroo_gym/KangarooHop-v1', render_mode='rgb_array', width=160, height=120)\n"
+        "env.reset(seed=0)\n"
+        "env.step(np.zeros(10, np.float32))\n"
+        "ours = env.render().astype(int)\n"
+        "u = env.unwrapped\n"
+        "scene = env.unwrapped.mujoco_renderer.viewer.scn\n"
+        "assert rendering.has_drums(u.model) and scene.ngeom < 200, scene.ngeom\n"
+        "r = mujoco.Renderer(u.model, 120, 160)\n"
+        "cam = env.unwrapped.mujoco_renderer.viewer.cam\n"
+        "r.update_scene(u.data, camera=cam)\n"
+        "assert r.scene.ngeom > 1000, r.scene.ngeom\n"
+        "theirs = r.render().astype(int)\n"
+        "diff = np.abs(ours - theirs).sum(axis=2)\n"
+        "assert diff.mean() < 0.2 and np.mean(diff > 60) < 0.001, (diff.mean(), np.mean(diff > 60))\n"  # no wires: 0.57, 0.0045
+        "segments = list(rendering.wire_segments(u.model, u.data))\n"
+        "assert 40 < len(segments) < 100\n"
+        "end = u.data.site_xpos[u.model.site('left_gastrocnemius_heel_insertion').id]\n"
+        "assert min(np.linalg.norm(p + m.reshape(3, 3)[:, 2] * s[1] - end) for p, m, s, _ in segments) < 1e-9\n"
+        "assert not rendering.has_drums(gym.make('kangaroo_gym/KangarooHop-v0').unwrapped.model)\n"
+        "print('ok')\n"
+    )
     env = dict(os.environ, MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
-    out = subprocess.run([sys.executable, "-W", "ignore", "-c", code], cwd=REPO, env=env, capture_output=True,
-                         text=True, timeout=300)
+    out = subprocess.run(
+        [sys.executable, "-W", "ignore", "-c", code], cwd=REPO, env=env, capture_output=True, text=True, timeout=300
+    )
     if out.returncode != 0 and ("EGL" in out.stderr or "OpenGL" in out.stderr or "GL" in out.stderr):
         pytest.skip(f"no headless OpenGL here: {out.stderr.strip().splitlines()[-1]}")
     assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
 
 
 # -- the 3D variant reads like the planar one -----------------------------------------------------------------------
+
 
 def test_symmetric_3d_motion_matches_the_planar_model():
     """Both legs driven alike from the noise-free home pose: the 3D robot stays in its sagittal plane, so its torso
@@ -820,10 +858,10 @@ def test_symmetric_3d_motion_matches_the_planar_model():
         op, *_ = planar.step(a)
         of, *_ = free.step(a)
         for name in ("torso_height", "torso_pitch", "torso_pitch_rate", "leg_joint_angle", "wire_length"):
-            np.testing.assert_allclose(of[f.obs_index(name)], op[p.obs_index(name)], rtol=0.05, atol=1e-2,
-                                       err_msg=name)
-        np.testing.assert_allclose(of[f.obs_index("torso_velocity")][[0, 2]], op[p.obs_index("torso_velocity")],
-                                   rtol=0.05, atol=1e-2)
+            np.testing.assert_allclose(of[f.obs_index(name)], op[p.obs_index(name)], rtol=0.05, atol=1e-2, err_msg=name)
+        np.testing.assert_allclose(
+            of[f.obs_index("torso_velocity")][[0, 2]], op[p.obs_index("torso_velocity")], rtol=0.05, atol=1e-2
+        )
         assert abs(of[f.obs_index("torso_velocity")][1]) < 1e-6  # no sideways motion
 
 
@@ -846,7 +884,7 @@ def test_3d_heading_frame_and_attitude():
     forward, left, up = obs[base.obs_index("torso_velocity")]
     assert forward == pytest.approx(0.5, abs=0.1) and abs(left) < 0.05
     pitch_error = base.torso_pitch - base.standing_pitch
-    expected = -0.5 * (pitch_error ** 2 + base.torso_roll ** 2 + base.torso_yaw ** 2)
+    expected = -0.5 * (pitch_error**2 + base.torso_roll**2 + base.torso_yaw**2)
     assert info["reward_attitude"] == pytest.approx(expected)
 
 

@@ -26,16 +26,25 @@ def test_count_hops_of_a_synthetic_contact_series():
 
 
 def _hop_info(speed, power, hops, tension=100.0, success=False):
-    return {"forward_speed": speed, "electrical_power": power, "hop_count": hops, "target_speed": 1.5,
-            "cost_of_transport": 0.7, "wire_tension": np.full(10, tension), "is_success": success}
+    return {
+        "forward_speed": speed,
+        "electrical_power": power,
+        "hop_count": hops,
+        "target_speed": 1.5,
+        "cost_of_transport": 0.7,
+        "wire_tension": np.full(10, tension),
+        "is_success": success,
+    }
 
 
 def test_hop_metrics_of_a_synthetic_episode():
     dt = 0.01
     rec = EpisodeRecorder(dt)
     for k in range(100):  # 1 s at 1.0 m/s for half, 2.0 m/s for the other half: mean 1.5 = the target
-        rec.add(1.0, _hop_info(1.0 if k < 50 else 2.0, -50.0 if k % 2 else 100.0, k // 25,
-                               tension=100.0 + k, success=k == 99))
+        rec.add(
+            1.0,
+            _hop_info(1.0 if k < 50 else 2.0, -50.0 if k % 2 else 100.0, k // 25, tension=100.0 + k, success=k == 99),
+        )
     m = rec.metrics()
     assert m["return"] == pytest.approx(100.0)
     assert m["length"] == 100 and m["duration_s"] == pytest.approx(1.0)
@@ -96,8 +105,9 @@ def test_the_harness_table_shows_the_metrics_of_the_registry_task():
     from kangaroo_gym.tasks import TASKS
 
     episode = {"policy": "p", "return": 1.0, "tail_load_fraction": 0.3}
-    table = ev.format_table({"env": "kangaroo_gym/KangarooTailSit-v1", "episodes": [episode],
-                             "summary": {"p": summarize([episode])}})
+    table = ev.format_table(
+        {"env": "kangaroo_gym/KangarooTailSit-v1", "episodes": [episode], "summary": {"p": summarize([episode])}}
+    )
     rows = [line.split()[0] for line in table.splitlines()[2:]]
     assert rows == list(COMMON_METRICS) + list(TASKS["KangarooTailSit"].metrics)
 
@@ -105,8 +115,9 @@ def test_the_harness_table_shows_the_metrics_of_the_registry_task():
 def test_json_default_writes_numpy_values():
     from kangaroo_gym.metrics import json_default
 
-    assert json.loads(json.dumps({"a": np.float32(0.5), "b": np.arange(3), "c": np.int64(2)}, default=json_default)) \
-        == {"a": 0.5, "b": [0, 1, 2], "c": 2}
+    assert json.loads(
+        json.dumps({"a": np.float32(0.5), "b": np.arange(3), "c": np.int64(2)}, default=json_default)
+    ) == {"a": 0.5, "b": [0, 1, 2], "c": 2}
     with pytest.raises(TypeError, match="not JSON serialisable"):
         json.dumps({"a": object()}, default=json_default)
 
@@ -120,9 +131,24 @@ def test_summarize_skips_non_finite_values():
 def test_short_harness_run(tmp_path, capsys):
     """Two policies, two episodes of the Jump task through the command line: table, JSON and plot."""
     out = tmp_path / "r.json"
-    results = ev.main(["--env", "kangaroo_gym/KangarooJump-v1", "--policy", "jump-paper", "pretension",
-                       "--episodes", "2", "--seed", "3", "--json", str(out), "--plot", str(tmp_path),
-                       "--no-progress"])
+    results = ev.main(
+        [
+            "--env",
+            "kangaroo_gym/KangarooJump-v1",
+            "--policy",
+            "jump-paper",
+            "pretension",
+            "--episodes",
+            "2",
+            "--seed",
+            "3",
+            "--json",
+            str(out),
+            "--plot",
+            str(tmp_path),
+            "--no-progress",
+        ]
+    )
     text = capsys.readouterr().out
     assert "apex_height_m" in text and "jump-paper" in text and "pretension" in text
     data = json.loads(out.read_text())

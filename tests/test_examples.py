@@ -24,10 +24,19 @@ EXAMPLES = {
 
 def run_smoke(script: str, tmp_path: Path, *extra: str) -> dict:
     # RLlib's private Ray keeps token authentication on: a token of the test's own, nothing written to ~/.ray.
-    env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"),
-           "RAY_AUTH_TOKEN": os.environ.get("RAY_AUTH_TOKEN") or secrets.token_hex(32)}
-    proc = subprocess.run([sys.executable, str(ROOT / "examples" / script), "--smoke", *extra], cwd=tmp_path, env=env,
-                          capture_output=True, text=True, timeout=300)
+    env = {
+        **os.environ,
+        "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"),
+        "RAY_AUTH_TOKEN": os.environ.get("RAY_AUTH_TOKEN") or secrets.token_hex(32),
+    }
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / script), "--smoke", *extra],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-5000:]
     last = [line for line in proc.stdout.splitlines() if line.startswith("{")][-1]
     return json.loads(last)
@@ -36,8 +45,11 @@ def run_smoke(script: str, tmp_path: Path, *extra: str) -> dict:
 @pytest.mark.parametrize("script", sorted(EXAMPLES))
 def test_example_smoke_run(script, tmp_path):
     pytest.importorskip(EXAMPLES[script])
-    extra = ("--experiment-dir", str(tmp_path / "skrl")) if script == "skrl_ppo.py" else (
-        ("--log-dir", str(tmp_path / "tianshou")) if script == "tianshou_ppo.py" else ())
+    extra = (
+        ("--experiment-dir", str(tmp_path / "skrl"))
+        if script == "skrl_ppo.py"
+        else (("--log-dir", str(tmp_path / "tianshou")) if script == "tianshou_ppo.py" else ())
+    )
     out = run_smoke(script, tmp_path, *extra)
     assert out["example"] == script.removesuffix(".py")
     assert out["env"].endswith("-v1")

@@ -31,7 +31,7 @@ def test_single_jump_lands_near_the_paper(single_jump):
     # Three extensor wires carry the push; the flexor holds the pretension (the QP's lower bound, see
     # test_allocation.test_positive_spanning_leaves_one_wire_at_its_lower_bound).
     for k, side in enumerate(SIDES):
-        cmd = s["commanded"][push][:, 4 * k:4 * k + 4]
+        cmd = s["commanded"][push][:, 4 * k : 4 * k + 4]
         assert np.all(cmd.max(axis=0)[:3] > 40.0), side
         assert np.all(cmd >= 10.0 - 1e-6)
     # ... and the summary says so (it once called the flexor's 1e-8 N of solver round-off a contribution).
@@ -64,8 +64,13 @@ def test_higher_cap_does_not_lower_the_jump(single_jump):
 
 
 def test_single_jump_cli_json_has_the_required_keys():
-    out = subprocess.run([sys.executable, "-m", "kangaroo_gym.experiments", "single-jump", "--json"],
-                         capture_output=True, text=True, check=True, timeout=300)
+    out = subprocess.run(
+        [sys.executable, "-m", "kangaroo_gym.experiments", "single-jump", "--json"],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
+    )
     res = json.loads(out.stdout)
     for key in ("hip_rise_m", "sole_lift_m", "peak_tension_N"):
         assert key in res
@@ -73,8 +78,12 @@ def test_single_jump_cli_json_has_the_required_keys():
 
 
 def test_cli_rejects_bad_arguments():
-    out = subprocess.run([sys.executable, "-m", "kangaroo_gym.experiments", "single-jump", "--max-tension", "-5",
-                          "--json"], capture_output=True, text=True, timeout=120)
+    out = subprocess.run(
+        [sys.executable, "-m", "kangaroo_gym.experiments", "single-jump", "--max-tension", "-5", "--json"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert out.returncode == 2 and "max-tension" in out.stderr
 
 

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 import kangaroo_gym.envs  # noqa: F401
-from kangaroo_gym.envs import ENV_IDS
 from evaluation import fuzz
 from evaluation.probe import PhysicsProbe
+from kangaroo_gym.envs import ENV_IDS
 
 V1_IDS = [i for i in ENV_IDS if i.endswith("-v1")]
 MAX_OVERSHOOT = 0.05  # rad
@@ -54,8 +54,9 @@ def test_v1_holds_its_bounds_under_adversarial_streams(env_id):
 
 def test_v0_fails_the_bounds_that_v1_holds():
     """The probe tells the robots apart: -v0's soft stops let a joint run far past its limit, and its wires push."""
-    report = fuzz.fuzz("kangaroo_gym/KangarooHop-v0", steps=300, episode_steps=100,
-                       streams=("bang-bang", "all-max", "alternating"))
+    report = fuzz.fuzz(
+        "kangaroo_gym/KangarooHop-v0", steps=300, episode_steps=100, streams=("bang-bang", "all-max", "alternating")
+    )
     assert report["joint_limit_overshoot_rad"] > 4 * MAX_OVERSHOOT
     assert report["wire_tension_min_N"] is None  # no cables: the delivered tension is not a cable's
 
@@ -69,8 +70,7 @@ def test_fuzz_rejects_bad_input():
 
 def test_fuzz_command_writes_its_report(tmp_path, capsys):
     out = tmp_path / "fuzz.json"
-    fuzz.main(["--env", "kangaroo_gym/KangarooJump-v1", "--steps", "30", "--episode-steps", "15",
-               "--json", str(out)])
+    fuzz.main(["--env", "kangaroo_gym/KangarooJump-v1", "--steps", "30", "--episode-steps", "15", "--json", str(out)])
     printed = capsys.readouterr().out
     assert "KangarooJump-v1" in printed and "worst joint-limit overshoot" in printed
     report = json.loads(out.read_text())

@@ -3,7 +3,6 @@
 import os
 import site
 import subprocess
-import sys
 import venv
 from pathlib import Path
 
@@ -47,15 +46,21 @@ def test_non_editable_install_in_a_fresh_venv(tmp_path):
     python = env_dir / "bin" / "python"
     # The dependencies come from this environment (a .pth file), so that the test needs no download; the project
     # itself is built into a wheel and installed for real.
-    purelib = subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
-                             capture_output=True, text=True, check=True).stdout.strip()
+    purelib = subprocess.run(
+        [str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.strip()
     Path(purelib, "parent_env.pth").write_text("\n".join(site.getsitepackages()) + "\n")
-    subprocess.run([str(python), "-m", "pip", "install", "--quiet", "--no-deps", str(REPO)],
-                   check=True, timeout=600, cwd=tmp_path)
+    subprocess.run(
+        [str(python), "-m", "pip", "install", "--quiet", "--no-deps", str(REPO)], check=True, timeout=600, cwd=tmp_path
+    )
     workdir = tmp_path / "elsewhere"
     workdir.mkdir()
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
-    out = subprocess.run([str(python), "-c", CHECK, str(REPO)], capture_output=True, text=True, cwd=workdir,
-                         env=env, timeout=600)
+    out = subprocess.run(
+        [str(python), "-c", CHECK, str(REPO)], capture_output=True, text=True, cwd=workdir, env=env, timeout=600
+    )
     assert out.returncode == 0, out.stderr[-3000:]
     assert "OK 12" in out.stdout

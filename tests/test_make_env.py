@@ -7,7 +7,6 @@ import pickle
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 
 import kangaroo_gym
@@ -45,10 +44,12 @@ def test_a_spawned_worker_makes_the_env_through_the_pickled_function():
 
 
 def test_in_a_fresh_interpreter_the_bare_id_fails_and_the_prefixed_one_works():
-    code = ("import gymnasium as gym\n"
-            "try:\n    gym.make('kangaroo_gym/KangarooHop-v1'); print('bare ok')\n"
-            "except Exception as e:\n    print('bare fails', type(e).__name__)\n"
-            "env = gym.make('kangaroo_gym:kangaroo_gym/KangarooHop-v1'); print('prefixed ok', env.spec.id)\n")
+    code = (
+        "import gymnasium as gym\n"
+        "try:\n    gym.make('kangaroo_gym/KangarooHop-v1'); print('bare ok')\n"
+        "except Exception as e:\n    print('bare fails', type(e).__name__)\n"
+        "env = gym.make('kangaroo_gym:kangaroo_gym/KangarooHop-v1'); print('prefixed ok', env.spec.id)\n"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120).stdout
     assert "bare fails NamespaceNotFound" in out and "prefixed ok kangaroo_gym/KangarooHop-v1" in out
 
@@ -56,11 +57,13 @@ def test_in_a_fresh_interpreter_the_bare_id_fails_and_the_prefixed_one_works():
 def test_import_kangaroo_gym_registers_without_importing_an_env_module():
     """Issue 20, item 6: the ids are registered with string entry points; the env modules (and MuJoCo) are imported
     when an env is made, and the env classes of ``kangaroo_gym.envs`` when first named."""
-    code = ("import sys, gymnasium as gym, kangaroo_gym\n"
-            "print(sorted(m for m in ('kangaroo_gym.envs.base', 'kangaroo_gym.envs.hop', 'mujoco') if m in sys.modules))\n"
-            "print(sum(i.startswith('kangaroo_gym/') for i in gym.registry))\n"
-            "from kangaroo_gym.envs import KangarooHopEnv, JointTorqueAction\n"
-            "print(KangarooHopEnv.__module__, JointTorqueAction.__module__, 'mujoco' in sys.modules)\n")
+    code = (
+        "import sys, gymnasium as gym, kangaroo_gym\n"
+        "print(sorted(m for m in ('kangaroo_gym.envs.base', 'kangaroo_gym.envs.hop', 'mujoco') if m in sys.modules))\n"
+        "print(sum(i.startswith('kangaroo_gym/') for i in gym.registry))\n"
+        "from kangaroo_gym.envs import KangarooHopEnv, JointTorqueAction\n"
+        "print(KangarooHopEnv.__module__, JointTorqueAction.__module__, 'mujoco' in sys.modules)\n"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split("\n")[:3] == ["[]", "12", "kangaroo_gym.envs.hop kangaroo_gym.envs.wrappers True"]

@@ -62,11 +62,17 @@ def test_tail_parameters(phys):
 
 def test_every_element_is_named(phys):
     m = phys.model
-    for objtype, count in ((mujoco.mjtObj.mjOBJ_BODY, m.nbody), (mujoco.mjtObj.mjOBJ_JOINT, m.njnt),
-                           (mujoco.mjtObj.mjOBJ_TENDON, m.ntendon), (mujoco.mjtObj.mjOBJ_ACTUATOR, m.nu),
-                           (mujoco.mjtObj.mjOBJ_SITE, m.nsite), (mujoco.mjtObj.mjOBJ_GEOM, m.ngeom)):
-        names = [mujoco.mj_id2name(m, objtype, i) for i in range(1 if objtype == mujoco.mjtObj.mjOBJ_BODY else 0,
-                                                                    count)]
+    for objtype, count in (
+        (mujoco.mjtObj.mjOBJ_BODY, m.nbody),
+        (mujoco.mjtObj.mjOBJ_JOINT, m.njnt),
+        (mujoco.mjtObj.mjOBJ_TENDON, m.ntendon),
+        (mujoco.mjtObj.mjOBJ_ACTUATOR, m.nu),
+        (mujoco.mjtObj.mjOBJ_SITE, m.nsite),
+        (mujoco.mjtObj.mjOBJ_GEOM, m.ngeom),
+    ):
+        names = [
+            mujoco.mj_id2name(m, objtype, i) for i in range(1 if objtype == mujoco.mjtObj.mjOBJ_BODY else 0, count)
+        ]
         assert all(names), f"unnamed {objtype.name}"
         assert len(set(names)) == len(names)
 
@@ -201,12 +207,15 @@ def test_leg_wires_start_in_the_torso_and_two_are_polyarticular(phys):
             adr = m.tendon_adr[t]
             # Anchored on its module's drum (a body on the torso), wound around it, then out through the module's
             # exit pulley, a fixed point of the torso ([P] §III-C: "all four muscles extend from the torso").
-            assert [m.wrap_type[adr + k] for k in range(3)] == [mujoco.mjtWrap.mjWRAP_SITE, mujoco.mjtWrap.mjWRAP_SPOOL,
-                                                                 mujoco.mjtWrap.mjWRAP_SITE], f"{side}_{w}"
+            assert [m.wrap_type[adr + k] for k in range(3)] == [
+                mujoco.mjtWrap.mjWRAP_SITE,
+                mujoco.mjtWrap.mjWRAP_SPOOL,
+                mujoco.mjtWrap.mjWRAP_SITE,
+            ], f"{side}_{w}"
             drum = m.geom_bodyid[m.wrap_objid[adr + 1]]
             assert m.body_parentid[drum] == torso and m.site_bodyid[m.wrap_objid[adr]] == drum
             assert m.body_weldid[m.site_bodyid[m.wrap_objid[adr + 2]]] == torso_weld, f"{side}_{w}"
-            arms = -G[robot.WIRE_NAMES.index(f"{side}_{w}"), 3 * side_index:3 * side_index + 3]
+            arms = -G[robot.WIRE_NAMES.index(f"{side}_{w}"), 3 * side_index : 3 * side_index + 3]
             poly += np.sum(np.abs(arms) > 0.01) >= 2
         assert poly >= 2
 
@@ -226,11 +235,11 @@ def test_leg_moment_arms_positively_span_over_the_working_range(phys, side):
     worst_margin, worst_sigma = 1.0, 1.0
     for q in itertools.product(*(np.linspace(lo, hi, 7) for lo, hi in robot.WORKING_RANGE.values())):
         phys.reset("home")
-        d.qpos[phys._leg_qpos[3 * k:3 * k + 3]] = q
+        d.qpos[phys._leg_qpos[3 * k : 3 * k + 3]] = q
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         mujoco.mj_tendon(m, d)
-        arms = -phys.leg_moment_arm_matrix()[rows][:, 3 * k:3 * k + 3]
+        arms = -phys.leg_moment_arm_matrix()[rows][:, 3 * k : 3 * k + 3]
         sigma, margin = _spanning(arms)
         worst_margin, worst_sigma = min(worst_margin, margin), min(worst_sigma, sigma)
     assert worst_sigma > 0.01  # rank 3, well conditioned (m)
@@ -291,7 +300,7 @@ def test_home_posture_can_be_held_by_pulling(phys):
     G = phys.leg_moment_arm_matrix()
     allocator = TensionAllocator(4, 10.0, 200.0)
     for k in range(2):
-        alloc = allocator.solve(G[4 * k:4 * k + 4, 3 * k:3 * k + 3], needed[3 * k:3 * k + 3])
+        alloc = allocator.solve(G[4 * k : 4 * k + 4, 3 * k : 3 * k + 3], needed[3 * k : 3 * k + 3])
         assert alloc.feasible, (needed, alloc)
 
 
@@ -299,19 +308,23 @@ def test_home_posture_can_be_held_by_pulling(phys):
 @pytest.mark.parametrize("variant", VARIANTS)
 def test_robot_index_names_every_part_once(variant, version, slack):
     """robot.RobotIndex: each index is the one its name gives, and the spool knowledge matches the model."""
-    from kangaroo_gym import model as model_module, wire_module
+    from kangaroo_gym import model as model_module
+    from kangaroo_gym import wire_module
 
     m = model_module.build_model(variant, version=version, slack_wires=slack)
     idx = robot.RobotIndex(m)
     assert idx.is_planar == (variant == "planar")
-    for names, qpos, dof in ((robot.LEG_JOINT_NAMES, idx.leg_qpos, idx.leg_dof),
-                             (robot.TAIL_JOINTS, idx.tail_qpos, idx.tail_dof)):
+    for names, qpos, dof in (
+        (robot.LEG_JOINT_NAMES, idx.leg_qpos, idx.leg_dof),
+        (robot.TAIL_JOINTS, idx.tail_qpos, idx.tail_dof),
+    ):
         assert qpos.tolist() == [m.jnt_qposadr[m.joint(n).id] for n in names]
         assert dof.tolist() == [m.jnt_dofadr[m.joint(n).id] for n in names]
     assert [m.tendon(int(t)).name for t in idx.tendon] == list(robot.WIRE_NAMES)
     assert idx.actuator.tolist() == list(range(m.nu))
-    assert [m.sensor(int(np.flatnonzero(m.sensor_adr == a)[0])).name for a in idx.foot_touch] == \
-        [f"{s}_foot_touch" for s in robot.SIDES]
+    assert [m.sensor(int(np.flatnonzero(m.sensor_adr == a)[0])).name for a in idx.foot_touch] == [
+        f"{s}_foot_touch" for s in robot.SIDES
+    ]
     assert [m.body(b).name for b in idx.foot_body] == [f"{s}_foot" for s in robot.SIDES]
     assert [m.body(b).name for b in idx.thigh_body] == [f"{s}_thigh" for s in robot.SIDES]
     assert [m.body(b).name for b in idx.shank_body] == [f"{s}_shank" for s in robot.SIDES]
@@ -346,8 +359,10 @@ def test_robot_index_names_every_part_once(variant, version, slack):
 
 #: A lookup of a model part by name: mj_name2id, or model.joint("...") / data.body(name) / ... with a name (an
 #: id -> name lookup such as ``m.joint(int(j)).name`` or ``m.body(b)`` is not one).
-NAME_LOOKUP = re.compile(r"mj_name2id|(?<![\w])(m|model|data|d|spec|self\.model|self\.data|phys\.model|phys\.data)"
-                         r"\.(joint|body|site|geom|sensor|tendon|actuator|key|camera)\((?!int\()(?![a-z]\))")
+NAME_LOOKUP = re.compile(
+    r"mj_name2id|(?<![\w])(m|model|data|d|spec|self\.model|self\.data|phys\.model|phys\.data)"
+    r"\.(joint|body|site|geom|sensor|tendon|actuator|key|camera)\((?!int\()(?![a-z]\))"
+)
 #: The files that may look parts up by name, and why.
 NAME_LOOKUPS_ALLOWED = {
     "kangaroo_gym/robot.py": "the robot layer's index (RobotIndex)",

@@ -53,8 +53,11 @@ def test_a_randomized_robot_is_drawn_within_the_ranges_and_reproduced_by_its_see
             values = p[name] if isinstance(p[name], dict) else {"": p[name]}
             nominal_values = base[name] if isinstance(base[name], dict) else {"": base[name]}
             for key, v in values.items():
-                lo, hi = (spec.low, spec.high) if spec.kind == "value" else \
-                    (spec.low * nominal_values[key], spec.high * nominal_values[key])
+                lo, hi = (
+                    (spec.low, spec.high)
+                    if spec.kind == "value"
+                    else (spec.low * nominal_values[key], spec.high * nominal_values[key])
+                )
                 assert lo - 1e-12 <= v <= hi + 1e-12, (name, key, v)
     # the bodies are drawn each on its own
     drawn, nominal_mass = (np.array(list(p["link_mass"].values())) for p in (draws[0], base))
@@ -70,18 +73,28 @@ def test_the_same_seed_gives_the_same_episode_and_another_seed_another():
         for _ in range(40):
             obs.append(env.step(rng.uniform(-0.2, 0.2, 10).astype(np.float32))[0])
         return np.array(obs)
+
     np.testing.assert_array_equal(rollout(5), rollout(5))
     assert not np.array_equal(rollout(5), rollout(6))
 
 
 def test_the_draw_is_written_into_the_physics():
-    env = gym.make(HOP, randomize={"link_mass": (1.1, 1.1), "tail_stiffness": (0.8, 0.8),
-                                    "floor_friction": (0.5, 0.5), "command_delay": (0.01, 0.01)}).unwrapped
+    env = gym.make(
+        HOP,
+        randomize={
+            "link_mass": (1.1, 1.1),
+            "tail_stiffness": (0.8, 0.8),
+            "floor_friction": (0.5, 0.5),
+            "command_delay": (0.01, 0.01),
+        },
+    ).unwrapped
     env.reset(seed=0)
     m = env.model
     # mj_setConst ran (the spool drums, 10 x 0.1 g, are not links and keep their mass)
     assert m.body_subtreemass[m.body("torso").id] == pytest.approx(1.1 * 18.5 + 1e-3, rel=1e-9)
-    assert env.mass == pytest.approx(1.1 * 18.5, rel=1e-4) and env.body_weight == pytest.approx(1.1 * 18.5 * 9.81, rel=1e-3)
+    assert env.mass == pytest.approx(1.1 * 18.5, rel=1e-4) and env.body_weight == pytest.approx(
+        1.1 * 18.5 * 9.81, rel=1e-3
+    )
     assert np.all(m.jnt_stiffness[[m.joint(f"tail_joint{i}").id for i in range(1, 9)]] == pytest.approx(8.0))
     # what the robot-floor contacts use (-v1: the explicit pairs): the drawn friction, both tangential directions
     assert m.npair and np.all(m.pair_friction[:, :2] == 0.5)
@@ -106,14 +119,17 @@ def test_overrides_and_exclusions():
     assert p["floor_friction"] != 1.0  # the others still drawn
 
 
-@pytest.mark.parametrize("randomize, error, match", [
-    ({"gravity": (0.9, 1.1)}, ValueError, "unknown parameter 'gravity'; parameters: link_mass"),
-    ({"link_mass": (1.2, 0.8)}, ValueError, "0 <= low <= high"),
-    ({"link_mass": 1.1}, TypeError, r"must be a \(low, high\) pair"),
-    ({"link_mass": ("a", "b")}, TypeError, "pair of finite numbers"),
-    ({"command_delay": (0.0, 1.0)}, ValueError, "within 0.2 s"),
-    ("yes", TypeError, "randomize must be True, False or a dict"),
-])
+@pytest.mark.parametrize(
+    "randomize, error, match",
+    [
+        ({"gravity": (0.9, 1.1)}, ValueError, "unknown parameter 'gravity'; parameters: link_mass"),
+        ({"link_mass": (1.2, 0.8)}, ValueError, "0 <= low <= high"),
+        ({"link_mass": 1.1}, TypeError, r"must be a \(low, high\) pair"),
+        ({"link_mass": ("a", "b")}, TypeError, "pair of finite numbers"),
+        ({"command_delay": (0.0, 1.0)}, ValueError, "within 0.2 s"),
+        ("yes", TypeError, "randomize must be True, False or a dict"),
+    ],
+)
 def test_bad_randomize_arguments_are_refused(randomize, error, match):
     with pytest.raises(error, match=match):
         gym.make(HOP, randomize=randomize)

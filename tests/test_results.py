@@ -105,8 +105,14 @@ def test_leaderboard_reproduces_one_episode_per_learned_entry():
             best = entry["best_seed"]
             recorded = next(e for e in entry["episodes"] if e["run"] == best and e["episode"] == 0)
             path = RESULTS / algo / tb["env"].split("/")[-1] / best / "final_model.zip"
-            again = evaluate(tb["env"], [str(path)], episodes=1, seed=recorded["seed"],
-                             env_kwargs=entry.get("env_kwargs"), progress=False)["episodes"][0]
+            again = evaluate(
+                tb["env"],
+                [str(path)],
+                episodes=1,
+                seed=recorded["seed"],
+                env_kwargs=entry.get("env_kwargs"),
+                progress=False,
+            )["episodes"][0]
             spread = max(entry["summary"]["return"]["std"], 1e-6 * abs(recorded["return"]))
             assert abs(again["return"] - recorded["return"]) <= spread, (task, algo, again["return"], recorded)
             # Reproduced to 1e-6: the same episode, so the same outcome. On another CPU a chaotic episode (a fall or

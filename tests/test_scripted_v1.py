@@ -56,12 +56,32 @@ def test_v0_presets_are_the_v0_settings(v0_envs):
 # step by step and are identical; mujoco as installed, 4.1): return and the leg joint angles of the last observation of
 # one seeded -v0 episode each. A -v1 setting leaking into -v0 changes them.
 V0_RECORD = {
-    "jump-land": (JUMP_V0, 3, 22.399036167932397,
-                  [-0.6865316033363342, -1.3942700624465942, -0.3229511082172394, -0.6877596974372864,
-                   -1.3934227228164673, -0.32090455293655396]),
-    "tailsit": (SIT_V0, 3, 981.9535522726538,
-                [-1.3814048767089844, -1.7912828922271729, 0.11171116679906845, -1.3814048767089844,
-                 -1.7912801504135132, 0.11170181632041931]),
+    "jump-land": (
+        JUMP_V0,
+        3,
+        22.399036167932397,
+        [
+            -0.6865316033363342,
+            -1.3942700624465942,
+            -0.3229511082172394,
+            -0.6877596974372864,
+            -1.3934227228164673,
+            -0.32090455293655396,
+        ],
+    ),
+    "tailsit": (
+        SIT_V0,
+        3,
+        981.9535522726538,
+        [
+            -1.3814048767089844,
+            -1.7912828922271729,
+            0.11171116679906845,
+            -1.3814048767089844,
+            -1.7912801504135132,
+            0.11170181632041931,
+        ],
+    ),
 }
 
 
@@ -70,7 +90,7 @@ def test_v0_rollouts_unchanged(v0_envs, name):
     env_id, seed, ret, obs_head = V0_RECORD[name]
     info, _, _, total, obs = _episode(v0_envs[env_id], make_controller(name, v0_envs[env_id]), seed)
     assert total == pytest.approx(ret, rel=1e-9, abs=1e-9)
-    np.testing.assert_allclose(obs[:len(obs_head)], obs_head, rtol=1e-7, atol=1e-7)
+    np.testing.assert_allclose(obs[: len(obs_head)], obs_head, rtol=1e-7, atol=1e-7)
 
 
 def test_v1_presets_are_chosen_by_version():

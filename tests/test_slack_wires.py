@@ -28,7 +28,7 @@ def test_slack_model_adds_a_spool_per_wire_after_every_other_joint():
     qadr, dadr = spool_indices(slack)
     assert slack.nq == rigid.nq + len(WIRE_NAMES) and slack.nv == rigid.nv + len(WIRE_NAMES)
     np.testing.assert_array_equal(qadr, np.arange(rigid.nq, slack.nq))  # appended: keyframes only grow
-    np.testing.assert_array_equal(slack.key("home").qpos[:rigid.nq], rigid.key("home").qpos)
+    np.testing.assert_array_equal(slack.key("home").qpos[: rigid.nq], rigid.key("home").qpos)
     home = mujoco.MjData(rigid)
     mujoco.mj_resetDataKeyframe(rigid, home, rigid.key("home").id)
     mujoco.mj_forward(rigid, home)
@@ -41,9 +41,12 @@ def test_slack_model_adds_a_spool_per_wire_after_every_other_joint():
         assert slack.tendon_limited[t]
         assert slack.tendon_range[t, 1] == pytest.approx(home.ten_length[rigid.tendon(name).id] + SPOOL_STORE)
     # The rotor inertia moved with the actuator: the same 4.0 kg along every wire (-v0).
-    np.testing.assert_allclose(slack.actuator_armature * slack.actuator_gear[:, 0] ** 2, wm.ROTOR_INERTIA_V0 * wm.GEAR**2)
+    np.testing.assert_allclose(
+        slack.actuator_armature * slack.actuator_gear[:, 0] ** 2, wm.ROTOR_INERTIA_V0 * wm.GEAR**2
+    )
     assert slack.body_subtreemass[slack.body("torso").id] == pytest.approx(
-        rigid.body_subtreemass[rigid.body("torso").id], abs=2e-3)
+        rigid.body_subtreemass[rigid.body("torso").id], abs=2e-3
+    )
 
 
 def test_tighten_wires_leaves_every_rope_just_taut_and_still():

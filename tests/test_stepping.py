@@ -9,9 +9,13 @@ import pytest
 import kangaroo_gym.envs  # noqa: F401
 from kangaroo_gym.assets import model_path
 
-COLLISION_GEOMS = {"torso", "front_leg_left", "front_leg_right", *[f"tail_link{i}" for i in range(1, 9)],
-                   *[f"{side}_{part}" for side in ("left", "right")
-                     for part in ("thigh", "shank_collision", "heel", "sole", "toe")]}
+COLLISION_GEOMS = {
+    "torso",
+    "front_leg_left",
+    "front_leg_right",
+    *[f"tail_link{i}" for i in range(1, 9)],
+    *[f"{side}_{part}" for side in ("left", "right") for part in ("thigh", "shank_collision", "heel", "sole", "toe")],
+}
 
 
 @pytest.mark.parametrize("variant", ["planar", "3d"])
@@ -40,8 +44,9 @@ def test_a_fallen_robot_touches_the_floor_with_every_body_that_can():
     assert "floor" in touching and "torso" in touching
 
 
-@pytest.mark.parametrize("env_id", ["kangaroo_gym/KangarooHop-v1", "kangaroo_gym/KangarooJump3D-v1",
-                                    "kangaroo_gym/KangarooHop-v0"])
+@pytest.mark.parametrize(
+    "env_id", ["kangaroo_gym/KangarooHop-v1", "kangaroo_gym/KangarooJump3D-v1", "kangaroo_gym/KangarooHop-v0"]
+)
 def test_sensors_off_between_control_steps_leave_the_physics_and_readings_bit_identical(env_id):
     """env.step switches the sensors off for all physics steps of a control step but the last: the state and the
     sensor readings equal plain mj_step with sensors on every step, and the model's flags are restored."""

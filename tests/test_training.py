@@ -38,8 +38,13 @@ HOP, JUMP = PLANAR[1], PLANAR[0]
 TINY = {
     "ppo": ["n_steps:128", "batch_size:64", "n_epochs:2", "policy_kwargs:dict(net_arch=[16])"],
     # train_freq 1 (sac.yml has 4): the resume test counts steps exactly, which a 4-step rollout would round up
-    "sac": ["learning_starts:100", "train_freq:1", "batch_size:32", "buffer_size:5000",
-            "policy_kwargs:dict(net_arch=[16])"],
+    "sac": [
+        "learning_starts:100",
+        "train_freq:1",
+        "batch_size:32",
+        "buffer_size:5000",
+        "policy_kwargs:dict(net_arch=[16])",
+    ],
 }
 QUIET = ["--no-progress-bar", "--verbose", "0"]
 
@@ -66,6 +71,7 @@ def _scalars(tb_dir: Path) -> dict[str, list[tuple[int, float]]]:
 
 
 # -- hyperparameter files --------------------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("algo", ["ppo", "sac"])
 def test_hyperparameter_files_cover_the_planar_tasks(algo):
@@ -95,29 +101,54 @@ def test_a_task_without_its_own_entry_trains_on_the_defaults_and_the_registry_ke
     raw = yaml.safe_load(conf.read_text())
     for env_id in ENV_IDS:  # every current id has its entry, the one the fallback would give
         assert env_id in raw
-        fallback = {**raw["kangaroo-defaults"],
-                    "monitor_kwargs": f"dict(info_keywords={task_of(env_id).info_keywords!r})"}
+        fallback = {
+            **raw["kangaroo-defaults"],
+            "monitor_kwargs": f"dict(info_keywords={task_of(env_id).info_keywords!r})",
+        }
         assert load_hyperparams(conf, env_id) == fallback
     assert ENV_IDS_V0[2] not in raw
-    assert preprocess(load_hyperparams(conf, ENV_IDS_V0[2])).monitor_kwargs["info_keywords"] == \
-        task_of(ENV_IDS_V0[2]).info_keywords
+    assert (
+        preprocess(load_hyperparams(conf, ENV_IDS_V0[2])).monitor_kwargs["info_keywords"]
+        == task_of(ENV_IDS_V0[2]).info_keywords
+    )
     with pytest.raises(KeyError, match="has no entry for 'Hopper-v5'"):
         load_hyperparams(conf, "Hopper-v5")
 
 
 def test_command_line_overrides():
-    assert parse_overrides(["learning_rate:3e-4", "n_steps:512", "normalize:False", "learning_rate:lin_1e-3",
-                            "policy_kwargs:dict(net_arch=[64, 64])", "train_freq:[1, 'episode']"]) == {
-        "learning_rate": "lin_1e-3", "n_steps": 512, "normalize": False,
-        "policy_kwargs": "dict(net_arch=[64, 64])", "train_freq": [1, "episode"]}
-    exp = preprocess({"policy": "MlpPolicy", "n_timesteps": 1e3, "learning_rate": "lin_1e-3", "gamma": 0.9,
-                      "normalize": "dict(norm_obs=True, norm_reward=False)", "policy_kwargs": "dict(net_arch=[8])"})
+    assert parse_overrides(
+        [
+            "learning_rate:3e-4",
+            "n_steps:512",
+            "normalize:False",
+            "learning_rate:lin_1e-3",
+            "policy_kwargs:dict(net_arch=[64, 64])",
+            "train_freq:[1, 'episode']",
+        ]
+    ) == {
+        "learning_rate": "lin_1e-3",
+        "n_steps": 512,
+        "normalize": False,
+        "policy_kwargs": "dict(net_arch=[64, 64])",
+        "train_freq": [1, "episode"],
+    }
+    exp = preprocess(
+        {
+            "policy": "MlpPolicy",
+            "n_timesteps": 1e3,
+            "learning_rate": "lin_1e-3",
+            "gamma": 0.9,
+            "normalize": "dict(norm_obs=True, norm_reward=False)",
+            "policy_kwargs": "dict(net_arch=[8])",
+        }
+    )
     assert exp.model_kwargs["learning_rate"](0.5) == pytest.approx(5e-4)
     assert exp.normalize_kwargs == {"norm_obs": True, "norm_reward": False, "gamma": 0.9}
     assert exp.model_kwargs["policy_kwargs"] == {"net_arch": [8]}
 
 
 # -- smoke training: save, load, evaluate ----------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("algo,env_id", [("ppo", HOP), ("sac", JUMP)])
 def test_smoke_training_saves_loads_and_evaluates(algo, env_id, tmp_path):
@@ -127,16 +158,43 @@ def test_smoke_training_saves_loads_and_evaluates(algo, env_id, tmp_path):
 
     # 500 steps: SB3's off-policy algorithms log rollout/ep_rew_mean every 4th episode, and random tensions keep the
     # -v1 robot standing for 75 steps on average (measured, Jump, 10 episodes)
-    run_dir = train(["--algo", algo, "--env", env_id, "--seed", "3", "--n-timesteps", "500", "--save-freq", "128",
-                     "--eval-freq", "256", "--n-eval-episodes", "1", "--runs-dir", str(tmp_path),
-                     "--hyperparams", *TINY[algo], *QUIET])
+    run_dir = train(
+        [
+            "--algo",
+            algo,
+            "--env",
+            env_id,
+            "--seed",
+            "3",
+            "--n-timesteps",
+            "500",
+            "--save-freq",
+            "128",
+            "--eval-freq",
+            "256",
+            "--n-eval-episodes",
+            "1",
+            "--runs-dir",
+            str(tmp_path),
+            "--hyperparams",
+            *TINY[algo],
+            *QUIET,
+        ]
+    )
     assert run_dir.name.startswith(f"{env_id.replace('/', '_')}__{algo}__3__")
     config = yaml.safe_load((run_dir / "config.yml").read_text())
-    assert config["hyperparams"]["n_timesteps"] == 500 and config["hyperparams"]["policy_kwargs"] == \
-        "dict(net_arch=[16])"
+    assert (
+        config["hyperparams"]["n_timesteps"] == 500 and config["hyperparams"]["policy_kwargs"] == "dict(net_arch=[16])"
+    )
     assert yaml.safe_load((run_dir / "hyperparams.yml").read_text()) == {env_id: config["hyperparams"]}
-    for name in ("final_model.zip", "vecnormalize.pkl", "eval/best_model.zip", "eval/best_model_vecnormalize.pkl",
-                 "eval/evaluations.npz", "monitor/0.monitor.csv"):
+    for name in (
+        "final_model.zip",
+        "vecnormalize.pkl",
+        "eval/best_model.zip",
+        "eval/best_model_vecnormalize.pkl",
+        "eval/evaluations.npz",
+        "monitor/0.monitor.csv",
+    ):
         assert (run_dir / name).exists(), name
     step, paths = latest_checkpoint(run_dir / "checkpoints", True, algo == "sac")
     assert step >= 500
@@ -196,17 +254,35 @@ def test_smoke_training_saves_loads_and_evaluates(algo, env_id, tmp_path):
 
 def test_a_model_trained_through_an_env_wrapper_is_published_and_evaluated_inside_it(tmp_path):
     """The joint-torque action space: the run's env_wrapper names its leaderboard entry and wraps the harness's env."""
-    from evaluation.evaluate import evaluate, policy_label, run_config, wrap_for_model
-    from training.publish import publish, run_label
-
     import gymnasium as gym
 
+    from evaluation.evaluate import evaluate, policy_label, run_config, wrap_for_model
     from kangaroo_gym.envs import JointTorqueAction
+    from training.publish import publish, run_label
 
     wrapper = "kangaroo_gym.envs.wrappers.JointTorqueAction"
-    run_dir = train(["--algo", "ppo", "--env", JUMP, "--seed", "4", "--n-timesteps", "128", "--save-freq", "128",
-                     "--eval-freq", "10000", "--runs-dir", str(tmp_path), "--hyperparams", *TINY["ppo"],
-                     f"env_wrapper:{wrapper}", *QUIET])
+    run_dir = train(
+        [
+            "--algo",
+            "ppo",
+            "--env",
+            JUMP,
+            "--seed",
+            "4",
+            "--n-timesteps",
+            "128",
+            "--save-freq",
+            "128",
+            "--eval-freq",
+            "10000",
+            "--runs-dir",
+            str(tmp_path),
+            "--hyperparams",
+            *TINY["ppo"],
+            f"env_wrapper:{wrapper}",
+            *QUIET,
+        ]
+    )
     model = PPO.load(run_dir / "final_model.zip", device="cpu")
     assert model.action_space.shape == (8,)  # six joint torques, two tail tensions
 
@@ -216,9 +292,10 @@ def test_a_model_trained_through_an_env_wrapper_is_published_and_evaluated_insid
     assert run_label({"algo": "sac", "hyperparams": {}}) == "sac"
     assert run_label({"algo": "sac", "hyperparams": {}, "env_kwargs": {}}) == "sac"
     # a run trained on another reward gets its own entry, never pooled with the default-reward runs
-    assert run_label({"algo": "ppo", "hyperparams": {}, "env_kwargs": {"impact_cost_weight": 4.0,
-                                                                      "hold_time": 0.5}}) == \
-        "ppo-hold_time0.5-impact_cost_weight4.0"
+    assert (
+        run_label({"algo": "ppo", "hyperparams": {}, "env_kwargs": {"impact_cost_weight": 4.0, "hold_time": 0.5}})
+        == "ppo-hold_time0.5-impact_cost_weight4.0"
+    )
     wrapped = wrap_for_model(gym.make(JUMP), dest / "final_model.zip")
     assert isinstance(wrapped, JointTorqueAction) and wrapped.action_space == model.action_space
     # a model trained on the bare env is not wrapped
@@ -230,9 +307,17 @@ def test_a_model_trained_through_an_env_wrapper_is_published_and_evaluated_insid
 
 # -- interruption and resume -----------------------------------------------------------------------------------------
 
+
 def _start(args: list[str]) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "training.train", *args, *QUIET], cwd=ROOT, env=_env(),
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    return subprocess.Popen(
+        [sys.executable, "-m", "training.train", *args, *QUIET],
+        cwd=ROOT,
+        env=_env(),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        start_new_session=True,
+    )
 
 
 def _wait_for_checkpoint(proc: subprocess.Popen, runs_dir: Path, timeout: float = 90.0) -> None:
@@ -250,9 +335,27 @@ def _wait_for_checkpoint(proc: subprocess.Popen, runs_dir: Path, timeout: float 
 def test_resume_after_ctrl_c_continues_steps_schedule_and_logs(tmp_path):
     """PPO with 2 SubprocVecEnv workers; SIGINT to the whole process group, as Ctrl-C in a terminal."""
     total = 3000
-    proc = _start(["--algo", "ppo", "--env", HOP, "--n-envs", "2", "--n-timesteps", str(total), "--save-freq", "256",
-                   "--eval-freq", "0", "--runs-dir", str(tmp_path),
-                   "--hyperparams", *TINY["ppo"], "learning_rate:lin_1e-3"])
+    proc = _start(
+        [
+            "--algo",
+            "ppo",
+            "--env",
+            HOP,
+            "--n-envs",
+            "2",
+            "--n-timesteps",
+            str(total),
+            "--save-freq",
+            "256",
+            "--eval-freq",
+            "0",
+            "--runs-dir",
+            str(tmp_path),
+            "--hyperparams",
+            *TINY["ppo"],
+            "learning_rate:lin_1e-3",
+        ]
+    )
     _wait_for_checkpoint(proc, tmp_path)
     os.killpg(proc.pid, signal.SIGINT)
     out, _ = proc.communicate(timeout=60)
@@ -264,8 +367,14 @@ def test_resume_after_ctrl_c_continues_steps_schedule_and_logs(tmp_path):
     assert latest_checkpoint(run_dir / "checkpoints", True, False)[0] == stopped
     monitor_rows = len((run_dir / "monitor" / "0.monitor.csv").read_text().splitlines())
 
-    resumed = subprocess.run([sys.executable, "-m", "training.train", "--resume", str(run_dir), *QUIET], cwd=ROOT,
-                             env=_env(), capture_output=True, text=True, timeout=120)
+    resumed = subprocess.run(
+        [sys.executable, "-m", "training.train", "--resume", str(run_dir), *QUIET],
+        cwd=ROOT,
+        env=_env(),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert resumed.returncode == 0, resumed.stdout + resumed.stderr
     second = _sessions(run_dir)[1]
     assert int(second["start_step"]) == stopped and second["status"] == "finished"
@@ -276,8 +385,11 @@ def test_resume_after_ctrl_c_continues_steps_schedule_and_logs(tmp_path):
     # TensorBoard: one directory, one event file per session, steps continuing; lr schedule not restarted
     assert len(list((run_dir / "tb").glob("events.out.tfevents.*"))) == 2
     scalars = _scalars(run_dir / "tb")
-    steps = [s for s, _ in scalars["time/total_timesteps"]] if "time/total_timesteps" in scalars else \
-        [s for s, _ in scalars["rollout/ep_rew_mean"]]
+    steps = (
+        [s for s, _ in scalars["time/total_timesteps"]]
+        if "time/total_timesteps" in scalars
+        else [s for s, _ in scalars["rollout/ep_rew_mean"]]
+    )
     assert min(steps) <= stopped < max(steps) and max(steps) >= total
     lr = sorted(scalars["train/learning_rate"], key=lambda point: point[0])  # stable: log order within a step
     after = [v for s, v in lr if s > stopped]
@@ -292,8 +404,24 @@ def test_a_killed_session_keeps_its_row_and_the_resume_marks_it(tmp_path):
     """kill -9 (no clean stop, as at the end of a machine session): sessions.csv still holds the session's steps
     and wall time up to its last checkpoint, and the resumed session marks it killed and starts where it ended."""
     total = 4000
-    proc = _start(["--algo", "ppo", "--env", JUMP, "--n-timesteps", str(total), "--save-freq", "512",
-                   "--eval-freq", "0", "--runs-dir", str(tmp_path), "--hyperparams", *TINY["ppo"]])
+    proc = _start(
+        [
+            "--algo",
+            "ppo",
+            "--env",
+            JUMP,
+            "--n-timesteps",
+            str(total),
+            "--save-freq",
+            "512",
+            "--eval-freq",
+            "0",
+            "--runs-dir",
+            str(tmp_path),
+            "--hyperparams",
+            *TINY["ppo"],
+        ]
+    )
     deadline = time.monotonic() + 90
     while time.monotonic() < deadline and proc.poll() is None:
         runs = list(tmp_path.glob("*/sessions.csv"))
@@ -306,8 +434,14 @@ def test_a_killed_session_keeps_its_row_and_the_resume_marks_it(tmp_path):
     run_dir = _only_run(tmp_path)
     (first,) = _sessions(run_dir)
     assert first["status"] == "running" and 0 < int(first["end_step"]) < total and float(first["wall_time_s"]) > 0
-    resumed = subprocess.run([sys.executable, "-m", "training.train", "--resume", str(run_dir), *QUIET], cwd=ROOT,
-                             env=_env(), capture_output=True, text=True, timeout=120)
+    resumed = subprocess.run(
+        [sys.executable, "-m", "training.train", "--resume", str(run_dir), *QUIET],
+        cwd=ROOT,
+        env=_env(),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert resumed.returncode == 0, resumed.stdout + resumed.stderr
     first, second = _sessions(run_dir)
     assert first["status"].startswith("killed")
@@ -317,8 +451,24 @@ def test_a_killed_session_keeps_its_row_and_the_resume_marks_it(tmp_path):
 
 def test_resume_after_sigterm_restores_the_replay_buffer(tmp_path):
     total = 1000
-    proc = _start(["--algo", "sac", "--env", JUMP, "--n-timesteps", str(total), "--save-freq", "200",
-                   "--eval-freq", "0", "--runs-dir", str(tmp_path), "--hyperparams", *TINY["sac"]])
+    proc = _start(
+        [
+            "--algo",
+            "sac",
+            "--env",
+            JUMP,
+            "--n-timesteps",
+            str(total),
+            "--save-freq",
+            "200",
+            "--eval-freq",
+            "0",
+            "--runs-dir",
+            str(tmp_path),
+            "--hyperparams",
+            *TINY["sac"],
+        ]
+    )
     _wait_for_checkpoint(proc, tmp_path)
     proc.send_signal(signal.SIGTERM)
     out, _ = proc.communicate(timeout=60)
@@ -327,8 +477,14 @@ def test_resume_after_sigterm_restores_the_replay_buffer(tmp_path):
     stopped = int(_sessions(run_dir)[0]["end_step"])
     assert 0 < stopped < total
 
-    resumed = subprocess.run([sys.executable, "-m", "training.train", "--resume", str(run_dir), *QUIET], cwd=ROOT,
-                             env=_env(), capture_output=True, text=True, timeout=120)
+    resumed = subprocess.run(
+        [sys.executable, "-m", "training.train", "--resume", str(run_dir), *QUIET],
+        cwd=ROOT,
+        env=_env(),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert resumed.returncode == 0, resumed.stdout + resumed.stderr
     step, paths = latest_checkpoint(run_dir / "checkpoints", True, True)
     assert step == total
@@ -343,6 +499,7 @@ def test_resume_after_sigterm_restores_the_replay_buffer(tmp_path):
 
 # -- rl-baselines3-zoo -----------------------------------------------------------------------------------------------
 
+
 def _vecnormalize_settings(path: Path) -> dict:
     with path.open("rb") as f:
         vn = pickle.load(f)
@@ -354,24 +511,90 @@ def test_rl_zoo_trains_the_same_thing(algo, tmp_path):
     pytest.importorskip("rl_zoo3")
     steps = "256"
     zoo = subprocess.run(
-        [sys.executable, "-m", "rl_zoo3.train", "--algo", algo, "--env", HOP, "--gym-packages", "kangaroo_gym",
-         "--conf-file", f"training/hyperparams/{algo}.yml", "-n", steps, "--seed", "1", "--num-threads", "1",
-         "--log-folder", str(tmp_path / "zoo"), "-tb", str(tmp_path / "zoo_tb"), "--eval-freq", "-1",
-         "--verbose", "0", "-params", *TINY[algo]],
-        cwd=ROOT, env=_env(), capture_output=True, text=True, timeout=180)
+        [
+            sys.executable,
+            "-m",
+            "rl_zoo3.train",
+            "--algo",
+            algo,
+            "--env",
+            HOP,
+            "--gym-packages",
+            "kangaroo_gym",
+            "--conf-file",
+            f"training/hyperparams/{algo}.yml",
+            "-n",
+            steps,
+            "--seed",
+            "1",
+            "--num-threads",
+            "1",
+            "--log-folder",
+            str(tmp_path / "zoo"),
+            "-tb",
+            str(tmp_path / "zoo_tb"),
+            "--eval-freq",
+            "-1",
+            "--verbose",
+            "0",
+            "-params",
+            *TINY[algo],
+        ],
+        cwd=ROOT,
+        env=_env(),
+        capture_output=True,
+        text=True,
+        timeout=180,
+    )
     assert zoo.returncode == 0, zoo.stdout[-3000:] + zoo.stderr[-3000:]
     (zoo_dir,) = (tmp_path / "zoo" / algo).iterdir()
     zoo_model = zoo_dir / "kangaroo_gym-KangarooHop-v1.zip"
     assert zoo_model.exists()
 
-    run_dir = train(["--algo", algo, "--env", HOP, "--n-timesteps", steps, "--eval-freq", "0", "--seed", "1",
-                     "--runs-dir", str(tmp_path / "runs"), "--hyperparams", *TINY[algo], *QUIET])
+    run_dir = train(
+        [
+            "--algo",
+            algo,
+            "--env",
+            HOP,
+            "--n-timesteps",
+            steps,
+            "--eval-freq",
+            "0",
+            "--seed",
+            "1",
+            "--runs-dir",
+            str(tmp_path / "runs"),
+            "--hyperparams",
+            *TINY[algo],
+            *QUIET,
+        ]
+    )
     cls = {"ppo": PPO, "sac": SAC}[algo]
     ours, theirs = cls.load(run_dir / "final_model.zip", device="cpu"), cls.load(zoo_model, device="cpu")
-    keys = {"ppo": ("n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda", "ent_coef", "vf_coef",
-                    "max_grad_norm", "n_envs"),
-            "sac": ("buffer_size", "batch_size", "learning_starts", "gamma", "tau", "gradient_steps",
-                    "target_update_interval", "n_envs")}[algo]
+    keys = {
+        "ppo": (
+            "n_steps",
+            "batch_size",
+            "n_epochs",
+            "gamma",
+            "gae_lambda",
+            "ent_coef",
+            "vf_coef",
+            "max_grad_norm",
+            "n_envs",
+        ),
+        "sac": (
+            "buffer_size",
+            "batch_size",
+            "learning_starts",
+            "gamma",
+            "tau",
+            "gradient_steps",
+            "target_update_interval",
+            "n_envs",
+        ),
+    }[algo]
     for key in keys:
         assert getattr(ours, key) == getattr(theirs, key), key
     if algo == "sac":
@@ -380,11 +603,13 @@ def test_rl_zoo_trains_the_same_thing(algo, tmp_path):
         assert ours.clip_range(0.5) == theirs.clip_range(0.5)
     for progress in (1.0, 0.5, 0.1):
         assert ours.lr_schedule(progress) == pytest.approx(theirs.lr_schedule(progress))
-    assert {k: v.shape for k, v in ours.policy.state_dict().items()} == \
-        {k: v.shape for k, v in theirs.policy.state_dict().items()}
+    assert {k: v.shape for k, v in ours.policy.state_dict().items()} == {
+        k: v.shape for k, v in theirs.policy.state_dict().items()
+    }
     assert ours.policy_kwargs == theirs.policy_kwargs
-    assert _vecnormalize_settings(run_dir / "vecnormalize.pkl") == \
-        _vecnormalize_settings(zoo_dir / "kangaroo_gym-KangarooHop-v1" / "vecnormalize.pkl")
+    assert _vecnormalize_settings(run_dir / "vecnormalize.pkl") == _vecnormalize_settings(
+        zoo_dir / "kangaroo_gym-KangarooHop-v1" / "vecnormalize.pkl"
+    )
     # the zoo logs the reward terms too, through the callback named in the YAML
     (zoo_tb,) = (tmp_path / "zoo_tb").glob("*/*")
     if algo == "ppo":  # SAC logs episodes only every 4 episodes: too few in 256 steps to be sure
@@ -399,8 +624,9 @@ def test_publish_refuses_what_it_cannot_publish(tmp_path):
     run = tmp_path / "run"
     run.mkdir()
     (run / "config.yml").write_text("algo: ppo\nenv: kangaroo_gym/KangarooHop-v1\nseed: 2\n")
-    (run / "sessions.csv").write_text("started_utc,ended_utc,start_step,end_step,wall_time_s,status\n"
-                                      "a,b,0,4096,10.0,interrupted\n")
+    (run / "sessions.csv").write_text(
+        "started_utc,ended_utc,start_step,end_step,wall_time_s,status\na,b,0,4096,10.0,interrupted\n"
+    )
     with pytest.raises(ValueError, match="has not finished"):
         publish(run, tmp_path / "results")
     with pytest.raises(ValueError, match="no final_model.zip"):
@@ -415,29 +641,45 @@ def test_the_published_curve_is_the_evaluation_history_and_the_monitors_running_
     run = tmp_path / "run"
     (run / "eval").mkdir(parents=True)
     (run / "monitor").mkdir()
-    (run / "config.yml").write_text("algo: sac\nenv: kangaroo_gym/KangarooHop-v1\nseed: 1\n"
-                                    "hyperparams: {n_envs: 1}\n")
-    (run / "sessions.csv").write_text("started_utc,ended_utc,start_step,end_step,wall_time_s,status\n"
-                                      "a,b,0,300,1.0,finished\n")
+    (run / "config.yml").write_text("algo: sac\nenv: kangaroo_gym/KangarooHop-v1\nseed: 1\nhyperparams: {n_envs: 1}\n")
+    (run / "sessions.csv").write_text(
+        "started_utc,ended_utc,start_step,end_step,wall_time_s,status\na,b,0,300,1.0,finished\n"
+    )
     (run / "final_model.zip").write_bytes(b"")
-    np.savez(run / "eval" / "evaluations.npz", timesteps=[5, 100, 300], success_rate=[0.0, 0.2, 1.0],
-             **{"return": [1.0, 2.0, 3.0]}, return_std=[0.1, 0.2, 0.3], length=[10.0, 20.0, 30.0])
+    np.savez(
+        run / "eval" / "evaluations.npz",
+        timesteps=[5, 100, 300],
+        success_rate=[0.0, 0.2, 1.0],
+        **{"return": [1.0, 2.0, 3.0]},
+        return_std=[0.1, 0.2, 0.3],
+        length=[10.0, 20.0, 30.0],
+    )
     # 150 episodes of 2 steps (ending at steps 2, 4, ..., 300), return = the episode's index, success on odd ones
     rows = "".join(f"{i},2,0.1,{i % 2 == 1},{i * 10}\n" for i in range(150))
     (run / "monitor" / "0.monitor.csv").write_text('#{"t_start": 0}\nr,l,t,is_success,hop_count\n' + rows)
     dest = publish(run, tmp_path / "results")
     with (dest / "curve.csv").open() as f:
         curve = list(csv.DictReader(f))
-    assert list(curve[0]) == ["timesteps", "eval_success_rate", "eval_return", "eval_return_std", "eval_length",
-                              "rollout_episodes", "rollout_ep_rew_mean", "rollout_ep_len_mean",
-                              "rollout_success_rate", "rollout_hop_count"]
+    assert list(curve[0]) == [
+        "timesteps",
+        "eval_success_rate",
+        "eval_return",
+        "eval_return_std",
+        "eval_length",
+        "rollout_episodes",
+        "rollout_ep_rew_mean",
+        "rollout_ep_len_mean",
+        "rollout_success_rate",
+        "rollout_hop_count",
+    ]
     assert [r["timesteps"] for r in curve] == ["5", "100", "300"] and curve[1]["eval_success_rate"] == "0.2"
     assert curve[0]["rollout_episodes"] == "2" and curve[0]["rollout_ep_rew_mean"] == "0.5"  # episodes 0 and 1
     assert curve[1]["rollout_episodes"] == "50" and curve[1]["rollout_ep_rew_mean"] == "24.5"
     last = range(150 - ROLLOUT_WINDOW, 150)  # the last 100 episodes
     assert float(curve[2]["rollout_ep_rew_mean"]) == pytest.approx(np.mean(last))
-    assert float(curve[2]["rollout_success_rate"]) == 0.5 and float(curve[2]["rollout_hop_count"]) == \
-        pytest.approx(10 * np.mean(last))
+    assert float(curve[2]["rollout_success_rate"]) == 0.5 and float(curve[2]["rollout_hop_count"]) == pytest.approx(
+        10 * np.mean(last)
+    )
     steps, values = read_curve(dest, ("rollout/success_rate",))["rollout/success_rate"]
     assert list(steps) == [5, 100, 300] and list(values) == [0.5, 0.5, 0.5]
     # a published run published again (its Monitor CSVs gone) keeps its curve; never onto itself

@@ -38,8 +38,15 @@ def _env() -> dict[str, str]:
 
 
 def _popen(args: list[str]) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "training.train", *args, *QUIET], cwd=ROOT, env=_env(),
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    return subprocess.Popen(
+        [sys.executable, "-m", "training.train", *args, *QUIET],
+        cwd=ROOT,
+        env=_env(),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        start_new_session=True,
+    )
 
 
 def _sessions(run_dir: Path) -> list[dict[str, str]]:
@@ -60,9 +67,28 @@ def _newest_checkpoint(run_dir: Path) -> int:
 def test_kill_9_at_random_moments_loses_at_most_the_last_checkpoint_interval(tmp_path):
     total, save_freq = 2560, 128
     rng = random.Random(7)
-    proc = _popen(["--algo", "ppo", "--env", JUMP, "--n-timesteps", str(total), "--save-freq", str(save_freq),
-                   "--eval-freq", "128", "--n-eval-episodes", "1", "--runs-dir", str(tmp_path), "--seed", "2",
-                   "--hyperparams", *TINY_PPO])
+    proc = _popen(
+        [
+            "--algo",
+            "ppo",
+            "--env",
+            JUMP,
+            "--n-timesteps",
+            str(total),
+            "--save-freq",
+            str(save_freq),
+            "--eval-freq",
+            "128",
+            "--n-eval-episodes",
+            "1",
+            "--runs-dir",
+            str(tmp_path),
+            "--seed",
+            "2",
+            "--hyperparams",
+            *TINY_PPO,
+        ]
+    )
     deadline = time.monotonic() + 120
     while not list(tmp_path.glob("*/checkpoints/rl_model_*_steps.zip")):  # the first session: one checkpoint
         assert proc.poll() is None and time.monotonic() < deadline, proc.stdout.read() if proc.poll() else "slow"
@@ -110,19 +136,42 @@ def test_kill_9_at_random_moments_loses_at_most_the_last_checkpoint_interval(tmp
 @pytest.fixture(scope="module")
 def finished_run(tmp_path_factory) -> Path:
     runs = tmp_path_factory.mktemp("runs")
-    return train(["--algo", "ppo", "--env", JUMP, "--n-timesteps", "384", "--save-freq", "128", "--eval-freq",
-                  "128", "--n-eval-episodes", "1", "--runs-dir", str(runs), "--seed", "5", "--hyperparams",
-                  *TINY_PPO, *QUIET])
+    return train(
+        [
+            "--algo",
+            "ppo",
+            "--env",
+            JUMP,
+            "--n-timesteps",
+            "384",
+            "--save-freq",
+            "128",
+            "--eval-freq",
+            "128",
+            "--n-eval-episodes",
+            "1",
+            "--runs-dir",
+            str(runs),
+            "--seed",
+            "5",
+            "--hyperparams",
+            *TINY_PPO,
+            *QUIET,
+        ]
+    )
 
 
-@pytest.mark.parametrize("damaged, resumes_at, says", [
-    ("checkpoints/rl_model_384_steps.zip", 256, "skipping checkpoint rl_model_384_steps.zip"),
-    ("checkpoints/rl_model_vecnormalize_384_steps.pkl", 256, "skipping checkpoint rl_model_384_steps.zip"),
-    ("eval/evaluations.npz", 384, "evaluations.npz is unreadable"),
-    ("monitor/0.monitor.csv", 384, None),
-    ("sessions.csv", 384, None),
-    ("config.yml", 384, "cannot read"),
-])
+@pytest.mark.parametrize(
+    "damaged, resumes_at, says",
+    [
+        ("checkpoints/rl_model_384_steps.zip", 256, "skipping checkpoint rl_model_384_steps.zip"),
+        ("checkpoints/rl_model_vecnormalize_384_steps.pkl", 256, "skipping checkpoint rl_model_384_steps.zip"),
+        ("eval/evaluations.npz", 384, "evaluations.npz is unreadable"),
+        ("monitor/0.monitor.csv", 384, None),
+        ("sessions.csv", 384, None),
+        ("config.yml", 384, "cannot read"),
+    ],
+)
 def test_resume_recovers_from_a_file_cut_short(finished_run, tmp_path, capsys, damaged, resumes_at, says):
     run_dir = tmp_path / "run"
     shutil.copytree(finished_run, run_dir)

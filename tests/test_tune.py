@@ -21,9 +21,30 @@ ENV = "kangaroo_gym/KangarooHop-v1"
 
 
 def _tiny(out, *extra):
-    return ["raibert", "--env", ENV, "--target-speed", "1.0", "--seeds", "100", "--seconds", "0.15",
-            "--population", "2", "--param", "stance_time=0.1:0.12", "--param", "swing_kp*=0.8:1.2",
-            "--param", "min_tension=20:60", "--param", "swing_torque_limit[2]=4:8", "--out", str(out), *extra]
+    return [
+        "raibert",
+        "--env",
+        ENV,
+        "--target-speed",
+        "1.0",
+        "--seeds",
+        "100",
+        "--seconds",
+        "0.15",
+        "--population",
+        "2",
+        "--param",
+        "stance_time=0.1:0.12",
+        "--param",
+        "swing_kp*=0.8:1.2",
+        "--param",
+        "min_tension=20:60",
+        "--param",
+        "swing_torque_limit[2]=4:8",
+        "--out",
+        str(out),
+        *extra,
+    ]
 
 
 def test_tiny_search_writes_params_within_the_box(tmp_path):
@@ -87,7 +108,8 @@ def test_an_interrupted_search_resumes_mid_iteration_to_the_same_result(tmp_path
             calls.append(point)
             if len(calls) == stop_after[0]:
                 raise KeyboardInterrupt
-            return -(point["a"] - 0.2) ** 2 - (point["b"] - 7.0) ** 2 / 10.0, []
+            return -((point["a"] - 0.2) ** 2) - (point["b"] - 7.0) ** 2 / 10.0, []
+
         return f
 
     kwargs = dict(iterations=3, population=4, sigma=0.2, rng_seed=5, config={"x": 1}, log=lambda s: None)
@@ -109,18 +131,21 @@ def test_an_interrupted_search_resumes_mid_iteration_to_the_same_result(tmp_path
     assert rest == whole_calls[5:]
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["--param", "stiffnes=1:2"], "unknown controller argument 'stiffnes'"),
-    (["--param", "stance_time=0.2:0.1"], "low < high"),
-    (["--param", "stance_time=0.1"], "NAME=LOW:HIGH"),
-    (["--param", "swing_kp=1:2"], "not a scalar"),
-    (["--param", "swing_kp[3]=1:2"], "no element 3"),
-    (["--param", "swing_kp*=1:2", "--param", "swing_kp[0]=1:2"], "two ways"),
-    (["--fixed", '{"nope": 1}'], "unknown controller arguments"),
-    (["--seeds", "5-1"], "backwards"),
-    (["--seeds", "a-b"], "seeds must look like"),
-    (["--init", '{"damping": 3}', "--param", "stance_time=0.1:0.2"], "not searched"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["--param", "stiffnes=1:2"], "unknown controller argument 'stiffnes'"),
+        (["--param", "stance_time=0.2:0.1"], "low < high"),
+        (["--param", "stance_time=0.1"], "NAME=LOW:HIGH"),
+        (["--param", "swing_kp=1:2"], "not a scalar"),
+        (["--param", "swing_kp[3]=1:2"], "no element 3"),
+        (["--param", "swing_kp*=1:2", "--param", "swing_kp[0]=1:2"], "two ways"),
+        (["--fixed", '{"nope": 1}'], "unknown controller arguments"),
+        (["--seeds", "5-1"], "backwards"),
+        (["--seeds", "a-b"], "seeds must look like"),
+        (["--init", '{"damping": 3}', "--param", "stance_time=0.1:0.2"], "not searched"),
+    ],
+)
 def test_bad_input_raises_a_clear_error(tmp_path, argv, message):
     base = ["raibert", "--env", ENV, "--iterations", "1", "--population", "2", "--out", str(tmp_path / "o.json")]
     with pytest.raises(TuneError, match=message):

@@ -162,6 +162,7 @@ def test_jump_lift_shaping_is_potential_based_and_rewards_a_push_up():
     assert total == pytest.approx(end - start, abs=1e-9)
 
     from kangaroo_gym.controllers import make_controller
+
     env = gym.make("kangaroo_gym/KangarooJump-v1")
     controller = make_controller("jump-land", env)
     obs, _ = env.reset(seed=1)
@@ -175,7 +176,6 @@ def test_jump_lift_shaping_is_potential_based_and_rewards_a_push_up():
     assert info["is_success"] and jump > 3.0 and abs(lift) < 0.1 * jump
     # -v0 keeps its terms
     assert "lift" not in gym.make("kangaroo_gym/KangarooJump-v0").unwrapped._reward_names
-
 
 
 def _tailsit_episode(env, policy: str = "tailsit", seed: int = 0):

@@ -35,7 +35,8 @@ def test_v0_is_the_robot_of_kangaroo_gym_0_1():
     runs = fingerprint()  # every -v0 id of the task registry, with and without slack wires
     assert runs.keys() == recorded["runs"].keys(), (
         f"runs not recorded: {sorted(runs.keys() - recorded['runs'].keys())}, recorded runs no longer made: "
-        f"{sorted(recorded['runs'].keys() - runs.keys())} (a new -v0 task: record it, tests/v0_fingerprint.py)")
+        f"{sorted(recorded['runs'].keys() - runs.keys())} (a new -v0 task: record it, tests/v0_fingerprint.py)"
+    )
     for name, now in runs.items():
         then = recorded["runs"][name]
         assert now["info_keys"] == then["info_keys"], name

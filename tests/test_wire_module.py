@@ -46,8 +46,15 @@ def rig(mass=1.0, friction=0.0, armature=wm.ROTOR_INERTIA, k=1.5e5, c=100.0):
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     # The cable just taut at the slider's start: its rest length is its length there.
-    text = RIG.format(mass=mass, friction=friction, armature=armature, radius=wm.SPOOL_RADIUS,
-                      rest=float(data.ten_length[0]), k=k, c=c)
+    text = RIG.format(
+        mass=mass,
+        friction=friction,
+        armature=armature,
+        radius=wm.SPOOL_RADIUS,
+        rest=float(data.ten_length[0]),
+        k=k,
+        c=c,
+    )
     model = mujoco.MjModel.from_xml_string(text)
     model.actuator_forcerange[0, 0] = 0.0  # as kangaroo_gym.model.build_spec sets it: the current never reverses
     return model
@@ -56,12 +63,20 @@ def rig(mass=1.0, friction=0.0, armature=wm.ROTOR_INERTIA, k=1.5e5, c=100.0):
 def test_rig_module_is_the_robots_module():
     robot_model = build_model("planar")
     r = rig()
-    for field in ("actuator_gainprm", "actuator_biasprm", "actuator_dynprm", "actuator_gear", "actuator_ctrlrange",
-                  "actuator_forcerange", "actuator_armature"):
+    for field in (
+        "actuator_gainprm",
+        "actuator_biasprm",
+        "actuator_dynprm",
+        "actuator_gear",
+        "actuator_ctrlrange",
+        "actuator_forcerange",
+        "actuator_armature",
+    ):
         np.testing.assert_array_equal(getattr(r, field)[0], getattr(robot_model, field)[0], err_msg=field)
     drum = robot_model.joint(robot_model.actuator_trnid[0, 0]).id
     assert robot_model.geom_size[robot_model.geom(robot_model.joint(drum).name).id][0] == pytest.approx(
-        wm.SPOOL_RADIUS, rel=1e-6)
+        wm.SPOOL_RADIUS, rel=1e-6
+    )
     # the motor pulls, never pushes (parts/defaults.xml, class wire_spool)
     np.testing.assert_array_equal(r.jnt_actfrcrange[0], robot_model.jnt_actfrcrange[drum])
     assert robot_model.jnt_actfrclimited[drum] and robot_model.jnt_actfrcrange[drum][0] == 0.0

@@ -13,8 +13,12 @@ from kangaroo_gym.tasks import TASKS, VARIANTS
 
 #: (run name, -v0 id) of every task of the registry that has a -v0, planar ones first: ("Jump",
 #: "kangaroo_gym/KangarooJump-v0"), ..., ("TailSit3D", "kangaroo_gym/KangarooTailSit3D-v0").
-RUNS = tuple((f"{task.short}{suffix}", task.env_id(variant, "v0")) for suffix, variant in VARIANTS
-             for task in TASKS.values() if "v0" in task.versions and (suffix, variant) in task.variants)
+RUNS = tuple(
+    (f"{task.short}{suffix}", task.env_id(variant, "v0"))
+    for suffix, variant in VARIANTS
+    for task in TASKS.values()
+    if "v0" in task.versions and (suffix, variant) in task.variants
+)
 STEPS = 100
 
 
@@ -31,8 +35,11 @@ def fingerprint() -> dict[str, dict]:
                 total += reward
                 if terminated or truncated:
                     break
-            out[f"{name}{'-slack' if slack else ''}"] = {"return": total, "obs": obs.astype(float).tolist(),
-                                                          "info_keys": sorted(info)}
+            out[f"{name}{'-slack' if slack else ''}"] = {
+                "return": total,
+                "obs": obs.astype(float).tolist(),
+                "info_keys": sorted(info),
+            }
             env.close()
     return out
 

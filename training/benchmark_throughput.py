@@ -52,15 +52,21 @@ class _RolloutTimer(BaseCallback):
         return True
 
 
-def measure(algo: str, env_id: str, n_envs: int, vec_env: str, steps: int, overrides: dict | None = None,
-            seed: int = 0) -> dict[str, float]:
+def measure(
+    algo: str, env_id: str, n_envs: int, vec_env: str, steps: int, overrides: dict | None = None, seed: int = 0
+) -> dict[str, float]:
     """Env steps per second of ``learn(steps)`` for one configuration."""
     hyperparams = load_hyperparams(default_conf_file(algo), env_id)
     hyperparams.update({"n_envs": n_envs, **(overrides or {})})
     exp = preprocess(hyperparams)
     subproc = vec_env == "subproc"
-    env = make_vec_env(env_factory(env_id, subproc), n_envs=n_envs, seed=seed,
-                       monitor_kwargs=exp.monitor_kwargs, vec_env_cls=SubprocVecEnv if subproc else DummyVecEnv)
+    env = make_vec_env(
+        env_factory(env_id, subproc),
+        n_envs=n_envs,
+        seed=seed,
+        monitor_kwargs=exp.monitor_kwargs,
+        vec_env_cls=SubprocVecEnv if subproc else DummyVecEnv,
+    )
     if exp.normalize:
         env = VecNormalize(env, **exp.normalize_kwargs)
     model = {"ppo": PPO, "sac": SAC}[algo](exp.policy, env, seed=seed, verbose=0, device="cpu", **exp.model_kwargs)
@@ -69,8 +75,15 @@ def measure(algo: str, env_id: str, n_envs: int, vec_env: str, steps: int, overr
     model.learn(steps, callback=[EpisodeInfoCallback(), timer])
     wall = time.perf_counter() - t0
     env.close()
-    return {"algo": algo, "n_envs": n_envs, "vec_env": vec_env, "steps": model.num_timesteps,
-            "wall_s": wall, "steps_per_s": model.num_timesteps / wall, "collect_fraction": timer.collect_s / wall}
+    return {
+        "algo": algo,
+        "n_envs": n_envs,
+        "vec_env": vec_env,
+        "steps": model.num_timesteps,
+        "wall_s": wall,
+        "steps_per_s": model.num_timesteps / wall,
+        "collect_fraction": timer.collect_s / wall,
+    }
 
 
 def main(argv: list[str] | None = None) -> list[dict[str, float]]:
@@ -94,21 +107,36 @@ def main(argv: list[str] | None = None) -> list[dict[str, float]]:
             full = measure("sac", args.env, n_envs, vec, 2000, {"learning_starts": 1000})
             dt = full["wall_s"] - warm["wall_s"]
             steps = full["steps"] - warm["steps"]
-            results.append({"algo": "sac", "n_envs": n_envs, "vec_env": vec, "steps": steps, "wall_s": dt,
-                            "steps_per_s": steps / dt, "collect_fraction": float("nan")})
+            results.append(
+                {
+                    "algo": "sac",
+                    "n_envs": n_envs,
+                    "vec_env": vec,
+                    "steps": steps,
+                    "wall_s": dt,
+                    "steps_per_s": steps / dt,
+                    "collect_fraction": float("nan"),
+                }
+            )
     vec = vec_rates(args.env, args.vec_steps) if args.vec else None
     if args.json:
         print(json.dumps({"env": args.env, "results": results, "vec": vec}, indent=1))
     else:
-        print(f"training throughput on {args.env} (hyperparameters of training/hyperparams/, cpu, "
-              f"{args.num_threads} torch thread(s))")
+        print(
+            f"training throughput on {args.env} (hyperparameters of training/hyperparams/, cpu, "
+            f"{args.num_threads} torch thread(s))"
+        )
         print(f"{'algo':5} {'n_envs':>6} {'vec env':>8} {'steps':>6} {'wall s':>7} {'steps/s':>8} {'collect':>8}")
         for r in results:
-            print(f"{r['algo']:5} {r['n_envs']:>6} {r['vec_env']:>8} {r['steps']:>6} {r['wall_s']:>7.1f} "
-                  f"{r['steps_per_s']:>8.0f} {r['collect_fraction']:>8.0%}")
+            print(
+                f"{r['algo']:5} {r['n_envs']:>6} {r['vec_env']:>8} {r['steps']:>6} {r['wall_s']:>7.1f} "
+                f"{r['steps_per_s']:>8.0f} {r['collect_fraction']:>8.0%}"
+            )
         if vec:
-            print(f"\nbare vector-env stepping, env steps/s (random actions, {args.vec_steps} steps per env, "
-                  f"median of 3, interleaved):")
+            print(
+                f"\nbare vector-env stepping, env steps/s (random actions, {args.vec_steps} steps per env, "
+                f"median of 3, interleaved):"
+            )
             for name, rate in vec.items():
                 print(f"  {name:44s} {rate:8.0f}")
     return results
@@ -152,17 +180,34 @@ def vec_rates(env_id: str, steps: int, repeats: int = 3) -> dict[str, float]:
             for i, d in enumerate(datas):
                 mujoco.mj_getState(model, d, state[i], spec)
                 warm[i] = d.qacc_warmstart
-            rollout.rollout([model, model], workers, state, c, nstep=frame_skip, initial_warmstart=warm, state=out,
-                            sensordata=sensors, persistent_pool=True, skip_checks=True)
+            rollout.rollout(
+                [model, model],
+                workers,
+                state,
+                c,
+                nstep=frame_skip,
+                initial_warmstart=warm,
+                state=out,
+                sensordata=sensors,
+                persistent_pool=True,
+                skip_checks=True,
+            )
             for i, d in enumerate(datas):
                 mujoco.mj_setState(model, d, out[i, -1], spec)
         return 2 * len(ctrls) / (time.perf_counter() - t0)
 
-    envs = {"DummyVecEnv, 1 env": vec_env(1, DummyVecEnv), "DummyVecEnv, 2 envs": vec_env(2, DummyVecEnv),
-            "SubprocVecEnv, 2 envs": vec_env(2, SubprocVecEnv)}
+    envs = {
+        "DummyVecEnv, 1 env": vec_env(1, DummyVecEnv),
+        "DummyVecEnv, 2 envs": vec_env(2, DummyVecEnv),
+        "SubprocVecEnv, 2 envs": vec_env(2, SubprocVecEnv),
+    }
     rates: dict[str, list[float]] = {name: [] for name in envs}
-    rates.update({"rollout ceiling, 2 models, 1 thread (physics only)": [],
-                  "rollout ceiling, 2 models, 2 threads (physics only)": []})
+    rates.update(
+        {
+            "rollout ceiling, 2 models, 1 thread (physics only)": [],
+            "rollout ceiling, 2 models, 2 threads (physics only)": [],
+        }
+    )
     for _ in range(repeats):
         for name, (env, actions) in envs.items():
             rates[name].append(step_vec(env, actions))

@@ -81,8 +81,9 @@ class _Episodes:
         return metrics
 
 
-def run_episodes(model: BaseAlgorithm, env: VecEnv, n_episodes: int, deterministic: bool = True
-                 ) -> list[dict[str, float]]:
+def run_episodes(
+    model: BaseAlgorithm, env: VecEnv, n_episodes: int, deterministic: bool = True
+) -> list[dict[str, float]]:
     """Harness metrics (plus ``ep_reward_<term>`` sums) of ``n_episodes`` played by ``model`` on ``env``.
 
     ``env`` must not normalize rewards (an eval VecNormalize has ``norm_reward=False``): the recorded returns are
@@ -95,12 +96,12 @@ def run_episodes(model: BaseAlgorithm, env: VecEnv, n_episodes: int, determinist
         if metrics is not None:
             finished.append(metrics)
 
-    evaluate_policy(model, env, n_eval_episodes=n_episodes, deterministic=deterministic, callback=collect,
-                    warn=False)
+    evaluate_policy(model, env, n_eval_episodes=n_episodes, deterministic=deterministic, callback=collect, warn=False)
     return finished
 
 
 # -- callbacks -------------------------------------------------------------------------------------------------------
+
 
 class EpisodeInfoCallback(BaseCallback):
     """Log the harness metrics and reward terms of finished training episodes (keys in the module docstring):
@@ -147,9 +148,16 @@ class EvalCallback(BaseCallback):
     ``eval_env`` is a 1-env VecEnv, Monitor-wrapped, with a VecNormalize(training=False, norm_reward=False) when
     the training env normalizes (its statistics are copied from the training env before each evaluation)."""
 
-    def __init__(self, eval_env: VecEnv, eval_freq: int, n_eval_episodes: int = 5,
-                 eval_seed: int = 10_000, log_dir: str | Path | None = None, deterministic: bool = True,
-                 verbose: int = 1):
+    def __init__(
+        self,
+        eval_env: VecEnv,
+        eval_freq: int,
+        n_eval_episodes: int = 5,
+        eval_seed: int = 10_000,
+        log_dir: str | Path | None = None,
+        deterministic: bool = True,
+        verbose: int = 1,
+    ):
         super().__init__(verbose)
         self.eval_env = eval_env
         self.eval_freq, self.n_eval_episodes, self.eval_seed = eval_freq, n_eval_episodes, eval_seed
@@ -168,16 +176,22 @@ class EvalCallback(BaseCallback):
                 self.history.clear()
                 aside = path.with_name(path.name + ".damaged")
                 os.replace(path, aside)
-                print(f"warning: {path} is unreadable ({type(exc).__name__}: {exc}); moved to {aside.name}, "
-                      "the evaluation history starts again", flush=True)
+                print(
+                    f"warning: {path} is unreadable ({type(exc).__name__}: {exc}); moved to {aside.name}, "
+                    "the evaluation history starts again",
+                    flush=True,
+                )
 
     def _init_callback(self) -> None:
         # On resume, evaluations after the checkpoint were made by a policy the run no longer has: drop them.
         steps = self.history.get("timesteps", [])
         keep = sum(1 for t in steps if t <= self.model.num_timesteps)
         if keep < len(steps):
-            print(f"evaluation history: dropping {len(steps) - keep} evaluation(s) after the resumed checkpoint "
-                  f"({self.model.num_timesteps} steps)", flush=True)
+            print(
+                f"evaluation history: dropping {len(steps) - keep} evaluation(s) after the resumed checkpoint "
+                f"({self.model.num_timesteps} steps)",
+                flush=True,
+            )
             for key in self.history:
                 del self.history[key][keep:]
         if self.history.get("success_rate"):
@@ -201,8 +215,10 @@ class EvalCallback(BaseCallback):
         self.logger.record("time/total_timesteps", self.num_timesteps, exclude="tensorboard")
         self.logger.dump(self.num_timesteps)
         if self.verbose:
-            print(f"eval at {self.num_timesteps} steps: success {summary['success_rate']:.2f}, "
-                  f"return {summary['return']:.2f} +- {summary['return_std']:.2f}")
+            print(
+                f"eval at {self.num_timesteps} steps: success {summary['success_rate']:.2f}, "
+                f"return {summary['return']:.2f} +- {summary['return_std']:.2f}"
+            )
         if self.log_dir is not None:
             self.log_dir.mkdir(parents=True, exist_ok=True)
             self.history["timesteps"].append(self.num_timesteps)
@@ -253,19 +269,23 @@ def save_checkpoint(model: BaseAlgorithm, ckpt_dir: str | Path, keep_replay_buff
         atomic.save_replay_buffer(model, paths["replay_buffer"])
     atomic.save_model(model, paths["model"])
     if has_buffer and keep_replay_buffers > 0:
-        old = sorted(ckpt_dir.glob(f"{CHECKPOINT_PREFIX}_replay_buffer_*_steps.pkl"),
-                     key=lambda p: int(p.name.split("_")[-2]))
+        old = sorted(
+            ckpt_dir.glob(f"{CHECKPOINT_PREFIX}_replay_buffer_*_steps.pkl"), key=lambda p: int(p.name.split("_")[-2])
+        )
         for path in old[:-keep_replay_buffers]:
             path.unlink()
     return paths["model"]
 
 
-def complete_checkpoints(ckpt_dir: str | Path, needs_vecnormalize: bool, needs_replay_buffer: bool
-                         ) -> list[tuple[int, dict[str, Path]]]:
+def complete_checkpoints(
+    ckpt_dir: str | Path, needs_vecnormalize: bool, needs_replay_buffer: bool
+) -> list[tuple[int, dict[str, Path]]]:
     """(steps, paths) of every complete checkpoint in ``ckpt_dir`` (all its files present), newest first."""
     ckpt_dir = Path(ckpt_dir)
-    steps = sorted((int(m.group(1)) for p in ckpt_dir.glob(f"{CHECKPOINT_PREFIX}_*_steps.zip")
-                    if (m := _STEPS.match(p.name))), reverse=True)
+    steps = sorted(
+        (int(m.group(1)) for p in ckpt_dir.glob(f"{CHECKPOINT_PREFIX}_*_steps.zip") if (m := _STEPS.match(p.name))),
+        reverse=True,
+    )
     out = []
     for step in steps:
         paths = checkpoint_paths(ckpt_dir, step)
@@ -277,8 +297,9 @@ def complete_checkpoints(ckpt_dir: str | Path, needs_vecnormalize: bool, needs_r
     return out
 
 
-def latest_checkpoint(ckpt_dir: str | Path, needs_vecnormalize: bool, needs_replay_buffer: bool
-                      ) -> tuple[int, dict[str, Path]] | None:
+def latest_checkpoint(
+    ckpt_dir: str | Path, needs_vecnormalize: bool, needs_replay_buffer: bool
+) -> tuple[int, dict[str, Path]] | None:
     """(steps, paths) of the newest complete checkpoint in ``ckpt_dir``, or None (whether it loads is the
     loader's to find out: ``training.train`` falls back to older ones)."""
     found = complete_checkpoints(ckpt_dir, needs_vecnormalize, needs_replay_buffer)
@@ -289,8 +310,14 @@ class CheckpointCallback(BaseCallback):
     """:func:`save_checkpoint` every ``save_freq`` calls (one call = one step of every env), then
     ``on_save(num_timesteps)`` if given (the run's session log)."""
 
-    def __init__(self, ckpt_dir: str | Path, save_freq: int, keep_replay_buffers: int = 1, verbose: int = 0,
-                 on_save: Callable[[int], None] | None = None):
+    def __init__(
+        self,
+        ckpt_dir: str | Path,
+        save_freq: int,
+        keep_replay_buffers: int = 1,
+        verbose: int = 0,
+        on_save: Callable[[int], None] | None = None,
+    ):
         super().__init__(verbose)
         self.ckpt_dir, self.save_freq, self.keep_replay_buffers = Path(ckpt_dir), save_freq, keep_replay_buffers
         self.on_save = on_save
@@ -330,8 +357,11 @@ class StopOnSignal(BaseCallback):
             raise KeyboardInterrupt
         self.received = signum
         if self.verbose:
-            print(f"\n{signal.Signals(signum).name} received: stopping after this step and saving a checkpoint "
-                  "(send it again to stop at once)", flush=True)
+            print(
+                f"\n{signal.Signals(signum).name} received: stopping after this step and saving a checkpoint "
+                "(send it again to stop at once)",
+                flush=True,
+            )
 
     def _on_step(self) -> bool:
         return self.received is None

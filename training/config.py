@@ -11,9 +11,10 @@ from __future__ import annotations
 import ast
 import copy
 import importlib
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import yaml
 from stable_baselines3.common.utils import LinearSchedule
@@ -48,8 +49,10 @@ def load_hyperparams(conf_file: str | Path, env_id: str) -> dict[str, Any]:
         return copy.deepcopy(entries[env_id])
     task = task_of(env_id)
     if task is not None and DEFAULTS_ENTRY in entries:
-        return {**copy.deepcopy(entries[DEFAULTS_ENTRY]),
-                "monitor_kwargs": f"dict(info_keywords={tuple(task.info_keywords)!r})"}
+        return {
+            **copy.deepcopy(entries[DEFAULTS_ENTRY]),
+            "monitor_kwargs": f"dict(info_keywords={tuple(task.info_keywords)!r})",
+        }
     raise KeyError(f"{conf_file} has no entry for {env_id!r} (it has {sorted(entries)})")
 
 
@@ -87,7 +90,7 @@ def instances(spec: Any) -> list[tuple[Any, dict[str, Any]]]:
     out = []
     for item in spec if isinstance(spec, list) else [spec]:
         if isinstance(item, dict):
-            (name, kwargs), = item.items()
+            ((name, kwargs),) = item.items()
         else:
             name, kwargs = item, {}
         out.append((import_by_name(name) if isinstance(name, str) else name, dict(kwargs or {})))

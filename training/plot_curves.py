@@ -42,8 +42,11 @@ def find_runs(paths: list[str]) -> list[Path]:
         if (path / "config.yml").exists():
             runs.append(path)
         else:
-            runs += sorted(p.parent for p in path.glob("**/config.yml")
-                           if any((p.parent / name).exists() for name in CURVE_SOURCES))
+            runs += sorted(
+                p.parent
+                for p in path.glob("**/config.yml")
+                if any((p.parent / name).exists() for name in CURVE_SOURCES)
+            )
     return runs
 
 
@@ -94,16 +97,21 @@ def run_summary(run_dir: Path) -> dict:
             sessions = list(csv.DictReader(f))
     # runs/ directories are named after the run; published ones (results/{algo}/{env}/seed{N}) by their place
     name = "/".join(run_dir.parts[-3:]) if run_dir.name.startswith("seed") else run_dir.name
-    return {"run": name, "env": config["env"], "algo": config["algo"], "label": run_label(config),
-            "seed": config["seed"],
-            "budget": int(float(config["hyperparams"]["n_timesteps"])),
-            "steps": int(sessions[-1]["end_step"]) if sessions else 0,
-            "wall_time_s": sum(float(s["wall_time_s"]) for s in sessions), "sessions": len(sessions),
-            "state": sessions[-1]["status"] if sessions else "running or never stopped"}
+    return {
+        "run": name,
+        "env": config["env"],
+        "algo": config["algo"],
+        "label": run_label(config),
+        "seed": config["seed"],
+        "budget": int(float(config["hyperparams"]["n_timesteps"])),
+        "steps": int(sessions[-1]["end_step"]) if sessions else 0,
+        "wall_time_s": sum(float(s["wall_time_s"]) for s in sessions),
+        "sessions": len(sessions),
+        "state": sessions[-1]["status"] if sessions else "running or never stopped",
+    }
 
 
-def plot(groups: dict[tuple[str, str], list[Path]], tags: tuple[str, ...], out_dir: Path,
-         dpi: int = 90) -> list[Path]:
+def plot(groups: dict[tuple[str, str], list[Path]], tags: tuple[str, ...], out_dir: Path, dpi: int = 90) -> list[Path]:
     """One PNG per env of ``groups`` ((env, entry) -> its runs), a panel per tag; returns the paths written."""
     out_dir.mkdir(parents=True, exist_ok=True)
     curves = {key: [read_curve(run, tags) for run in runs] for key, runs in groups.items()}
@@ -120,8 +128,9 @@ def plot(groups: dict[tuple[str, str], list[Path]], tags: tuple[str, ...], out_d
                 grid = np.linspace(max(s[0] for s, _ in series), end, 200)
                 values = np.array([np.interp(grid, s, v) for s, v in series])
                 mean, std = values.mean(axis=0), values.std(axis=0)
-                (line,) = ax.plot(grid, mean, linewidth=1.2,
-                                  label=f"{label} ({len(series)} seed{'s' * (len(series) > 1)})")
+                (line,) = ax.plot(
+                    grid, mean, linewidth=1.2, label=f"{label} ({len(series)} seed{'s' * (len(series) > 1)})"
+                )
                 low, high = mean - std, mean + std
                 if "success_rate" in tag:  # a rate: the band stays within [0, 1]
                     low, high = np.clip(low, 0, 1), np.clip(high, 0, 1)
@@ -153,8 +162,12 @@ def plot(groups: dict[tuple[str, str], list[Path]], tags: tuple[str, ...], out_d
 def main(argv: list[str] | None = None) -> list[Path]:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("paths", nargs="+", help="run directories or folders holding them")
-    p.add_argument("--tag", action="append", default=None,
-                   help=f"curve column or TensorBoard tag (default {', '.join(DEFAULT_TAGS)})")
+    p.add_argument(
+        "--tag",
+        action="append",
+        default=None,
+        help=f"curve column or TensorBoard tag (default {', '.join(DEFAULT_TAGS)})",
+    )
     p.add_argument("--out", default=None, help="folder of the PNGs (default <first path>/curves)")
     p.add_argument("--dpi", type=int, default=90, help="resolution of the PNGs (default 90)")
     args = p.parse_args(argv)
@@ -166,8 +179,10 @@ def main(argv: list[str] | None = None) -> list[Path]:
     print(f"{'run':60} {'steps':>9} {'budget':>9} {'wall min':>8} {'sessions':>8}  state")
     groups: dict[tuple[str, str], list[Path]] = defaultdict(list)
     for run, s in zip(runs, summaries):
-        print(f"{s['run']:60} {s['steps']:>9} {s['budget']:>9} {s['wall_time_s'] / 60:>8.1f} {s['sessions']:>8}  "
-              f"{s['state']}")
+        print(
+            f"{s['run']:60} {s['steps']:>9} {s['budget']:>9} {s['wall_time_s'] / 60:>8.1f} {s['sessions']:>8}  "
+            f"{s['state']}"
+        )
         groups[(s["env"], s["label"])].append(run)
     out_dir = Path(args.out) if args.out else Path(args.paths[0]) / "curves"
     written = plot(groups, tuple(args.tag or DEFAULT_TAGS), out_dir, args.dpi)

@@ -41,8 +41,12 @@ CURVE = "curve.csv"
 #: Training episodes the rollout columns of curve.csv average over: SB3's window for rollout/ep_rew_mean.
 ROLLOUT_WINDOW = 100
 #: evaluations.npz key -> curve.csv column (the column of a TensorBoard tag is the tag with ``/`` as ``_``)
-EVAL_COLUMNS = {"success_rate": "eval_success_rate", "return": "eval_return", "return_std": "eval_return_std",
-                "length": "eval_length"}
+EVAL_COLUMNS = {
+    "success_rate": "eval_success_rate",
+    "return": "eval_return",
+    "return_std": "eval_return_std",
+    "length": "eval_length",
+}
 
 
 def monitor_episodes(run_dir: Path, n_envs: int = 1) -> list[dict[str, float]]:
@@ -55,8 +59,11 @@ def monitor_episodes(run_dir: Path, n_envs: int = 1) -> list[dict[str, float]]:
         steps = 0
         for row in csv.DictReader(lines):
             try:
-                episode = {key: float({"True": 1, "False": 0}.get(value, value))
-                           for key, value in row.items() if key is not None and value not in (None, "")}
+                episode = {
+                    key: float({"True": 1, "False": 0}.get(value, value))
+                    for key, value in row.items()
+                    if key is not None and value not in (None, "")
+                }
                 steps += int(episode["l"])
             except (KeyError, ValueError):
                 continue  # a torn or repeated header row
@@ -85,8 +92,10 @@ def curve_rows(run_dir: Path) -> tuple[list[str], list[dict[str, float]]]:
         with np.load(npz) as data:
             keys = [k for k in EVAL_COLUMNS if k in data.files]
             columns += [EVAL_COLUMNS[k] for k in keys]
-            rows = [{"timesteps": float(t), **{EVAL_COLUMNS[k]: float(data[k][i]) for k in keys}}
-                    for i, t in enumerate(data["timesteps"])]
+            rows = [
+                {"timesteps": float(t), **{EVAL_COLUMNS[k]: float(data[k][i]) for k in keys}}
+                for i, t in enumerate(data["timesteps"])
+            ]
     episodes = monitor_episodes(run_dir, n_envs)
     if not episodes:
         return columns, rows
@@ -101,7 +110,7 @@ def curve_rows(run_dir: Path) -> tuple[list[str], list[dict[str, float]]]:
     for row in rows:
         n = int(np.searchsorted(ends, row["timesteps"], side="right"))
         row["rollout_episodes"] = float(n)
-        window = episodes[max(0, n - ROLLOUT_WINDOW):n]
+        window = episodes[max(0, n - ROLLOUT_WINDOW) : n]
         for key in keys:
             values = [e[key] for e in window if key in e and math.isfinite(e[key])]
             if values:
@@ -143,7 +152,7 @@ def run_label(config: dict) -> str:
     what the policy was trained on, not what it is scored on.)"""
     label = str(config["algo"])
     spec = (config.get("hyperparams") or {}).get("env_wrapper")
-    for item in (spec if isinstance(spec, list) else [spec] if spec else []):
+    for item in spec if isinstance(spec, list) else [spec] if spec else []:
         name = next(iter(item)) if isinstance(item, dict) else item
         label += "-" + str(name).replace(":", ".").split(".")[-1].lower()
     for key, value in sorted((config.get("env_kwargs") or {}).items()):
@@ -166,8 +175,10 @@ def publish(run_dir: Path, results: Path, force: bool = False, allow_unfinished:
         raise ValueError(f"{run_dir} is not a run directory of training.train (no config.yml)")
     state = run_state(run_dir)
     if state != "finished" and not allow_unfinished:
-        raise ValueError(f"{run_dir} has not finished (last session: {state}); resume it with "
-                         f"`python -m training.train --resume {run_dir}` or pass --allow-unfinished")
+        raise ValueError(
+            f"{run_dir} has not finished (last session: {state}); resume it with "
+            f"`python -m training.train --resume {run_dir}` or pass --allow-unfinished"
+        )
     if not (run_dir / "final_model.zip").exists():
         raise ValueError(f"{run_dir} has no final_model.zip")
     dest = destination(run_dir, Path(results))
@@ -191,8 +202,9 @@ def publish(run_dir: Path, results: Path, force: bool = False, allow_unfinished:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("runs", nargs="+", help="run directories of training.train")
     parser.add_argument("--results", default="results", help="root of the published tree (default results/)")
     parser.add_argument("--force", action="store_true", help="replace an existing published run")

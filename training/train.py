@@ -56,7 +56,6 @@ from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.logger import Logger, TensorBoardOutputFormat, make_output_format
 from stable_baselines3.common.utils import set_random_seed
 from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
-
 from torch.utils.tensorboard import SummaryWriter
 
 from training import atomic
@@ -66,44 +65,79 @@ from training.config import Experiment, default_conf_file, load_hyperparams, par
 ALGOS = {"ppo": PPO, "sac": SAC}
 EVAL_SEED_OFFSET = 10_000  # evaluation episodes start from seeds seed + 10000, ... (disjoint from training's)
 #: options a resumed run may change; everything else comes from its config.yml
-RESUMABLE_OPTIONS = ("n_timesteps", "save_freq", "eval_freq", "n_eval_episodes", "device", "num_threads",
-                     "progress_bar", "verbose")
+RESUMABLE_OPTIONS = (
+    "n_timesteps",
+    "save_freq",
+    "eval_freq",
+    "n_eval_episodes",
+    "device",
+    "num_threads",
+    "progress_bar",
+    "verbose",
+)
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     p.add_argument("--algo", choices=sorted(ALGOS), default="ppo")
     p.add_argument("--env", default="kangaroo_gym/KangarooHop-v1", help="registered env id")
     p.add_argument("--conf-file", default=None, help="zoo-format YAML (default training/hyperparams/{algo}.yml)")
-    p.add_argument("--hyperparams", "-params", nargs="+", default=None, metavar="KEY:VALUE",
-                   help="override hyperparameters: learning_rate:3e-4 n_steps:512 'policy_kwargs:dict(net_arch=[64])'")
+    p.add_argument(
+        "--hyperparams",
+        "-params",
+        nargs="+",
+        default=None,
+        metavar="KEY:VALUE",
+        help="override hyperparameters: learning_rate:3e-4 n_steps:512 'policy_kwargs:dict(net_arch=[64])'",
+    )
     p.add_argument("--n-timesteps", "-n", type=float, default=None, help="total env steps (overrides n_timesteps)")
     p.add_argument("--n-envs", type=int, default=None, help="parallel envs (overrides n_envs)")
-    p.add_argument("--vec-env", choices=("auto", "dummy", "subproc"), default="auto",
-                   help="auto: SubprocVecEnv for n_envs > 1, DummyVecEnv for 1")
+    p.add_argument(
+        "--vec-env",
+        choices=("auto", "dummy", "subproc"),
+        default="auto",
+        help="auto: SubprocVecEnv for n_envs > 1, DummyVecEnv for 1",
+    )
     p.add_argument("--env-kwargs", nargs="+", default=None, metavar="KEY:VALUE", help="keyword arguments of gym.make")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--runs-dir", default="runs")
-    p.add_argument("--save-freq", type=int, default=None,
-                   help="env steps between checkpoints (default 20000; 0: only at the end or on a signal)")
+    p.add_argument(
+        "--save-freq",
+        type=int,
+        default=None,
+        help="env steps between checkpoints (default 20000; 0: only at the end or on a signal)",
+    )
     p.add_argument("--eval-freq", type=int, default=None, help="env steps between evaluations (default 20000; 0: none)")
     p.add_argument("--n-eval-episodes", type=int, default=None, help="episodes per evaluation (default 5)")
     p.add_argument("--device", default=None, help="torch device (default auto)")
-    p.add_argument("--num-threads", type=int, default=None,
-                   help="torch CPU threads (default 1: these small networks gain nothing from more, and on a busy "
-                        "2-core machine a second thread makes updates 2-3x slower; 0: torch's default)")
+    p.add_argument(
+        "--num-threads",
+        type=int,
+        default=None,
+        help="torch CPU threads (default 1: these small networks gain nothing from more, and on a busy "
+        "2-core machine a second thread makes updates 2-3x slower; 0: torch's default)",
+    )
     p.add_argument("--no-progress-bar", dest="progress_bar", action="store_false", default=None)
     p.add_argument("--verbose", type=int, default=None, help="0: quiet, 1: SB3 tables (default 1)")
     p.add_argument("--resume", default=None, metavar="RUN_DIR", help="continue this run from its newest checkpoint")
     return p.parse_args(argv)
 
 
-DEFAULTS = {"save_freq": 20_000, "eval_freq": 20_000, "n_eval_episodes": 5, "device": "auto", "num_threads": 1,
-            "progress_bar": True, "verbose": 1}
+DEFAULTS = {
+    "save_freq": 20_000,
+    "eval_freq": 20_000,
+    "n_eval_episodes": 5,
+    "device": "auto",
+    "num_threads": 1,
+    "progress_bar": True,
+    "verbose": 1,
+}
 
 
 # -- configuration ---------------------------------------------------------------------------------------------------
+
 
 def _versions() -> dict[str, str]:
     import mujoco
@@ -113,13 +147,20 @@ def _versions() -> dict[str, str]:
     import kangaroo_gym
 
     try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,
-                                cwd=Path(__file__).resolve().parent).stdout.strip()
+        commit = subprocess.run(
+            ["git", "rev-parse", "HEAD"], capture_output=True, text=True, cwd=Path(__file__).resolve().parent
+        ).stdout.strip()
     except OSError:
         commit = ""
-    versions = {"python": platform.python_version(), "stable_baselines3": stable_baselines3.__version__,
-                "torch": torch.__version__, "gymnasium": gym.__version__, "mujoco": mujoco.__version__,
-                "kangaroo_gym": kangaroo_gym.__version__, "git_commit": commit}
+    versions = {
+        "python": platform.python_version(),
+        "stable_baselines3": stable_baselines3.__version__,
+        "torch": torch.__version__,
+        "gymnasium": gym.__version__,
+        "mujoco": mujoco.__version__,
+        "kangaroo_gym": kangaroo_gym.__version__,
+        "git_commit": commit,
+    }
     return {k: str(v) for k, v in versions.items()}  # torch's version is a str subclass YAML cannot write
 
 
@@ -136,9 +177,15 @@ def new_config(args: argparse.Namespace) -> dict[str, Any]:
     vec_env = args.vec_env if args.vec_env != "auto" else ("subproc" if n_envs > 1 else "dummy")
     if conf_file.resolve().is_relative_to(Path.cwd()):
         conf_file = conf_file.resolve().relative_to(Path.cwd())
-    config = {"algo": args.algo, "env": args.env, "seed": args.seed, "conf_file": str(conf_file),
-              "hyperparams": dict(sorted(hyperparams.items())), "env_kwargs": parse_overrides(args.env_kwargs),
-              "vec_env": vec_env}
+    config = {
+        "algo": args.algo,
+        "env": args.env,
+        "seed": args.seed,
+        "conf_file": str(conf_file),
+        "hyperparams": dict(sorted(hyperparams.items())),
+        "env_kwargs": parse_overrides(args.env_kwargs),
+        "vec_env": vec_env,
+    }
     for key, default in DEFAULTS.items():
         value = getattr(args, key)
         config[key] = default if value is None else value
@@ -188,7 +235,7 @@ def trim_monitor(monitor_dir: Path, steps_per_env: int) -> None:
         lines = path.read_text(errors="replace").splitlines(keepends=True)
         head = [ln for ln in lines[:2] if ln.startswith("#") or ln.startswith("r,")]
         kept, total, dropped = [], 0, 0
-        for line in lines[len(head):]:
+        for line in lines[len(head) :]:
             fields = line.rstrip("\n").split(",")
             try:
                 length = int(fields[1])
@@ -202,12 +249,16 @@ def trim_monitor(monitor_dir: Path, steps_per_env: int) -> None:
             total += length
             kept.append(line)
         if dropped:
-            print(f"{path.name}: {dropped} row(s) after the checkpoint or unreadable dropped "
-                  f"({len(kept)} episodes, {total} steps kept)", flush=True)
+            print(
+                f"{path.name}: {dropped} row(s) after the checkpoint or unreadable dropped "
+                f"({len(kept)} episodes, {total} steps kept)",
+                flush=True,
+            )
             atomic.write_text(path, "".join(head + kept))
 
 
 # -- environments ----------------------------------------------------------------------------------------------------
+
 
 def env_factory(env_id: str, in_subprocess: bool):
     """``make_vec_env``'s env callable. In SubprocVecEnv workers it ignores SIGINT and SIGTERM: Ctrl-C reaches the
@@ -224,8 +275,9 @@ def env_factory(env_id: str, in_subprocess: bool):
     return make
 
 
-def make_envs(config: dict[str, Any], exp: Experiment, run_dir: Path, seed: int, eval_env: bool = False,
-              resuming: bool = False) -> VecEnv:
+def make_envs(
+    config: dict[str, Any], exp: Experiment, run_dir: Path, seed: int, eval_env: bool = False, resuming: bool = False
+) -> VecEnv:
     """The (Monitor-wrapped, env_wrapper-wrapped) vector env of the run; VecNormalize is added by the caller."""
     subproc = config["vec_env"] == "subproc" and not eval_env
     monitor_kwargs = dict(exp.monitor_kwargs)
@@ -244,6 +296,7 @@ def make_envs(config: dict[str, Any], exp: Experiment, run_dir: Path, seed: int,
 
 
 # -- the run ---------------------------------------------------------------------------------------------------------
+
 
 class SessionLog:
     """The run's ``sessions.csv``: one row per session, written when the session starts and rewritten at every
@@ -270,15 +323,22 @@ class SessionLog:
         if self.rows and self.rows[-1]["status"] == self.RUNNING:
             self.rows[-1]["status"] = self.KILLED
         now = _utc_now()
-        self.row = {"started_utc": now, "ended_utc": now, "start_step": start_step, "end_step": start_step,
-                    "wall_time_s": 0.0, "status": self.RUNNING}
+        self.row = {
+            "started_utc": now,
+            "ended_utc": now,
+            "start_step": start_step,
+            "end_step": start_step,
+            "wall_time_s": 0.0,
+            "status": self.RUNNING,
+        }
         self.rows.append(self.row)
         self._t0 = time.monotonic()
         self._write()
 
     def update(self, step: int, status: str = RUNNING) -> None:
-        self.row.update(ended_utc=_utc_now(), end_step=step, wall_time_s=round(time.monotonic() - self._t0, 1),
-                        status=status)
+        self.row.update(
+            ended_utc=_utc_now(), end_step=step, wall_time_s=round(time.monotonic() - self._t0, 1), status=status
+        )
         self._write()
 
     def _write(self) -> None:
@@ -298,7 +358,7 @@ class _TensorBoard(TensorBoardOutputFormat):
 
 
 def _utc_now() -> str:
-    return dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds")
+    return dt.datetime.now(dt.UTC).isoformat(timespec="seconds")
 
 
 def _yaml_callbacks(exp: Experiment) -> list[BaseCallback]:
@@ -328,8 +388,11 @@ def train(argv: list[str] | None = None) -> Path:
         _check_hyperparams(ALGOS[config["algo"]], preprocess(config["hyperparams"]))  # before any file is written
         run_dir = Path(args.runs_dir) / run_name(config)
         run_dir.mkdir(parents=True, exist_ok=False)
-        config["command"] = shlex.join([Path(sys.executable).name, "-m", "training.train", *sys.argv[1:]]) \
-            if argv is None else shlex.join(["python", "-m", "training.train", *argv])
+        config["command"] = (
+            shlex.join([Path(sys.executable).name, "-m", "training.train", *sys.argv[1:]])
+            if argv is None
+            else shlex.join(["python", "-m", "training.train", *argv])
+        )
         config["versions"] = _versions()
     algo_cls = ALGOS[config["algo"]]
     exp = preprocess(config["hyperparams"])
@@ -363,8 +426,10 @@ def train(argv: list[str] | None = None) -> Path:
                 if off_policy:
                     model.load_replay_buffer(paths["replay_buffer"])
             except Exception as exc:  # noqa: BLE001  (zip, pickle, EOF or shape errors of a damaged file)
-                print(f"skipping checkpoint {paths['model'].name}: it does not load ({type(exc).__name__}: "
-                      f"{exc})", flush=True)
+                print(
+                    f"skipping checkpoint {paths['model'].name}: it does not load ({type(exc).__name__}: {exc})",
+                    flush=True,
+                )
                 env.close()
                 model = None
                 continue
@@ -382,32 +447,51 @@ def train(argv: list[str] | None = None) -> Path:
         model = algo_cls(exp.policy, env, seed=seed, verbose=verbose, device=config["device"], **exp.model_kwargs)
     # On resume, TensorBoard hides what the killed session logged after the checkpoint (it is replayed).
     tb = _TensorBoard(str(run_dir / "tb"), purge_step=model.num_timesteps if resuming else None)
-    model.set_logger(Logger(str(run_dir / "tb"), [make_output_format("stdout", str(run_dir / "tb")), tb]
-                            if verbose else [tb]))
+    model.set_logger(
+        Logger(str(run_dir / "tb"), [make_output_format("stdout", str(run_dir / "tb")), tb] if verbose else [tb])
+    )
 
     n_envs = exp.n_envs
     stopper = cb.StopOnSignal()
     callbacks: list[BaseCallback] = [stopper, *_yaml_callbacks(exp)]
     session = SessionLog(run_dir, model.num_timesteps)
-    callbacks.append(cb.CheckpointCallback(ckpt_dir, max(config["save_freq"] // n_envs, 1) if config["save_freq"]
-                                           else 0, verbose=verbose, on_save=session.update))
+    callbacks.append(
+        cb.CheckpointCallback(
+            ckpt_dir,
+            max(config["save_freq"] // n_envs, 1) if config["save_freq"] else 0,
+            verbose=verbose,
+            on_save=session.update,
+        )
+    )
     eval_env = None
     if config["eval_freq"]:
         eval_env = make_envs(config, exp, run_dir, config["seed"] + EVAL_SEED_OFFSET, eval_env=True)
         if exp.normalize:
             eval_kwargs = {**exp.normalize_kwargs, "training": False, "norm_reward": False}
             eval_env = VecNormalize(eval_env, **eval_kwargs)
-        callbacks.append(cb.EvalCallback(eval_env, max(config["eval_freq"] // n_envs, 1),
-                                         config["n_eval_episodes"], config["seed"] + EVAL_SEED_OFFSET,
-                                         log_dir=run_dir / "eval", verbose=verbose))
+        callbacks.append(
+            cb.EvalCallback(
+                eval_env,
+                max(config["eval_freq"] // n_envs, 1),
+                config["n_eval_episodes"],
+                config["seed"] + EVAL_SEED_OFFSET,
+                log_dir=run_dir / "eval",
+                verbose=verbose,
+            )
+        )
 
     remaining = exp.n_timesteps - model.num_timesteps
     status = "finished"
     stopper.install()
     try:
         if remaining > 0:
-            model.learn(remaining, callback=callbacks, reset_num_timesteps=not resuming,
-                        progress_bar=config["progress_bar"], tb_log_name=config["algo"])
+            model.learn(
+                remaining,
+                callback=callbacks,
+                reset_num_timesteps=not resuming,
+                progress_bar=config["progress_bar"],
+                tb_log_name=config["algo"],
+            )
         if stopper.received is not None:
             status = f"interrupted ({signal.Signals(stopper.received).name})"
     except KeyboardInterrupt:

@@ -26,6 +26,7 @@ def main():
     rows = []
     try:
         for inertia, friction in itertools.product(INERTIAS, FRICTIONS):
+
             def patched(*args, _j=inertia, **kwargs):
                 model = build(*args, **kwargs)
                 model.actuator_armature[:] = _j
@@ -36,8 +37,10 @@ def main():
             hip, sole = res["hip_rise_m"] * 100, res["sole_lift_m"] * 100
             score = ((hip - 10.0) / 3.0) ** 2 + ((sole - 3.0) / 2.0) ** 2
             rows.append((score, inertia, friction, hip, sole))
-            print(f"J {inertia:.1e} kg m^2 ({inertia * 124.4**2:.1f} kg at the wire), friction {friction:.1f} N: "
-                  f"hip rise {hip:5.1f} cm, sole lift {sole:4.1f} cm, score {score:.2f}")
+            print(
+                f"J {inertia:.1e} kg m^2 ({inertia * 124.4**2:.1f} kg at the wire), friction {friction:.1f} N: "
+                f"hip rise {hip:5.1f} cm, sole lift {sole:4.1f} cm, score {score:.2f}"
+            )
     finally:
         single_jump.build_model = build
     best = min(rows)

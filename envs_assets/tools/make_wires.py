@@ -33,10 +33,24 @@ ASSETS = Path(__file__).resolve().parents[1]
 LEG_WIRE_PATHS = {
     "gluteal_vastus": ("exit", "hip_relay", "thigh_proximal", "thigh_distal", "shank_insertion"),
     "rectus_femoris": ("exit", "hip_relay", "thigh_proximal", "thigh_distal", "shank_insertion"),
-    "gastrocnemius": ("exit", "hip_relay", "thigh_proximal", "thigh_distal", "shank_proximal", "shank_distal",
-                      "heel_insertion"),
-    "iliopsoas_tibialis": ("exit", "hip_relay", "thigh_proximal", "thigh_distal", "shank_proximal",
-                           "shank_distal", "foot_insertion"),
+    "gastrocnemius": (
+        "exit",
+        "hip_relay",
+        "thigh_proximal",
+        "thigh_distal",
+        "shank_proximal",
+        "shank_distal",
+        "heel_insertion",
+    ),
+    "iliopsoas_tibialis": (
+        "exit",
+        "hip_relay",
+        "thigh_proximal",
+        "thigh_distal",
+        "shank_proximal",
+        "shank_distal",
+        "foot_insertion",
+    ),
 }
 
 
@@ -56,7 +70,8 @@ def _bare_model() -> mujoco.MjModel:
     """The planar model without its modules and wires (the sites only), posed nowhere yet."""
     top = (ASSETS / "kangaroo_planar.xml").read_text()
     top = top.replace('      <include file="parts/modules.xml"/>\n', "").replace(
-        '  <include file="parts/wires.xml"/>\n', "")
+        '  <include file="parts/wires.xml"/>\n', ""
+    )
     top = re.sub(r"\s*<keyframe>.*?</keyframe>", "", top, flags=re.S)
     tmp = ASSETS / "_make_wires_bare.xml"
     tmp.write_text(top)
@@ -97,10 +112,17 @@ def design() -> list[dict]:
         centre = leave + radius * n
         anchor = -radius * n  # on the drum (its own frame = the torso's, turned with the hinge)
         k = wire_module.LINE_EA / free_length
-        out.append({
-            "name": name, "sites": sites, "centre": centre, "anchor": anchor, "free_length": free_length,
-            "stiffness": k, "damping": 2.0 * wire_module.LINE_DAMPING_RATIO * math.sqrt(k * rotor_mass),
-        })
+        out.append(
+            {
+                "name": name,
+                "sites": sites,
+                "centre": centre,
+                "anchor": anchor,
+                "free_length": free_length,
+                "stiffness": k,
+                "damping": 2.0 * wire_module.LINE_DAMPING_RATIO * math.sqrt(k * rotor_mass),
+            }
+        )
     return out
 
 
@@ -113,10 +135,10 @@ def modules_xml(wires: list[dict]) -> str:
     r = wire_module.SPOOL_RADIUS
     for w in wires:
         n = w["name"]
-        bodies.append(f"""  <body name="{n}_spool" pos="{_f(w['centre'])}">
+        bodies.append(f"""  <body name="{n}_spool" pos="{_f(w["centre"])}">
     <joint name="{n}_spool" class="wire_spool"/>
     <geom name="{n}_spool" class="wire_spool" size="{r:.15g} 0.006"/>
-    <site name="{n}_anchor" class="wire_spool" pos="{_f(w['anchor'])}"/>
+    <site name="{n}_anchor" class="wire_spool" pos="{_f(w["anchor"])}"/>
   </body>""")
     body_text = "\n".join(bodies)
     return f"""<!--
@@ -138,9 +160,9 @@ def wires_xml(wires: list[dict]) -> str:
         n = w["name"]
         path = [f'      <site site="{n}_anchor"/>', f'      <geom geom="{n}_spool" turns="{SPOOL_TURNS}"/>']
         sites = "\n".join(path + [f'      <site site="{s}"/>' for s in w["sites"]])
-        tendons.append(f"""    <!-- free length {w['free_length']:.4f} m at home: k = EA / length, c = 2 zeta sqrt(k m_rotor) -->
-    <spatial name="{n}" class="wire" springlength="0 {w['rest_length']:.7f}" stiffness="{w['stiffness']:.6g}"
-             damping="{w['damping']:.6g}">
+        tendons.append(f"""    <!-- free length {w["free_length"]:.4f} m at home: k = EA / length, c = 2 zeta sqrt(k m_rotor) -->
+    <spatial name="{n}" class="wire" springlength="0 {w["rest_length"]:.7f}" stiffness="{w["stiffness"]:.6g}"
+             damping="{w["damping"]:.6g}">
 {sites}
     </spatial>""")
         actuators.append(f'    <dcmotor name="{n}_module" class="wire_module" joint="{n}_spool"/>')
@@ -189,7 +211,9 @@ if __name__ == "__main__":
     (ASSETS / "parts" / "modules.xml").write_text(modules_xml(wires))
     (ASSETS / "parts" / "wires.xml").write_text(wires_xml(wires))
     for w in wires:
-        print(f"{w['name']:28s} free length {w['free_length']:.3f} m  k {w['stiffness']:9.0f} N/m  "
-              f"c {w['damping']:6.1f} N s/m")
+        print(
+            f"{w['name']:28s} free length {w['free_length']:.3f} m  k {w['stiffness']:9.0f} N/m  "
+            f"c {w['damping']:6.1f} N s/m"
+        )
     print(f"wrote {ASSETS / 'parts' / 'modules.xml'} and {ASSETS / 'parts' / 'wires.xml'}")
     sys.exit(0)

@@ -25,24 +25,28 @@ from pathlib import Path
 import mujoco
 import numpy as np
 from scipy.optimize import least_squares
+from sweep_arms import leg_arms  # the arms from MuJoCo (this folder; scipy-free)
 
 from kangaroo_gym.assets import model_path
 from kangaroo_gym.robot import LEG_JOINTS, LEG_WIRES, STANDING_POSTURE, WORKING_RANGE
-from sweep_arms import leg_arms  # the arms from MuJoCo (this folder; scipy-free)
 
 # m, + = extension; PROPOSED (envs_assets/README.md, step 4). Rows: wires (LEG_WIRES order), columns hip, knee, ankle.
-TARGET_ARMS = np.array(
-    [[0.075, 0.075, 0.0], [-0.020, 0.060, 0.0], [0.050, 0.025, 0.035], [-0.065, -0.070, -0.040]]
-)
+TARGET_ARMS = np.array([[0.075, 0.075, 0.0], [-0.020, 0.060, 0.0], [0.050, 0.025, 0.035], [-0.065, -0.070, -0.040]])
 JOINT_SIGN = {"hip": 1.0, "knee": -1.0, "ankle": 1.0}  # joint axis = sign * (+y)
 JOINT_ORIGIN_IN_PARENT = {"hip": (0.0, 0.0), "knee": (0.0, -0.18), "ankle": (0.0, -0.30)}  # (x, z), m
 # Where relay points may sit, relative to the joint (x, z) in the proximal / distal body frame (zero pose): on
 # pulley brackets within ~12 cm of the bone, on the correct body. A proximal bracket may reach a few cm past the
 # joint (as the patella does at the knee): without it no point relay keeps a knee extensor's arm over 1.8 rad.
-PROXIMAL_BOX = {"hip": ((-0.12, 0.12), (-0.03, 0.09)), "knee": ((-0.11, 0.11), (-0.06, 0.15)),
-                "ankle": ((-0.08, 0.08), (-0.03, 0.28))}
-DISTAL_BOX = {"hip": ((-0.10, 0.10), (-0.17, -0.02)), "knee": ((-0.10, 0.10), (-0.28, -0.02)),
-              "ankle": ((-0.06, 0.19), (-0.01, 0.04))}
+PROXIMAL_BOX = {
+    "hip": ((-0.12, 0.12), (-0.03, 0.09)),
+    "knee": ((-0.11, 0.11), (-0.06, 0.15)),
+    "ankle": ((-0.08, 0.08), (-0.03, 0.28)),
+}
+DISTAL_BOX = {
+    "hip": ((-0.10, 0.10), (-0.17, -0.02)),
+    "knee": ((-0.10, 0.10), (-0.28, -0.02)),
+    "ankle": ((-0.06, 0.19), (-0.01, 0.04)),
+}
 # Site names: (proximal, distal) for every crossing (wire, joint).
 CROSSING_SITES = {
     ("gluteal_vastus", "hip"): ("hip_relay", "thigh_proximal"),
@@ -103,8 +107,14 @@ def design_crossing(wire: str, joint: str, rng: np.random.Generator) -> tuple[np
         arms = crossing_arm(p, c, q, sign)
         at_q0 = crossing_arm(p, c, np.array([q0]), sign)[0]
         wrong_sign = np.minimum(0.0, np.sign(target) * arms)  # never change sign over the range
-        return np.concatenate([(arms - target) / 0.01, [3.0 * (at_q0 - target) / 0.01], 30.0 * wrong_sign / 0.01,
-                               30.0 * too_close(p, c, q, sign) / 0.01])
+        return np.concatenate(
+            [
+                (arms - target) / 0.01,
+                [3.0 * (at_q0 - target) / 0.01],
+                30.0 * wrong_sign / 0.01,
+                30.0 * too_close(p, c, q, sign) / 0.01,
+            ]
+        )
 
     best = None
     for _ in range(40):
@@ -141,15 +151,27 @@ def refine_jointly(designs: dict, n_grid: int = 7) -> dict:
     grids = {j: np.linspace(*WORKING_RANGE[j], n_grid) for j in LEG_JOINTS}
     free = [(k, part) for k in keys for part in ("p", "c") if not (part == "c" and k in FIXED_DISTAL)]
     x0 = np.concatenate([designs[k][0 if part == "p" else 1] for k, part in free])
-    lower = np.concatenate([[PROXIMAL_BOX[k[1]][0][0], PROXIMAL_BOX[k[1]][1][0]] if part == "p" else
-                            [DISTAL_BOX[k[1]][0][0], DISTAL_BOX[k[1]][1][0]] for k, part in free])
-    upper = np.concatenate([[PROXIMAL_BOX[k[1]][0][1], PROXIMAL_BOX[k[1]][1][1]] if part == "p" else
-                            [DISTAL_BOX[k[1]][0][1], DISTAL_BOX[k[1]][1][1]] for k, part in free])
+    lower = np.concatenate(
+        [
+            [PROXIMAL_BOX[k[1]][0][0], PROXIMAL_BOX[k[1]][1][0]]
+            if part == "p"
+            else [DISTAL_BOX[k[1]][0][0], DISTAL_BOX[k[1]][1][0]]
+            for k, part in free
+        ]
+    )
+    upper = np.concatenate(
+        [
+            [PROXIMAL_BOX[k[1]][0][1], PROXIMAL_BOX[k[1]][1][1]]
+            if part == "p"
+            else [DISTAL_BOX[k[1]][0][1], DISTAL_BOX[k[1]][1][1]]
+            for k, part in free
+        ]
+    )
 
     def unpack(x):
         out = {k: [None, FIXED_DISTAL.get(k)] for k in keys}
         for n, (k, part) in enumerate(free):
-            out[k][0 if part == "p" else 1] = x[2 * n: 2 * n + 2]
+            out[k][0 if part == "p" else 1] = x[2 * n : 2 * n + 2]
         return out
 
     def residual(x):
@@ -197,16 +219,19 @@ def main():
     print("standing arms (m), rows", LEG_WIRES, ":\n", np.round(leg_arms(model, data, STANDING_POSTURE), 4))
     grid = list(itertools.product(*(np.linspace(lo, hi, 7) for lo, hi in WORKING_RANGE.values())))
     margins = [spanning_margin(leg_arms(model, data, q)) for q in grid]
-    print(f"working range {WORKING_RANGE}: worst null-vector margin {min(m for m, _ in margins):.3f}, "
-          f"worst smallest singular value {min(s for _, s in margins):.4f} m")
+    print(
+        f"working range {WORKING_RANGE}: worst null-vector margin {min(m for m, _ in margins):.3f}, "
+        f"worst smallest singular value {min(s for _, s in margins):.4f} m"
+    )
     for name, (x, z) in sites.items():
         print(f'{name:40s} pos="{x:.3f} 0 {z:.3f}"')
     if "--write" in sys.argv:
         leg = Path(__file__).resolve().parents[1] / "parts" / "leg.xml"
         text = leg.read_text()
         for name, (x, z) in sites.items():
-            text, n = re.subn(rf'(<site name="{name}" class="relay" pos=")[^"]*(")', rf"\g<1>{x:.3f} 0 {z:.3f}\g<2>",
-                              text)
+            text, n = re.subn(
+                rf'(<site name="{name}" class="relay" pos=")[^"]*(")', rf"\g<1>{x:.3f} 0 {z:.3f}\g<2>", text
+            )
             if n != 1:
                 raise SystemExit(f"site {name} not found exactly once in {leg}")
         leg.write_text(text)

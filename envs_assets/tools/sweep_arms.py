@@ -63,8 +63,10 @@ def main() -> None:
             continue  # the wire does not cross this joint
         flips = [f"{0.5 * (angles[i] + angles[i + 1]):+.2f}" for i in np.where(np.diff(np.sign(arms)) != 0)[0]]
         lo, hi = robot.WORKING_RANGE[joint]
-        print(f"{wire:19s} {joint:6s} {1000 * arms.min():+6.1f} .. {1000 * arms.max():+6.1f}   "
-              f"{', '.join(flips) or 'none':19s}  [{lo:+.1f}, {hi:+.1f}]")
+        print(
+            f"{wire:19s} {joint:6s} {1000 * arms.min():+6.1f} .. {1000 * arms.max():+6.1f}   "
+            f"{', '.join(flips) or 'none':19s}  [{lo:+.1f}, {hi:+.1f}]"
+        )
 
 
 if __name__ == "__main__":

@@ -33,19 +33,22 @@ from .model import LegGeometry, robot_leg_geometry
 
 #: Moment arms a = -dL/dq (m, + = extension), rows robot.LEG_WIRES, columns hip, knee, ankle: PROPOSED, the
 #: routing's targets at the standing posture (envs_assets/README.md, step 4; the paper gives no routing).
-PAPER_SIMPLIFIED_ARMS = np.array([
-    [0.075, 0.075, 0.0],     # W1 gluteal_vastus: hip + knee extensor
-    [-0.020, 0.060, 0.0],    # W2 rectus_femoris: hip flexor + knee extensor
-    [0.050, 0.025, 0.035],   # W3 gastrocnemius: three-joint extensor over the knee to the heel
-    [-0.065, -0.070, -0.040],  # W4 iliopsoas_tibialis: three-joint flexor
-])
+PAPER_SIMPLIFIED_ARMS = np.array(
+    [
+        [0.075, 0.075, 0.0],  # W1 gluteal_vastus: hip + knee extensor
+        [-0.020, 0.060, 0.0],  # W2 rectus_femoris: hip flexor + knee extensor
+        [0.050, 0.025, 0.035],  # W3 gastrocnemius: three-joint extensor over the knee to the heel
+        [-0.065, -0.070, -0.040],  # W4 iliopsoas_tibialis: three-joint flexor
+    ]
+)
 
 
 class ConstantArmArrangement:
     """Wires with constant moment arms: L(q) = L0 - arms @ q, G = -arms."""
 
-    def __init__(self, name: str, arms: np.ndarray, wire_names=robot.LEG_WIRES, arm_scale: float = 1.0,
-                 description: str = ""):
+    def __init__(
+        self, name: str, arms: np.ndarray, wire_names=robot.LEG_WIRES, arm_scale: float = 1.0, description: str = ""
+    ):
         arms = np.asarray(arms, dtype=float)
         if arms.shape != (len(wire_names), 3):
             raise ValueError(f"arms must be ({len(wire_names)}, 3), got {arms.shape}")
@@ -72,8 +75,10 @@ class TorsoRoutedArrangement:
         _check_scale(arm_scale)
         self.name = "torso_routed"
         self.wire_names = tuple(robot.LEG_WIRES)
-        self.description = ("our model's torso-routed polyarticular wiring (envs_assets/parts/leg.xml), "
-                            "G(q) from the compiled planar model")
+        self.description = (
+            "our model's torso-routed polyarticular wiring (envs_assets/parts/leg.xml), "
+            "G(q) from the compiled planar model"
+        )
         self.arm_scale = float(arm_scale)
         self.model = mujoco.MjModel.from_xml_path(model_path("planar"))
         self.data = mujoco.MjData(self.model)
@@ -135,6 +140,9 @@ def _stretch_leg(m: mujoco.MjModel, index: robot.RobotIndex, old: LegGeometry, n
 def build_arrangements(geometry: LegGeometry | None = None, arm_scale: float = 1.0) -> list:
     """The two arrangements of the analysis, paper's simplified one first."""
     paper = ConstantArmArrangement(
-        "paper_simplified", PAPER_SIMPLIFIED_ARMS, arm_scale=arm_scale,
-        description="the paper's simplified four-muscle leg, constant PROPOSED moment arms (PAPER_SIMPLIFIED_ARMS)")
+        "paper_simplified",
+        PAPER_SIMPLIFIED_ARMS,
+        arm_scale=arm_scale,
+        description="the paper's simplified four-muscle leg, constant PROPOSED moment arms (PAPER_SIMPLIFIED_ARMS)",
+    )
     return [paper, TorsoRoutedArrangement(geometry, arm_scale)]

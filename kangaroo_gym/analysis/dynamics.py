@@ -113,8 +113,7 @@ def cubic_interpolation(t: np.ndarray, samples: np.ndarray, query: np.ndarray) -
     return np.einsum("qa,qa...->q...", w, picked)
 
 
-def forward_check(model: AnalysisModel, kin: StanceKinematics, dyn: StanceDynamics,
-                  substeps: int = 20) -> ForwardCheck:
+def forward_check(model: AnalysisModel, kin: StanceKinematics, dyn: StanceDynamics, substeps: int = 20) -> ForwardCheck:
     """Integrate the analysis model (RK4) over the stance from the planned initial state.
 
     The joint torques go in at the hip, knee and ankle (``qfrc_applied``), the tail moment as a world torque on the

@@ -18,11 +18,27 @@ from .. import robot, wire_module
 from ..assets import model_path
 from .arrangements import build_arrangements
 from .dynamics import ForwardCheck, StanceDynamics, forward_check, inverse_dynamics
-from .kinematics import (DEFAULT_DIVISIONS, DEFAULT_FOOT_ANGLE, DEFAULT_ORDER, DEFAULT_PITCH, REFERENCE_POSTURE,
-                         Convergence, StanceKinematics, differentiate_converged)
-from .model import (PAPER_BODY_MASS, PAPER_FOOT_MASS, PAPER_SHANK_MASS, PAPER_THIGH_MASS, AnalysisModel, LegMasses,
-                    robot_leg_geometry)
-from .muscles import MuscleTrajectories, muscle_trajectories, summarize as summarize_muscles
+from .kinematics import (
+    DEFAULT_DIVISIONS,
+    DEFAULT_FOOT_ANGLE,
+    DEFAULT_ORDER,
+    DEFAULT_PITCH,
+    REFERENCE_POSTURE,
+    Convergence,
+    StanceKinematics,
+    differentiate_converged,
+)
+from .model import (
+    PAPER_BODY_MASS,
+    PAPER_FOOT_MASS,
+    PAPER_SHANK_MASS,
+    PAPER_THIGH_MASS,
+    AnalysisModel,
+    LegMasses,
+    robot_leg_geometry,
+)
+from .muscles import MuscleTrajectories, muscle_trajectories
+from .muscles import summarize as summarize_muscles
 from .trajectory import DEFAULT_TOUCHDOWN_HEIGHT, PAPER_FLIGHT_SHIFT, PAPER_SPEED, PAPER_STANCE_SHIFT, Gait
 
 #: The paper's finding for its simplified leg ([P] §III-B, last paragraph).
@@ -31,7 +47,7 @@ PAPER_FINDING = {
     "peak_tension_range_N": [600.0, 800.0],
     "peak_speed_m_s": 1.0,
     "text": "three of four muscles peak at about 600-800 N, sharing the load almost equally, all at about 1 m/s "
-            "maximum speed; the fourth carries almost nothing",
+    "maximum speed; the fourth carries almost nothing",
 }
 #: A muscle "carries almost nothing" below this fraction of the largest peak tension (PROPOSED, for the comparison).
 NEAR_ZERO_FRACTION = 0.1
@@ -90,15 +106,24 @@ def run_analysis(config: DesignConfig = DesignConfig(), check_forward: bool = Tr
     if not (np.isfinite(config.f_max) and config.f_max > 0):
         raise ValueError(f"f_max must be a positive number of newtons, got {config.f_max}")
     model = AnalysisModel(geometry, masses)
-    kin, conv = differentiate_converged(model, gait, config.divisions, np.deg2rad(config.pitch_deg),
-                                        config.reference_posture, config.order,
-                                        None if config.foot_angle_deg is None else np.deg2rad(config.foot_angle_deg))
+    kin, conv = differentiate_converged(
+        model,
+        gait,
+        config.divisions,
+        np.deg2rad(config.pitch_deg),
+        config.reference_posture,
+        config.order,
+        None if config.foot_angle_deg is None else np.deg2rad(config.foot_angle_deg),
+    )
     dyn = inverse_dynamics(model, kin)
     fwd = forward_check(model, kin, dyn) if check_forward else None
-    results = [muscle_trajectories(arr, kin, dyn, config.f_max, config.order)
-               for arr in build_arrangements(geometry, config.arm_scale)]
-    return Analysis(config, gait, model, kin, conv, dyn, fwd, results, _joint_range_violations(kin),
-                    _min_heel_clearance(model, kin))
+    results = [
+        muscle_trajectories(arr, kin, dyn, config.f_max, config.order)
+        for arr in build_arrangements(geometry, config.arm_scale)
+    ]
+    return Analysis(
+        config, gait, model, kin, conv, dyn, fwd, results, _joint_range_violations(kin), _min_heel_clearance(model, kin)
+    )
 
 
 def _min_heel_clearance(model: AnalysisModel, kin: StanceKinematics) -> float:
@@ -132,8 +157,9 @@ def compare_with_paper(arrangement: dict) -> dict:
     the instants where the torques can be produced by pulling at all.
     """
     muscles = arrangement["muscles"]
-    peaks = np.array([np.nan if mu["required_peak_tension_N"] is None else mu["required_peak_tension_N"]
-                      for mu in muscles])
+    peaks = np.array(
+        [np.nan if mu["required_peak_tension_N"] is None else mu["required_peak_tension_N"] for mu in muscles]
+    )
     speeds = np.array([mu["peak_speed_m_s"] for mu in muscles])
     names = [mu["name"] for mu in muscles]
     if not np.isfinite(peaks).any():
@@ -161,10 +187,13 @@ def summarize(analysis: Analysis) -> dict:
         peak_ground_force_ID_N=float(dyn.ground_force[:, 1].max()),
         peak_tail_pitch_moment_Nm=float(np.abs(dyn.tail_pitch_moment).max()),
         peak_joint_torque_Nm={n: float(np.abs(dyn.torque[:, j]).max()) for j, n in enumerate(robot.LEG_JOINTS)},
-        joint_angle_range_rad={n: [float(a.kinematics.leg[:, j].min()), float(a.kinematics.leg[:, j].max())]
-                               for j, n in enumerate(robot.LEG_JOINTS)},
-        peak_joint_speed_rad_s={n: float(np.abs(a.kinematics.leg_vel[:, j]).max())
-                                for j, n in enumerate(robot.LEG_JOINTS)},
+        joint_angle_range_rad={
+            n: [float(a.kinematics.leg[:, j].min()), float(a.kinematics.leg[:, j].max())]
+            for j, n in enumerate(robot.LEG_JOINTS)
+        },
+        peak_joint_speed_rad_s={
+            n: float(np.abs(a.kinematics.leg_vel[:, j]).max()) for j, n in enumerate(robot.LEG_JOINTS)
+        },
     )
     checks = {
         "divisions": a.convergence.divisions,
@@ -177,9 +206,11 @@ def summarize(analysis: Analysis) -> dict:
         "min_heel_clearance_m": a.min_heel_clearance,
     }
     if a.forward is not None:
-        checks.update(forward_max_joint_error_rad=a.forward.max_joint_error,
-                      forward_max_cog_error_m=a.forward.max_cog_error,
-                      forward_max_pitch_error_rad=a.forward.max_pitch_error)
+        checks.update(
+            forward_max_joint_error_rad=a.forward.max_joint_error,
+            forward_max_cog_error_m=a.forward.max_cog_error,
+            forward_max_pitch_error_rad=a.forward.max_pitch_error,
+        )
     arrangements = {}
     for res in a.arrangements:
         s = summarize_muscles(res)
@@ -189,8 +220,7 @@ def summarize(analysis: Analysis) -> dict:
     config["reference_posture"] = list(config["reference_posture"])
     geometry = a.model.geometry
     config.update(thigh=geometry.thigh_length, shank=geometry.shank_length, foot=geometry.foot_length)
-    return {"config": config, "gait": gait, "checks": checks, "arrangements": arrangements,
-            "paper": PAPER_FINDING}
+    return {"config": config, "gait": gait, "checks": checks, "arrangements": arrangements, "paper": PAPER_FINDING}
 
 
 def sweep(base: DesignConfig, parameter: str, values) -> list[dict]:

@@ -51,9 +51,16 @@ def _task(model: AnalysisModel, q: np.ndarray, pitch: float) -> tuple[np.ndarray
     return model.cog(), model.task_jacobian()[:2] @ _CHAIN_FROM_LEG
 
 
-def solve_posture(model: AnalysisModel, cog: np.ndarray, pitch: float, guess: np.ndarray,
-                  reference: np.ndarray, foot_angle: float | None = None, tol: float = 1e-12,
-                  max_iter: int = 100) -> np.ndarray:
+def solve_posture(
+    model: AnalysisModel,
+    cog: np.ndarray,
+    pitch: float,
+    guess: np.ndarray,
+    reference: np.ndarray,
+    foot_angle: float | None = None,
+    tol: float = 1e-12,
+    max_iter: int = 100,
+) -> np.ndarray:
     """Leg angles (hip, knee, ankle) that put the COG at ``cog`` (x, z from the toe, m) with torso ``pitch``.
 
     With ``foot_angle`` None: among the one-parameter family of solutions, the one nearest ``reference``:
@@ -102,7 +109,8 @@ def solve_posture(model: AnalysisModel, cog: np.ndarray, pitch: float, guess: np
         f"the leg cannot put the COG at x={cog[0]:+.3f} m, z={cog[1]:.3f} m from the toe with the torso pitched "
         f"{np.rad2deg(pitch):.1f} deg (leg reach {reach:.3f} m, hip-to-toe at the last try "
         f"{np.linalg.norm(model.points()['hip'] - model.points()['toe']):.3f} m): lower the touchdown height, "
-        f"shorten the stance shift or lengthen the leg")
+        f"shorten the stance shift or lengthen the leg"
+    )
 
 
 @dataclass(frozen=True)
@@ -134,15 +142,25 @@ class StanceKinematics:
 
 # Finite-difference stencils (coefficients times samples, divided by step or step^2), second and fourth order.
 _STENCILS = {
-    2: {"v_mid": ([-0.5, 0.0, 0.5], 1), "a_mid": ([1.0, -2.0, 1.0], 1),
-        "v_end": [([-1.5, 2.0, -0.5], 0)], "a_end": [([2.0, -5.0, 4.0, -1.0], 0)]},
-    4: {"v_mid": (np.array([1.0, -8.0, 0.0, 8.0, -1.0]) / 12.0, 2),
+    2: {
+        "v_mid": ([-0.5, 0.0, 0.5], 1),
+        "a_mid": ([1.0, -2.0, 1.0], 1),
+        "v_end": [([-1.5, 2.0, -0.5], 0)],
+        "a_end": [([2.0, -5.0, 4.0, -1.0], 0)],
+    },
+    4: {
+        "v_mid": (np.array([1.0, -8.0, 0.0, 8.0, -1.0]) / 12.0, 2),
         "a_mid": (np.array([-1.0, 16.0, -30.0, 16.0, -1.0]) / 12.0, 2),
         # one-sided at the first sample and shifted at the second (mirrored at the other end)
-        "v_end": [(np.array([-25.0, 48.0, -36.0, 16.0, -3.0]) / 12.0, 0),
-                  (np.array([-3.0, -10.0, 18.0, -6.0, 1.0]) / 12.0, 1)],
-        "a_end": [(np.array([45.0, -154.0, 214.0, -156.0, 61.0, -10.0]) / 12.0, 0),
-                  (np.array([10.0, -15.0, -4.0, 14.0, -6.0, 1.0]) / 12.0, 1)]},
+        "v_end": [
+            (np.array([-25.0, 48.0, -36.0, 16.0, -3.0]) / 12.0, 0),
+            (np.array([-3.0, -10.0, 18.0, -6.0, 1.0]) / 12.0, 1),
+        ],
+        "a_end": [
+            (np.array([45.0, -154.0, 214.0, -156.0, 61.0, -10.0]) / 12.0, 0),
+            (np.array([10.0, -15.0, -4.0, 14.0, -6.0, 1.0]) / 12.0, 1),
+        ],
+    },
 }
 DEFAULT_ORDER = 4  # PROPOSED: see ``differentiate``
 
@@ -167,20 +185,25 @@ def differentiate(samples: np.ndarray, step: float, order: int = DEFAULT_ORDER) 
     acc = np.empty_like(q)
     for out, (coef, half), scale in ((vel, st["v_mid"], step), (acc, st["a_mid"], step**2)):
         n = len(q) - 2 * half
-        out[half:len(q) - half] = sum(c * q[k:k + n] for k, c in enumerate(coef) if c != 0.0) / scale
+        out[half : len(q) - half] = sum(c * q[k : k + n] for k, c in enumerate(coef) if c != 0.0) / scale
     for out, key, scale, sign in ((vel, "v_end", step, -1.0), (acc, "a_end", step**2, 1.0)):
         for coef, at in st[key]:
             coef = np.asarray(coef)
-            out[at] = np.tensordot(coef, q[:len(coef)], 1) / scale
+            out[at] = np.tensordot(coef, q[: len(coef)], 1) / scale
             # mirrored end: reversed samples; a first derivative changes sign under time reversal
-            out[len(q) - 1 - at] = sign * np.tensordot(coef, q[::-1][:len(coef)], 1) / scale
+            out[len(q) - 1 - at] = sign * np.tensordot(coef, q[::-1][: len(coef)], 1) / scale
     return vel, acc
 
 
-def stance_kinematics(model: AnalysisModel, gait: Gait, divisions: int = DEFAULT_DIVISIONS,
-                      pitch: float = DEFAULT_PITCH, reference=REFERENCE_POSTURE,
-                      order: int = DEFAULT_ORDER,
-                      foot_angle: float | None = DEFAULT_FOOT_ANGLE) -> StanceKinematics:
+def stance_kinematics(
+    model: AnalysisModel,
+    gait: Gait,
+    divisions: int = DEFAULT_DIVISIONS,
+    pitch: float = DEFAULT_PITCH,
+    reference=REFERENCE_POSTURE,
+    order: int = DEFAULT_ORDER,
+    foot_angle: float | None = DEFAULT_FOOT_ANGLE,
+) -> StanceKinematics:
     """Solve the IK at the N + 1 instants of the stance phase and differentiate numerically.
 
     ``foot_angle`` (rad, heel up) fixes the mid-stance posture, which is then the reference of every other
@@ -210,9 +233,20 @@ def stance_kinematics(model: AnalysisModel, gait: Gait, divisions: int = DEFAULT
     chain = np.array([model.to_chain(model.toe_angle(pitch, q), q) for q in leg])
     leg_vel, leg_acc = differentiate(leg, h, order)
     chain_vel, chain_acc = differentiate(chain, h, order)
-    return StanceKinematics(time=time, step=h, pitch=float(pitch), leg=leg, leg_vel=leg_vel, leg_acc=leg_acc,
-                            chain=chain, chain_vel=chain_vel, chain_acc=chain_acc, cog_pos=pos, cog_vel=vel,
-                            cog_acc=acc)
+    return StanceKinematics(
+        time=time,
+        step=h,
+        pitch=float(pitch),
+        leg=leg,
+        leg_vel=leg_vel,
+        leg_acc=leg_acc,
+        chain=chain,
+        chain_vel=chain_vel,
+        chain_acc=chain_acc,
+        cog_pos=pos,
+        cog_vel=vel,
+        cog_acc=acc,
+    )
 
 
 @dataclass(frozen=True)
@@ -238,10 +272,16 @@ def differentiation_change(coarse: StanceKinematics, fine: StanceKinematics) -> 
     return float(dv), float(da)
 
 
-def differentiate_converged(model: AnalysisModel, gait: Gait, divisions: int = DEFAULT_DIVISIONS,
-                            pitch: float = DEFAULT_PITCH, reference=REFERENCE_POSTURE,
-                            order: int = DEFAULT_ORDER, foot_angle: float | None = DEFAULT_FOOT_ANGLE,
-                            tolerance: float = 1e-3) -> tuple[StanceKinematics, Convergence]:
+def differentiate_converged(
+    model: AnalysisModel,
+    gait: Gait,
+    divisions: int = DEFAULT_DIVISIONS,
+    pitch: float = DEFAULT_PITCH,
+    reference=REFERENCE_POSTURE,
+    order: int = DEFAULT_ORDER,
+    foot_angle: float | None = DEFAULT_FOOT_ANGLE,
+    tolerance: float = 1e-3,
+) -> tuple[StanceKinematics, Convergence]:
     """``stance_kinematics`` with N divisions, and its convergence check against 2N."""
     coarse = stance_kinematics(model, gait, divisions, pitch, reference, order, foot_angle)
     fine = stance_kinematics(model, gait, 2 * divisions, pitch, reference, order, foot_angle)

@@ -72,8 +72,9 @@ class LegGeometry:
         """Largest hip-to-toe distance (m): the leg straight."""
         return self.thigh_length + self.shank_length + float(np.hypot(*self.foot))
 
-    def with_lengths(self, thigh: float | None = None, shank: float | None = None,
-                     foot: float | None = None) -> "LegGeometry":
+    def with_lengths(
+        self, thigh: float | None = None, shank: float | None = None, foot: float | None = None
+    ) -> LegGeometry:
         """The same leg with some segments set to new lengths (m), each kept along its own direction."""
         out = self
         for name, value in (("thigh", thigh), ("shank", shank)):
@@ -142,8 +143,10 @@ def _rod(mass: float, a: np.ndarray, b: np.ndarray) -> str:
     ixx = i_perp * (1 - ux**2) + i_axial * ux**2
     izz = i_perp * (1 - uz**2) + i_axial * uz**2
     ixz = (i_axial - i_perp) * ux * uz
-    return (f'<inertial pos="{com[0]:.9g} 0 {com[1]:.9g}" mass="{mass:.9g}" '
-            f'fullinertia="{ixx:.9g} {i_perp:.9g} {izz:.9g} 0 {ixz:.9g} 0"/>')
+    return (
+        f'<inertial pos="{com[0]:.9g} 0 {com[1]:.9g}" mass="{mass:.9g}" '
+        f'fullinertia="{ixx:.9g} {i_perp:.9g} {izz:.9g} 0 {ixz:.9g} 0"/>'
+    )
 
 
 def analysis_xml(geometry: LegGeometry, masses: LegMasses = LegMasses(), timestep: float = 1e-4) -> str:
@@ -205,8 +208,7 @@ class AnalysisModel:
         masses: link masses; the paper's by default.
     """
 
-    def __init__(self, geometry: LegGeometry | None = None, masses: LegMasses = LegMasses(),
-                 timestep: float = 1e-4):
+    def __init__(self, geometry: LegGeometry | None = None, masses: LegMasses = LegMasses(), timestep: float = 1e-4):
         self.geometry = geometry if geometry is not None else robot_leg_geometry()
         self.masses = masses
         self.model = mujoco.MjModel.from_xml_string(analysis_xml(self.geometry, masses, timestep))
@@ -271,5 +273,6 @@ class AnalysisModel:
     def points(self) -> dict[str, np.ndarray]:
         """World (x, z) of toe, heel, ankle, knee, hip and torso centre (m), after ``set_state``: the stick figure."""
         d = self.data
-        return {name: d.site(name).xpos[[0, 2]].copy()
-                for name in ("toe", "heel", "ankle", "knee", "hip", "torso_centre")}
+        return {
+            name: d.site(name).xpos[[0, 2]].copy() for name in ("toe", "heel", "ankle", "knee", "hip", "torso_centre")
+        }

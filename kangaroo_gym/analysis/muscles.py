@@ -76,8 +76,13 @@ class MuscleTrajectories:
         return bool(self.qp_feasible.all() and self.within_speed_limit.all())
 
 
-def muscle_trajectories(arrangement, kin: StanceKinematics, dyn: StanceDynamics,
-                        f_max: float = wire_module.MAX_TENSION, order: int = DEFAULT_ORDER) -> MuscleTrajectories:
+def muscle_trajectories(
+    arrangement,
+    kin: StanceKinematics,
+    dyn: StanceDynamics,
+    f_max: float = wire_module.MAX_TENSION,
+    order: int = DEFAULT_ORDER,
+) -> MuscleTrajectories:
     """Tensions, lengths and speeds of one arrangement along the stance."""
     if not (np.isfinite(f_max) and f_max > 0.0):
         raise ValueError(f"f_max must be a positive number of newtons, got {f_max}")
@@ -103,9 +108,22 @@ def muscle_trajectories(arrangement, kin: StanceKinematics, dyn: StanceDynamics,
     length = arrangement.lengths(kin.leg)
     velocity, _ = differentiate(length, kin.step, order)
     limit = wire_module.tension_limit(-velocity)
-    return MuscleTrajectories(arrangement.name, arrangement.description, tuple(arrangement.wire_names), kin.time,
-                              float(f_max), tension, feasible, residual, jac, length, velocity, limit, required,
-                              reachable)
+    return MuscleTrajectories(
+        arrangement.name,
+        arrangement.description,
+        tuple(arrangement.wire_names),
+        kin.time,
+        float(f_max),
+        tension,
+        feasible,
+        residual,
+        jac,
+        length,
+        velocity,
+        limit,
+        required,
+        reachable,
+    )
 
 
 def spanning_margin(G: np.ndarray) -> float:
@@ -153,20 +171,22 @@ def summarize(result: MuscleTrajectories) -> dict:
         f = result.tension[:, j]
         v = result.velocity[:, j]
         k = int(np.argmax(f))
-        muscles.append({
-            "name": name,
-            "peak_tension_N": float(f.max()),
-            "peak_tension_time_s": float(result.time[k]),
-            "required_peak_tension_N": _nanmax(required[:, j]),
-            "peak_speed_m_s": float(np.abs(v).max()),
-            "peak_shortening_speed_m_s": float(max(0.0, (-v).max())),
-            "peak_power_W": float(max(0.0, power[:, j].max())),
-            "peak_braking_power_W": float(max(0.0, (-power[:, j]).max())),
-            "required_peak_power_W": _nanmax(np.clip(required_power[:, j], 0.0, None)),
-            "positive_work_J": _integral(np.clip(power[:, j], 0.0, None), result.time),
-            "min_speed_limit_margin_N": float((result.speed_limit[:, j] - f).min()),
-            "within_speed_limit": bool(result.within_speed_limit[:, j].all()),
-        })
+        muscles.append(
+            {
+                "name": name,
+                "peak_tension_N": float(f.max()),
+                "peak_tension_time_s": float(result.time[k]),
+                "required_peak_tension_N": _nanmax(required[:, j]),
+                "peak_speed_m_s": float(np.abs(v).max()),
+                "peak_shortening_speed_m_s": float(max(0.0, (-v).max())),
+                "peak_power_W": float(max(0.0, power[:, j].max())),
+                "peak_braking_power_W": float(max(0.0, (-power[:, j]).max())),
+                "required_peak_power_W": _nanmax(np.clip(required_power[:, j], 0.0, None)),
+                "positive_work_J": _integral(np.clip(power[:, j], 0.0, None), result.time),
+                "min_speed_limit_margin_N": float((result.speed_limit[:, j] - f).min()),
+                "within_speed_limit": bool(result.within_speed_limit[:, j].all()),
+            }
+        )
     infeasible = ~result.qp_feasible
     return {
         "description": result.description,
@@ -177,7 +197,8 @@ def summarize(result: MuscleTrajectories) -> dict:
         "max_torque_residual_Nm": float(result.torque_residual.max()),
         "unreachable_instants": int((~result.reachable).sum()),
         "min_spanning_margin": min(spanning_margin(G) for G in result.jacobian)
-        if len(result.wire_names) == 4 else None,
+        if len(result.wire_names) == 4
+        else None,
         "speed_limited_instants": int((~result.within_speed_limit).any(axis=1).sum()),
         "muscles": muscles,
     }

@@ -66,8 +66,16 @@ def plot_muscles(analysis, path: Path) -> Path:
         ax_f.axhline(res.f_max, color="k", lw=0.8, ls="--", label=f"cap {res.f_max:.0f} N")
         bad = ~res.qp_feasible
         if bad.any():
-            ax_f.fill_between(res.time, 0, 1, where=bad, transform=ax_f.get_xaxis_transform(), color="red",
-                              alpha=0.07, label="QP infeasible at the cap")
+            ax_f.fill_between(
+                res.time,
+                0,
+                1,
+                where=bad,
+                transform=ax_f.get_xaxis_transform(),
+                color="red",
+                alpha=0.07,
+                label="QP infeasible at the cap",
+            )
         ax_f.set_title(f"{res.arrangement}")
         ax_f.set_ylabel("tension (N): solid required, dotted capped")
         ax_f.legend(fontsize=7)

@@ -59,8 +59,10 @@ class Gait:
             if not (isinstance(value, (int, float, np.floating)) and np.isfinite(value) and value > 0.0):
                 raise ValueError(f"gait {name} must be a positive finite number, got {value!r}")
         if self.stance_dip >= self.touchdown_height:
-            raise ValueError(f"the stance dip {self.stance_dip:.3f} m would take the COG to or below the toe "
-                             f"(touchdown height {self.touchdown_height:.3f} m): this gait cannot be realized")
+            raise ValueError(
+                f"the stance dip {self.stance_dip:.3f} m would take the COG to or below the toe "
+                f"(touchdown height {self.touchdown_height:.3f} m): this gait cannot be realized"
+            )
 
     # -- closed form ----------------------------------------------------------------------------------------------
     @property
@@ -97,8 +99,10 @@ class Gait:
 
     def ground_force(self, mass: float) -> tuple[float, float]:
         """(peak, stance mean) vertical ground force (N) on a robot of ``mass`` kg."""
-        return (mass * (self.gravity + self.peak_vertical_acceleration),
-                mass * self.gravity * self.period / self.stance_time)
+        return (
+            mass * (self.gravity + self.peak_vertical_acceleration),
+            mass * self.gravity * self.period / self.stance_time,
+        )
 
     # -- the path -----------------------------------------------------------------------------------------------
     def stance_cog(self, t: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

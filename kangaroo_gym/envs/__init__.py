@@ -39,9 +39,16 @@ ENV_IDS = env_ids("v1")
 ENV_IDS_V0 = env_ids("v0")
 
 #: The env classes and wrappers this package exports, by the module that defines them: imported when first used.
-_LAZY = {"KangarooEnv": "base", "KangarooHopEnv": "hop", "KangarooJumpEnv": "jump", "KangarooTailSitEnv": "tail_sit",
-         "ActionFilter": "wrappers", "InPhaseLegs": "wrappers", "JointTorqueAction": "wrappers",
-         "TensionLimit": "wrappers"}
+_LAZY = {
+    "KangarooEnv": "base",
+    "KangarooHopEnv": "hop",
+    "KangarooJumpEnv": "jump",
+    "KangarooTailSitEnv": "tail_sit",
+    "ActionFilter": "wrappers",
+    "InPhaseLegs": "wrappers",
+    "JointTorqueAction": "wrappers",
+    "TensionLimit": "wrappers",
+}
 
 
 def __getattr__(name: str) -> Any:
@@ -64,8 +71,9 @@ def register() -> None:
         for env_id, kwargs in task.registrations():
             if env_id in gym.registry:
                 continue
-            gym.register(id=env_id, entry_point=task.entry_point, max_episode_steps=task.max_episode_steps,
-                         kwargs=kwargs)
+            gym.register(
+                id=env_id, entry_point=task.entry_point, max_episode_steps=task.max_episode_steps, kwargs=kwargs
+            )
 
 
 def make_env(config: Mapping[str, Any] | str | None = None, **kwargs: Any) -> gym.Env:
@@ -98,6 +106,20 @@ DEFAULT_ENV_ID = f"{NAMESPACE}/KangarooHop-v1"
 # Registering here too (idempotent) makes ``import kangaroo_gym.envs`` enough on its own.
 register()
 
-__all__ = ["KangarooEnv", "KangarooHopEnv", "KangarooJumpEnv", "KangarooTailSitEnv", "JointTorqueAction", "InPhaseLegs",
-           "ActionFilter", "TensionLimit", "ENV_IDS", "ENV_IDS_V0", "NAMESPACE", "TASKS", "VERSIONS", "register",
-           "make_env"]
+__all__ = [
+    "KangarooEnv",
+    "KangarooHopEnv",
+    "KangarooJumpEnv",
+    "KangarooTailSitEnv",
+    "JointTorqueAction",
+    "InPhaseLegs",
+    "ActionFilter",
+    "TensionLimit",
+    "ENV_IDS",
+    "ENV_IDS_V0",
+    "NAMESPACE",
+    "TASKS",
+    "VERSIONS",
+    "register",
+    "make_env",
+]

@@ -39,15 +39,20 @@ import numpy as np
 from gymnasium import spaces
 
 from .. import rendering, robot, wire_module
+from ..model import SPOOL_STORE, build_model, tighten_wires
 from . import checks
 from .info import InfoMixin
 from .observation import ObservationMixin
 from .randomization import Randomizer, resolve_ranges
 from .state import EpisodeStateMixin
-from .stepping import STANDING_PRETENSION, SteppingMixin, _clip  # noqa: F401 (STANDING_PRETENSION: its old home)
+from .stepping import STANDING_PRETENSION, SteppingMixin  # noqa: F401 (STANDING_PRETENSION: its old home)
 from .task_api import TaskMixin
 from .tension import TensionMixin
-from ..model import SPOOL_STORE, build_model, tighten_wires
+
+try:  # the clip ufunc itself: np.clip's Python wrapper costs more than the clipping of ten numbers
+    from numpy._core.umath import clip as _clip
+except ImportError:  # numpy < 2
+    from numpy.core.umath import clip as _clip
 
 #: Default control period (s): 100 Hz ([P] does not give the controller rate; an RL policy at about 100 Hz is the
 #: usual choice for legged robots). frame_skip = control period / physics step: 20 on -v1 (0.5 ms), 10 on -v0 (1 ms).
@@ -68,8 +73,10 @@ def _check_display() -> None:
     """render_mode="human" opens a window: refuse it, with a Python error, where there is no display (GLFW would
     abort the process in a C assertion)."""
     if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        raise RuntimeError("render_mode='human' needs a display, and this machine has none (DISPLAY and "
-                           "WAYLAND_DISPLAY are unset); use render_mode='rgb_array' (headless: MUJOCO_GL=egl)")
+        raise RuntimeError(
+            "render_mode='human' needs a display, and this machine has none (DISPLAY and "
+            "WAYLAND_DISPLAY are unset); use render_mode='rgb_array' (headless: MUJOCO_GL=egl)"
+        )
 
 
 class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, InfoMixin, EpisodeStateMixin, gym.Env):
@@ -111,17 +118,30 @@ class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, Info
 
     metadata = {"render_modes": ["human", "rgb_array", "depth_array"], "render_fps": 100}
 
-
-    def __init__(self, *, variant: str = "planar", version: str = "v1", frame_skip: int | None = None,
-                 physics_timestep: float | None = None, min_tension: float = DEFAULT_MIN_TENSION,
-                 max_tension: float = DEFAULT_MAX_TENSION, reset_noise_scale: float = 0.01,
-                 command_delay: float = 0.0, tension_noise_std: float = 0.0, contact_threshold: float = 5.0,
-                 slack_wires: bool = False, neutral_tension: str = "standing",
-                 action_rate_cost_weight: float = ACTION_RATE_COST_WEIGHT,
-                 overload_cost_weight: float = OVERLOAD_COST_WEIGHT, randomize: bool | dict = False,
-                 render_mode: str | None = None,
-                 width: int = 640, height: int = 480,
-                 camera_name: str | None = DEFAULT_CAMERA, default_camera_config: dict | None = None):
+    def __init__(
+        self,
+        *,
+        variant: str = "planar",
+        version: str = "v1",
+        frame_skip: int | None = None,
+        physics_timestep: float | None = None,
+        min_tension: float = DEFAULT_MIN_TENSION,
+        max_tension: float = DEFAULT_MAX_TENSION,
+        reset_noise_scale: float = 0.01,
+        command_delay: float = 0.0,
+        tension_noise_std: float = 0.0,
+        contact_threshold: float = 5.0,
+        slack_wires: bool = False,
+        neutral_tension: str = "standing",
+        action_rate_cost_weight: float = ACTION_RATE_COST_WEIGHT,
+        overload_cost_weight: float = OVERLOAD_COST_WEIGHT,
+        randomize: bool | dict = False,
+        render_mode: str | None = None,
+        width: int = 640,
+        height: int = 480,
+        camera_name: str | None = DEFAULT_CAMERA,
+        default_camera_config: dict | None = None,
+    ):
         checks.choice("variant", variant, ("planar", "3d"))
         checks.choice("version", version, ("v0", "v1"))
         slack_wires = checks.boolean("slack_wires", slack_wires)
@@ -155,15 +175,21 @@ class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, Info
         ranges = resolve_ranges(randomize, cables=version == "v1")
         # A randomized command delay needs the actuators' history buffers, sized for the longest delay drawn.
         built_delay = max(command_delay, ranges.get("command_delay", (0.0, 0.0))[1])
-        self.model = build_model(variant, version=version, command_delay=built_delay, timestep=physics_timestep,
-                                 slack_wires=slack_wires)
+        self.model = build_model(
+            variant, version=version, command_delay=built_delay, timestep=physics_timestep, slack_wires=slack_wires
+        )
         if camera_name is not None and mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, camera_name) < 0:
             cameras = [self.model.camera(i).name for i in range(self.model.ncam)]
-            raise ValueError(f"camera_name {camera_name!r} is not a camera of the model; cameras: {cameras} (or None "
-                             f"for the free camera)")
+            raise ValueError(
+                f"camera_name {camera_name!r} is not a camera of the model; cameras: {cameras} (or None "
+                f"for the free camera)"
+            )
         if frame_skip is None:
-            frame_skip = (DEFAULT_FRAME_SKIP if version == "v0"
-                          else max(1, round(DEFAULT_CONTROL_PERIOD / self.model.opt.timestep)))
+            frame_skip = (
+                DEFAULT_FRAME_SKIP
+                if version == "v0"
+                else max(1, round(DEFAULT_CONTROL_PERIOD / self.model.opt.timestep))
+            )
         self.model.vis.global_.offwidth = max(self.model.vis.global_.offwidth, int(width))
         self.model.vis.global_.offheight = max(self.model.vis.global_.offheight, int(height))
         self.data = mujoco.MjData(self.model)
@@ -173,8 +199,10 @@ class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, Info
 
         module_max = float(m.actuator_ctrlrange[:, 1].min() * self.robot_index.gear.min())
         if not (0.0 <= min_tension < max_tension <= module_max + 1e-6):
-            raise ValueError(f"need 0 <= min_tension < max_tension <= {module_max:.1f} N (the wire module's limit), "
-                             f"got min_tension={min_tension}, max_tension={max_tension}")
+            raise ValueError(
+                f"need 0 <= min_tension < max_tension <= {module_max:.1f} N (the wire module's limit), "
+                f"got min_tension={min_tension}, max_tension={max_tension}"
+            )
 
         self.variant = variant
         self.version = version
@@ -245,8 +273,9 @@ class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, Info
         self._touch_weight = np.zeros(m.nsensordata)
         self._touch_weight[self._foot_touch] = 1.0
         self._touch_weight[self._tail_touch] = 1.0
-        self._forbidden_geom = np.array([m.geom_bodyid[g] not in idx.floor_bodies and m.geom_bodyid[g] != 0
-                                         for g in range(m.ngeom)])
+        self._forbidden_geom = np.array(
+            [m.geom_bodyid[g] not in idx.floor_bodies and m.geom_bodyid[g] != 0 for g in range(m.ngeom)]
+        )
         self._foot_geoms = idx.foot_geoms
         self._home_key = idx.home_key
         self._delayed_actuators = np.flatnonzero(m.actuator_history[:, 0] > 0)
@@ -254,7 +283,7 @@ class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, Info
         self._gear = idx.gear  # tension per motor torque, 1 / spool radius (1/m)
         self._kt = m.actuator_gainprm[:, 1].copy()  # dcmotor gainprm = (R, K, ...)
         self._resistance = m.actuator_gainprm[:, 0].copy()
-        self._reflected_mass = m.actuator_armature * self._gear ** 2  # kg, rotor inertia felt along each wire
+        self._reflected_mass = m.actuator_armature * self._gear**2  # kg, rotor inertia felt along each wire
         self.mass = float(m.body_subtreemass[self._torso])  # kg, the whole robot
         self.body_weight = self.mass * float(np.linalg.norm(m.opt.gravity))  # N
         # Standing reference, from the home keyframe.
@@ -317,8 +346,8 @@ class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, Info
         self._kt = m.actuator_gainprm[:, 1].copy()
         self._resistance = m.actuator_gainprm[:, 0].copy()
         self._inv_kt = 1.0 / self._kt
-        self._r_over_kt2 = self._resistance / self._kt ** 2
-        self._reflected_mass = m.actuator_armature * self._gear ** 2
+        self._r_over_kt2 = self._resistance / self._kt**2
+        self._reflected_mass = m.actuator_armature * self._gear**2
         self.mass = float(m.body_subtreemass[self._torso])
         self.body_weight = self.mass * float(np.linalg.norm(m.opt.gravity))
         self._tension_noise_std = self._randomizer.tension_noise_std()
@@ -334,8 +363,10 @@ class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, Info
         options = dict(options or {})
         task_options = self._task_options(options)  # pops and checks the options the task understands
         if options:
-            raise ValueError(f"unknown reset option(s) {sorted(options)}; {type(self).__name__} takes "
-                             f"{sorted(self._reset_option_names) or 'none'}")
+            raise ValueError(
+                f"unknown reset option(s) {sorted(options)}; {type(self).__name__} takes "
+                f"{sorted(self._reset_option_names) or 'none'}"
+            )
         super().reset(seed=seed)
         m, d = self.model, self.data
         if self._randomizer.ranges:  # a new robot for this episode, from the env's seed, before anything moves
@@ -358,8 +389,9 @@ class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, Info
         self._action[:] = self.reset_action
         self._set_ctrl(self._action)
         self._ctrl_prev[:] = self._ctrl
-        tighten_wires(m, d, self.action_to_tension(self._action) if self._piecewise else self.min_tension,
-                      self.robot_index)
+        tighten_wires(
+            m, d, self.action_to_tension(self._action) if self._piecewise else self.min_tension, self.robot_index
+        )
         for i in self._delayed_actuators:  # with a command delay, the robot has held that command for a while
             mujoco.mj_initCtrlHistory(m, d, i, None, np.full((m.actuator_history[i, 0], 1), d.ctrl[i]))
         mujoco.mj_forward(m, d)
@@ -425,8 +457,14 @@ class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, Info
             # 60 turns on each drum made a frame 40x slower).
             self._draw_wires = rendering.has_drums(self.model)
             self.mujoco_renderer = MujocoRenderer(
-                self.model, self.data, self._default_camera_config, self._width, self._height,
-                camera_name=self._camera_name, visual_options=dict(rendering.HIDE_TENDONS) if self._draw_wires else {})
+                self.model,
+                self.data,
+                self._default_camera_config,
+                self._width,
+                self._height,
+                camera_name=self._camera_name,
+                visual_options=dict(rendering.HIDE_TENDONS) if self._draw_wires else {},
+            )
         if self._draw_wires:
             viewer = self.mujoco_renderer._get_viewer(self.render_mode)  # markers are drawn once, then cleared
             for pos, mat, size, rgba in rendering.wire_segments(self.model, self.data):

@@ -12,8 +12,9 @@ import numpy as np
 _REALS = (int, float, np.integer, np.floating)
 
 
-def number(name: str, value: Any, lo: float = -math.inf, hi: float = math.inf, *, lo_open: bool = False,
-           hi_open: bool = False) -> float:
+def number(
+    name: str, value: Any, lo: float = -math.inf, hi: float = math.inf, *, lo_open: bool = False, hi_open: bool = False
+) -> float:
     """``value`` as a finite float in [lo, hi] (an open end with ``lo_open`` / ``hi_open``)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, _REALS):
         raise TypeError(f"{name} must be a number, got {value!r} ({type(value).__name__})")
@@ -21,8 +22,10 @@ def number(name: str, value: Any, lo: float = -math.inf, hi: float = math.inf, *
     below = v <= lo if lo_open else v < lo
     above = v >= hi if hi_open else v > hi
     if not math.isfinite(v) or below or above:
-        raise ValueError(f"{name} must be a finite number in {'(' if lo_open else '['}{lo}, {hi}"
-                         f"{')' if hi_open else ']'}, got {value!r}")
+        raise ValueError(
+            f"{name} must be a finite number in {'(' if lo_open else '['}{lo}, {hi}"
+            f"{')' if hi_open else ']'}, got {value!r}"
+        )
     return v
 
 
@@ -58,6 +61,8 @@ def interval(name: str, value: Any, lo: float, hi: float, contains: float | None
     if not a < b:
         raise ValueError(f"{name} must have low < high, got {value!r}")
     if contains is not None and not a <= contains <= b:
-        raise ValueError(f"{name} must contain {contains:.3f} (the start state's value: the episode would end at "
-                         f"once), got {value!r}")
+        raise ValueError(
+            f"{name} must contain {contains:.3f} (the start state's value: the episode would end at "
+            f"once), got {value!r}"
+        )
     return a, b

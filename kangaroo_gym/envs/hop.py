@@ -181,24 +181,50 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
     """
 
     _command_names = ("target_speed",)
-    _reward_names_by_version = {"v0": ("forward", "healthy", "ctrl", "attitude", "lateral"),
-                                "v1": ("forward", "healthy", "ctrl", "attitude", "lateral", "gait", "action_rate",
-                                       "overload")}
+    _reward_names_by_version = {
+        "v0": ("forward", "healthy", "ctrl", "attitude", "lateral"),
+        "v1": ("forward", "healthy", "ctrl", "attitude", "lateral", "gait", "action_rate", "overload"),
+    }
 
-    def __init__(self, *, target_speed: float = DEFAULT_TARGET_SPEED, forward_reward_weight: float = 1.0,
-                 speed_tolerance: float = 1.0, healthy_reward: float = 0.5, ctrl_cost_weight: float = 0.01,
-                 attitude_cost_weight: float = 0.5, lateral_cost_weight: float = 0.5,
-                 gait_cost_weight: float = GAIT_COST_WEIGHT, gait: str | None = None,
-                 min_torso_height: float = 0.30, pitch_range: tuple[float, float] = (-0.4, 1.2),
-                 max_roll: float = 0.6, min_flight_time: float = 0.05, success_speed_tolerance: float = 0.1,
-                 min_hop_rate: float = 1.0, **kwargs):
-        utils.EzPickle.__init__(self, target_speed=target_speed, forward_reward_weight=forward_reward_weight,
-                                speed_tolerance=speed_tolerance, healthy_reward=healthy_reward,
-                                ctrl_cost_weight=ctrl_cost_weight, attitude_cost_weight=attitude_cost_weight,
-                                lateral_cost_weight=lateral_cost_weight, gait_cost_weight=gait_cost_weight, gait=gait,
-                                min_torso_height=min_torso_height,
-                                pitch_range=pitch_range, max_roll=max_roll, min_flight_time=min_flight_time,
-                                success_speed_tolerance=success_speed_tolerance, min_hop_rate=min_hop_rate, **kwargs)
+    def __init__(
+        self,
+        *,
+        target_speed: float = DEFAULT_TARGET_SPEED,
+        forward_reward_weight: float = 1.0,
+        speed_tolerance: float = 1.0,
+        healthy_reward: float = 0.5,
+        ctrl_cost_weight: float = 0.01,
+        attitude_cost_weight: float = 0.5,
+        lateral_cost_weight: float = 0.5,
+        gait_cost_weight: float = GAIT_COST_WEIGHT,
+        gait: str | None = None,
+        min_torso_height: float = 0.30,
+        pitch_range: tuple[float, float] = (-0.4, 1.2),
+        max_roll: float = 0.6,
+        min_flight_time: float = 0.05,
+        success_speed_tolerance: float = 0.1,
+        min_hop_rate: float = 1.0,
+        **kwargs,
+    ):
+        utils.EzPickle.__init__(
+            self,
+            target_speed=target_speed,
+            forward_reward_weight=forward_reward_weight,
+            speed_tolerance=speed_tolerance,
+            healthy_reward=healthy_reward,
+            ctrl_cost_weight=ctrl_cost_weight,
+            attitude_cost_weight=attitude_cost_weight,
+            lateral_cost_weight=lateral_cost_weight,
+            gait_cost_weight=gait_cost_weight,
+            gait=gait,
+            min_torso_height=min_torso_height,
+            pitch_range=pitch_range,
+            max_roll=max_roll,
+            min_flight_time=min_flight_time,
+            success_speed_tolerance=success_speed_tolerance,
+            min_hop_rate=min_hop_rate,
+            **kwargs,
+        )
         self._default_target_speed = _check_target_speed(target_speed)
         self._forward_reward_weight = checks.number("forward_reward_weight", forward_reward_weight)
         self._speed_tolerance = checks.number("speed_tolerance", speed_tolerance, 0.0, lo_open=True)  # m/s
@@ -211,13 +237,15 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
             gait = "any" if kwargs.get("version", "v1") == "v0" else "in-phase"
         self._gait = checks.choice("gait", gait, ("in-phase", "any"))
         self._stances = StanceTracker()
-        self._min_torso_height = checks.number("min_torso_height", min_torso_height, 0.0, STANDING_TORSO_HEIGHT,
-                                               hi_open=True)
+        self._min_torso_height = checks.number(
+            "min_torso_height", min_torso_height, 0.0, STANDING_TORSO_HEIGHT, hi_open=True
+        )
         self._pitch_range = checks.interval("pitch_range", pitch_range, -math.pi, math.pi, contains=STANDING_PITCH)
         self._max_roll = checks.number("max_roll", max_roll, 0.0, math.pi / 2, lo_open=True)
         self._min_flight_time = checks.number("min_flight_time", min_flight_time, 0.0, 1.0)  # s
-        self._success_speed_tolerance = checks.number("success_speed_tolerance", success_speed_tolerance, 0.0, 1.0,
-                                                      lo_open=True)  # fraction of the target
+        self._success_speed_tolerance = checks.number(
+            "success_speed_tolerance", success_speed_tolerance, 0.0, 1.0, lo_open=True
+        )  # fraction of the target
         self._min_hop_rate = checks.number("min_hop_rate", min_hop_rate, 0.0, 10.0)  # hops/s
         super().__init__(**kwargs)
         self.target_speed = self._default_target_speed
@@ -255,8 +283,11 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
         if self.electrical_power > 0.0:
             self.energy += self.electrical_power * dt
 
-        fallen = (self.fallen_contact or self.torso_height < self._min_torso_height
-                  or self._upright_fail(self._pitch_range, self._max_roll))
+        fallen = (
+            self.fallen_contact
+            or self.torso_height < self._min_torso_height
+            or self._upright_fail(self._pitch_range, self._max_roll)
+        )
         self.fallen = fallen
         pitch_error = self.torso_pitch - self.standing_pitch
         attitude = pitch_error * pitch_error
@@ -299,8 +330,7 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
         info["forward_speed"] = self.forward_speed
         info["target_speed"] = self.target_speed
         # inf, not NaN, while undefined: NaN != NaN would make equal episodes compare unequal.
-        info["cost_of_transport"] = (self.energy / (self.body_weight * distance) if distance >= 0.01
-                                     else math.inf)
+        info["cost_of_transport"] = self.energy / (self.body_weight * distance) if distance >= 0.01 else math.inf
         if self.version != "v0":
             info["stance_count"] = self._stances.stances
             info["in_phase_fraction"] = self._stances.in_phase_fraction

@@ -112,21 +112,48 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
       at an upright touchdown instead of while airborne, then taken back by a later fall.
     """
 
-    _reward_names_by_version = {"v0": ("jump", "rest", "healthy", "ctrl"),
-                                "v1": ("jump", "lift", "rest", "healthy", "ctrl", "action_rate", "overload")}
+    _reward_names_by_version = {
+        "v0": ("jump", "rest", "healthy", "ctrl"),
+        "v1": ("jump", "lift", "rest", "healthy", "ctrl", "action_rate", "overload"),
+    }
 
-    def __init__(self, *, jump_reward_weight: float = 50.0, rest_reward_weight: float = 0.02,
-                 rest_speed_scale: float = 0.2, healthy_reward: float = 0.05, ctrl_cost_weight: float = 0.01,
-                 min_flight_time: float = 0.1, rest_speed: float = 0.05, rest_pitch_rate: float = 0.2,
-                 rest_time: float = 0.2, min_torso_height: float = 0.30,
-                 pitch_range: tuple[float, float] = (-0.4, 1.2), max_roll: float = 0.6,
-                 lift_reward_weight: float = 50.0, lift_discount: float = 0.99, **kwargs):
-        utils.EzPickle.__init__(self, jump_reward_weight=jump_reward_weight, rest_reward_weight=rest_reward_weight,
-                                rest_speed_scale=rest_speed_scale, healthy_reward=healthy_reward,
-                                ctrl_cost_weight=ctrl_cost_weight, min_flight_time=min_flight_time,
-                                rest_speed=rest_speed, rest_pitch_rate=rest_pitch_rate, rest_time=rest_time,
-                                min_torso_height=min_torso_height, pitch_range=pitch_range, max_roll=max_roll,
-                                lift_reward_weight=lift_reward_weight, lift_discount=lift_discount, **kwargs)
+    def __init__(
+        self,
+        *,
+        jump_reward_weight: float = 50.0,
+        rest_reward_weight: float = 0.02,
+        rest_speed_scale: float = 0.2,
+        healthy_reward: float = 0.05,
+        ctrl_cost_weight: float = 0.01,
+        min_flight_time: float = 0.1,
+        rest_speed: float = 0.05,
+        rest_pitch_rate: float = 0.2,
+        rest_time: float = 0.2,
+        min_torso_height: float = 0.30,
+        pitch_range: tuple[float, float] = (-0.4, 1.2),
+        max_roll: float = 0.6,
+        lift_reward_weight: float = 50.0,
+        lift_discount: float = 0.99,
+        **kwargs,
+    ):
+        utils.EzPickle.__init__(
+            self,
+            jump_reward_weight=jump_reward_weight,
+            rest_reward_weight=rest_reward_weight,
+            rest_speed_scale=rest_speed_scale,
+            healthy_reward=healthy_reward,
+            ctrl_cost_weight=ctrl_cost_weight,
+            min_flight_time=min_flight_time,
+            rest_speed=rest_speed,
+            rest_pitch_rate=rest_pitch_rate,
+            rest_time=rest_time,
+            min_torso_height=min_torso_height,
+            pitch_range=pitch_range,
+            max_roll=max_roll,
+            lift_reward_weight=lift_reward_weight,
+            lift_discount=lift_discount,
+            **kwargs,
+        )
         self._jump_reward_weight = checks.number("jump_reward_weight", jump_reward_weight)
         self._rest_reward_weight = checks.number("rest_reward_weight", rest_reward_weight)
         self._rest_speed_scale = checks.number("rest_speed_scale", rest_speed_scale, 0.0, lo_open=True)  # m/s
@@ -136,8 +163,9 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         self._rest_speed = checks.number("rest_speed", rest_speed, 0.0)  # m/s
         self._rest_pitch_rate = checks.number("rest_pitch_rate", rest_pitch_rate, 0.0)  # rad/s
         self._rest_time = checks.number("rest_time", rest_time, 0.0, 3.0)  # s (the episode is 3 s)
-        self._min_torso_height = checks.number("min_torso_height", min_torso_height, 0.0, STANDING_TORSO_HEIGHT,
-                                               hi_open=True)
+        self._min_torso_height = checks.number(
+            "min_torso_height", min_torso_height, 0.0, STANDING_TORSO_HEIGHT, hi_open=True
+        )
         self._pitch_range = checks.interval("pitch_range", pitch_range, -math.pi, math.pi, contains=STANDING_PITCH)
         self._max_roll = checks.number("max_roll", max_roll, 0.0, math.pi / 2, lo_open=True)
         self._lift_reward_weight = checks.number("lift_reward_weight", lift_reward_weight, 0.0)
@@ -176,8 +204,11 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
                 self._rest_elapsed = 0.0
             self._airborne_time = 0.0
 
-        fallen = (self.fallen_contact or self.torso_height < self._min_torso_height
-                  or self._upright_fail(self._pitch_range, self._max_roll))
+        fallen = (
+            self.fallen_contact
+            or self.torso_height < self._min_torso_height
+            or self._upright_fail(self._pitch_range, self._max_roll)
+        )
         self.fallen = fallen
         jump = 0.0
         if touchdown and not fallen:  # a clear flight ended upright: pay the height gained
@@ -191,7 +222,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         speed = math.sqrt(float(self._com_velocity @ self._com_velocity))
         rest = 0.0
         if self.landed and both_feet and not fallen:
-            rest = self._rest_reward_weight * math.exp(-(speed / self._rest_speed_scale) ** 2)
+            rest = self._rest_reward_weight * math.exp(-((speed / self._rest_speed_scale) ** 2))
             still = speed < self._rest_speed and abs(self._obs[self._i_pitch_rate]) < self._rest_pitch_rate
             self._rest_elapsed = self._rest_elapsed + dt if still else 0.0
         else:
@@ -201,16 +232,22 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
             phi = 0.0 if fallen else self._lift_phi()
             terms["lift"] = self._lift_discount * phi - self._lift_potential
             self._lift_potential = phi
-        terms.update({
-            "rest": rest,
-            "healthy": 0.0 if fallen else self._healthy_reward,
-            "ctrl": -self._ctrl_cost_weight * self._ctrl_cost(),
-        })
+        terms.update(
+            {
+                "rest": rest,
+                "healthy": 0.0 if fallen else self._healthy_reward,
+                "ctrl": -self._ctrl_cost_weight * self._ctrl_cost(),
+            }
+        )
         return self._v1_costs(terms), fallen
 
     def _task_success(self) -> bool:
-        return (self.landed and not self.fallen and not self.wire_overloaded
-                and self._rest_elapsed >= self._rest_time - 1e-9)
+        return (
+            self.landed
+            and not self.fallen
+            and not self.wire_overloaded
+            and self._rest_elapsed >= self._rest_time - 1e-9
+        )
 
     def _task_info(self, info: dict[str, Any]) -> None:
         info["apex_height"] = self.apex_height

@@ -108,8 +108,14 @@ class Randomizer:
     model (the env's, or a copy's: the randomizer holds no reference to a model, so it copies and pickles with
     the env, and a copy re-applies ``last_draw`` to its own model)."""
 
-    def __init__(self, model: mujoco.MjModel, ranges: dict[str, tuple[float, float]], index: robot.RobotIndex,
-                 tension_noise_std: float, command_delay: float):
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        ranges: dict[str, tuple[float, float]],
+        index: robot.RobotIndex,
+        tension_noise_std: float,
+        command_delay: float,
+    ):
         m = model
         if m.ntendon != len(robot.WIRE_NAMES):
             raise ValueError(f"randomization expects the {len(robot.WIRE_NAMES)} wires as the model's only tendons")
@@ -142,7 +148,9 @@ class Randomizer:
         others keep their nominal values."""
         draw: dict[str, Any] = {}
         for name, (low, high) in self.ranges.items():
-            draw[name] = rng.uniform(low, high, len(self._bodies)) if name == "link_mass" else float(rng.uniform(low, high))
+            draw[name] = (
+                rng.uniform(low, high, len(self._bodies)) if name == "link_mass" else float(rng.uniform(low, high))
+            )
         self.last_draw = draw
         return draw
 
@@ -184,7 +192,8 @@ class Randomizer:
             "motor_resistance": float(m.actuator_gainprm[0, 0]),
             "torque_constant": float(m.actuator_gainprm[0, 1]),
             "rotor_inertia": float(m.actuator_armature[0]),
-            "relay_friction": float(m.dof_frictionloss[self._spool_dof][0] / self._spool_arm[0]) if self.cables
+            "relay_friction": float(m.dof_frictionloss[self._spool_dof][0] / self._spool_arm[0])
+            if self.cables
             else float(m.tendon_frictionloss[0]),
             "tail_stiffness": float(m.jnt_stiffness[self._tail_joints[0]]),
             "command_delay": float(m.actuator_delay[0]) if m.actuator_history[0, 0] > 0 else 0.0,

@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 from gymnasium import utils
 
+
 def _is_mujoco_memory(value: Any) -> bool:
     """A numpy array that views MuJoCo's memory (its base chain ends in the bindings' capsule), or a MuJoCo object."""
     if isinstance(value, (mujoco.MjModel, mujoco.MjData)):
@@ -26,8 +27,7 @@ class EpisodeStateMixin:
     #: Attributes a copy does not take from the original: the model and data (rebuilt from the constructor arguments;
     #: the data's contents are copied), the renderer (a copy opens its own when it renders), the robot index (a
     #: copy looks its own up).
-    _NOT_COPIED = frozenset({"model", "data", "mujoco_renderer", "_ezpickle_args", "_ezpickle_kwargs",
-                            "robot_index"})
+    _NOT_COPIED = frozenset({"model", "data", "mujoco_renderer", "_ezpickle_args", "_ezpickle_kwargs", "robot_index"})
 
     def __getstate__(self) -> dict[str, Any]:
         """The constructor arguments (``utils.EzPickle``) and, once reset, the episode: the whole ``MjData`` and
@@ -36,8 +36,7 @@ class EpisodeStateMixin:
         time are not carried: the copy's model is built from the constructor arguments.)"""
         state = utils.EzPickle.__getstate__(self)
         if getattr(self, "_last_info", None) is not None:
-            attrs = {k: v for k, v in self.__dict__.items()
-                     if k not in self._NOT_COPIED and not _is_mujoco_memory(v)}
+            attrs = {k: v for k, v in self.__dict__.items() if k not in self._NOT_COPIED and not _is_mujoco_memory(v)}
             state["_episode"] = {"data": self.data, "attrs": attrs}
         return state
 
@@ -57,8 +56,12 @@ class EpisodeStateMixin:
         mujoco.mj_copyData(self.data, self.model, episode["data"])
         for name, value in episode["attrs"].items():
             current = self.__dict__.get(name)
-            if (isinstance(current, np.ndarray) and isinstance(value, np.ndarray) and current.shape == value.shape
-                    and current.dtype == value.dtype):
+            if (
+                isinstance(current, np.ndarray)
+                and isinstance(value, np.ndarray)
+                and current.shape == value.shape
+                and current.dtype == value.dtype
+            ):
                 current[...] = value  # in place: other attributes may hold views of it
             else:
                 setattr(self, name, value)

@@ -22,11 +22,6 @@ import numpy as np
 
 from .. import wire_module
 
-try:  # the clip ufunc itself: np.clip's Python wrapper costs more than the clipping of ten numbers
-    from numpy._core.umath import clip as _clip
-except ImportError:  # numpy < 2
-    from numpy.core.umath import clip as _clip
-
 #: Sensors (the torso IMU, the touch sensors) are read once per control step, after its last physics step; the
 #: others run with them off (bit-identical physics: sensors only read the state). The accelerometer needs a second
 #: RNE pass (mj_rnePostConstraint) on every step it is computed: 7 % of a -v1 mj_step (envs_assets/README.md, step 9).
@@ -58,8 +53,11 @@ class SteppingMixin:
             # The drum dofs have no joint spring, damping, gravity compensation or fluid force: their passive force
             # is the cable's spring + damper alone (checked here), one view for the per-physics-step peak.
             self._spool_passive = d.qfrc_passive[self._spool[1]]
-            if m.dof_damping[self._spool[1]].any() or m.jnt_stiffness[m.dof_jntid[self._spool[1]]].any() or \
-                    m.body_gravcomp[m.dof_bodyid[self._spool[1]]].any():
+            if (
+                m.dof_damping[self._spool[1]].any()
+                or m.jnt_stiffness[m.dof_jntid[self._spool[1]]].any()
+                or m.body_gravcomp[m.dof_bodyid[self._spool[1]]].any()
+            ):
                 raise ValueError("the spool drums must carry no joint spring, damping or gravity compensation")
             self._spool_force_low = np.zeros(m.nu)  # its minimum over the physics steps of a control step
             self._neg_spool_arm = -self._spool_arm
@@ -70,7 +68,7 @@ class SteppingMixin:
         self._ten_velocity = d.ten_velocity
         self._wire_tendon = None if identity else self._tendon
         self._inv_kt = 1.0 / self._kt
-        self._r_over_kt2 = self._resistance / self._kt ** 2
+        self._r_over_kt2 = self._resistance / self._kt**2
         self._ctrl_cost_scale = float((self._gear[0] / wire_module.MAX_TENSION) ** 2)
         self._tail_weight = np.zeros(m.nsensordata)
         self._tail_weight[self._tail_touch] = 1.0
@@ -158,11 +156,14 @@ class SteppingMixin:
         try:
             a = np.asarray(action, dtype=np.float64)
         except (TypeError, ValueError) as exc:
-            raise TypeError(f"action must be {self._action.size} numbers (one per wire, env.unwrapped.wire_names), "
-                            f"got {action!r}") from exc
+            raise TypeError(
+                f"action must be {self._action.size} numbers (one per wire, env.unwrapped.wire_names), got {action!r}"
+            ) from exc
         if a.shape != self._action.shape:
-            raise ValueError(f"action must have shape {self._action.shape} (one entry per wire, "
-                             f"env.unwrapped.wire_names), got " + ("None" if action is None else f"shape {a.shape}"))
+            raise ValueError(
+                f"action must have shape {self._action.shape} (one entry per wire, "
+                f"env.unwrapped.wire_names), got " + ("None" if action is None else f"shape {a.shape}")
+            )
         if not math.isfinite(a.sum()):  # cheap test first; the sum of huge finite values may overflow too
             bad = np.flatnonzero(~np.isfinite(a))
             if bad.size:

@@ -12,7 +12,6 @@ from ..robot import STANDING_PITCH, STANDING_TORSO_HEIGHT
 from . import checks
 from .base import KangarooEnv
 
-
 #: -v1: s the robot stands under the neutral command before an episode starts. From the keyframe (noise on the
 #: joints, the lowest sole on the floor) the robot drops a few mm onto the hard floor and its wires ring: 230-490 N
 #: of contact in the first 0.1 s with action 0 (seeds 0-9), over the 400 N bound on some seeds whatever the policy
@@ -138,29 +137,55 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
       a soft sit (peak contact force within `max_contact_force`).
     """
 
-    _reward_names_by_version = {"v0": ("support", "still", "impact", "healthy", "ctrl"),
-                                "v1": ("support", "still", "approach", "impact", "healthy", "ctrl", "action_rate",
-                                       "overload")}
+    _reward_names_by_version = {
+        "v0": ("support", "still", "impact", "healthy", "ctrl"),
+        "v1": ("support", "still", "approach", "impact", "healthy", "ctrl", "action_rate", "overload"),
+    }
     _track_substep_contact_peak = True
 
-    def __init__(self, *, support_reward_weight: float = 1.0, tail_load_target: float = 0.3,
-                 still_reward_weight: float = 1.0, still_speed_scale: float = 0.1,
-                 approach_reward_weight: float = 0.5, impact_cost_weight: float = 0.25,
-                 soft_contact_force: float = 270.0, healthy_reward: float = 0.5, ctrl_cost_weight: float = 0.01,
-                 min_tail_load_fraction: float = 0.2, still_speed: float = 0.05, hold_time: float = 1.0,
-                 max_contact_force: float = 400.0, settle_time: float | None = None,
-                 min_torso_height: float = 0.15, pitch_range: tuple[float, float] = (-0.4, 1.4),
-                 max_roll: float = 0.6, **kwargs):
-        utils.EzPickle.__init__(self, support_reward_weight=support_reward_weight, tail_load_target=tail_load_target,
-                                still_reward_weight=still_reward_weight, still_speed_scale=still_speed_scale,
-                                approach_reward_weight=approach_reward_weight,
-                                impact_cost_weight=impact_cost_weight, soft_contact_force=soft_contact_force,
-                                healthy_reward=healthy_reward,
-                                ctrl_cost_weight=ctrl_cost_weight, min_tail_load_fraction=min_tail_load_fraction,
-                                still_speed=still_speed, hold_time=hold_time, max_contact_force=max_contact_force,
-                                settle_time=settle_time,
-                                min_torso_height=min_torso_height, pitch_range=pitch_range, max_roll=max_roll,
-                                **kwargs)
+    def __init__(
+        self,
+        *,
+        support_reward_weight: float = 1.0,
+        tail_load_target: float = 0.3,
+        still_reward_weight: float = 1.0,
+        still_speed_scale: float = 0.1,
+        approach_reward_weight: float = 0.5,
+        impact_cost_weight: float = 0.25,
+        soft_contact_force: float = 270.0,
+        healthy_reward: float = 0.5,
+        ctrl_cost_weight: float = 0.01,
+        min_tail_load_fraction: float = 0.2,
+        still_speed: float = 0.05,
+        hold_time: float = 1.0,
+        max_contact_force: float = 400.0,
+        settle_time: float | None = None,
+        min_torso_height: float = 0.15,
+        pitch_range: tuple[float, float] = (-0.4, 1.4),
+        max_roll: float = 0.6,
+        **kwargs,
+    ):
+        utils.EzPickle.__init__(
+            self,
+            support_reward_weight=support_reward_weight,
+            tail_load_target=tail_load_target,
+            still_reward_weight=still_reward_weight,
+            still_speed_scale=still_speed_scale,
+            approach_reward_weight=approach_reward_weight,
+            impact_cost_weight=impact_cost_weight,
+            soft_contact_force=soft_contact_force,
+            healthy_reward=healthy_reward,
+            ctrl_cost_weight=ctrl_cost_weight,
+            min_tail_load_fraction=min_tail_load_fraction,
+            still_speed=still_speed,
+            hold_time=hold_time,
+            max_contact_force=max_contact_force,
+            settle_time=settle_time,
+            min_torso_height=min_torso_height,
+            pitch_range=pitch_range,
+            max_roll=max_roll,
+            **kwargs,
+        )
         self._support_reward_weight = checks.number("support_reward_weight", support_reward_weight)
         self._tail_load_target = checks.number("tail_load_target", tail_load_target, 0.0, 1.0, lo_open=True)
         self._still_reward_weight = checks.number("still_reward_weight", still_reward_weight)
@@ -177,8 +202,9 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
         if settle_time is None:  # -v1: the episode starts from rest on the hard floor; -v0 unchanged
             settle_time = 0.0 if kwargs.get("version", "v1") == "v0" else SETTLE_TIME
         self._settle_time = checks.number("settle_time", settle_time, 0.0, 1.0)  # s
-        self._min_torso_height = checks.number("min_torso_height", min_torso_height, 0.0, STANDING_TORSO_HEIGHT,
-                                               hi_open=True)
+        self._min_torso_height = checks.number(
+            "min_torso_height", min_torso_height, 0.0, STANDING_TORSO_HEIGHT, hi_open=True
+        )
         self._pitch_range = checks.interval("pitch_range", pitch_range, -math.pi, math.pi, contains=STANDING_PITCH)
         self._max_roll = checks.number("max_roll", max_roll, 0.0, math.pi / 2, lo_open=True)
         super().__init__(**kwargs)
@@ -209,8 +235,11 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
         fraction = self.tail_force / weight
         self.tail_load_fraction = fraction
         feet = self._feet_in_contact()
-        fallen = (self.fallen_contact or self.torso_height < self._min_torso_height
-                  or self._upright_fail(self._pitch_range, self._max_roll))
+        fallen = (
+            self.fallen_contact
+            or self.torso_height < self._min_torso_height
+            or self._upright_fail(self._pitch_range, self._max_roll)
+        )
         self.fallen = fallen
         three_point = feet == 2 and fraction >= self._min_tail_load_fraction and not fallen
         self.three_point = three_point
@@ -227,8 +256,11 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
             paid = 1.0 / ((1.0 + over) * (1.0 + over))
         terms = {
             "support": paid * self._support_reward_weight * 0.5 * feet * min(fraction / self._tail_load_target, 1.0),
-            "still": (paid * self._still_reward_weight * math.exp(-(speed / self._still_speed_scale) ** 2)
-                      if three_point else 0.0),
+            "still": (
+                paid * self._still_reward_weight * math.exp(-((speed / self._still_speed_scale) ** 2))
+                if three_point
+                else 0.0
+            ),
         }
         if self.version != "v0":
             near = 1.0 - min(max(self.tail_clearance(), 0.0), TAIL_CLEARANCE_REF) / TAIL_CLEARANCE_REF
@@ -239,8 +271,11 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
         return self._v1_costs(terms), fallen
 
     def _task_success(self) -> bool:
-        return (self.hold_elapsed >= self._hold_time - 1e-9 and not self.wire_overloaded
-                and self.peak_contact_force <= self._max_contact_force)
+        return (
+            self.hold_elapsed >= self._hold_time - 1e-9
+            and not self.wire_overloaded
+            and self.peak_contact_force <= self._max_contact_force
+        )
 
     def _task_info(self, info: dict[str, Any]) -> None:
         info["tail_load_fraction"] = self.tail_load_fraction

@@ -36,10 +36,15 @@ class TensionMixin:
         mujoco.mj_forward(m, d)
         rows = slice(d.ne, d.ne + d.nf)
         self._friction_rows_are_wires = bool(
-            self._wire_tendon is None and m.neq == 0 and not np.any(m.dof_frictionloss > 0)
-            and np.all(m.tendon_frictionloss > 0) and d.ne == 0 and d.nf == m.ntendon
+            self._wire_tendon is None
+            and m.neq == 0
+            and not np.any(m.dof_frictionloss > 0)
+            and np.all(m.tendon_frictionloss > 0)
+            and d.ne == 0
+            and d.nf == m.ntendon
             and np.all(d.efc_type[rows] == _TENDON_FRICTION)
-            and np.array_equal(d.efc_id[rows], np.arange(m.ntendon)))
+            and np.array_equal(d.efc_id[rows], np.arange(m.ntendon))
+        )
 
     def _actual_tension(self) -> np.ndarray:
         """(10,) N delivered to the leg or tail: measured, less the force that accelerates the rotor, less the
@@ -61,7 +66,7 @@ class TensionMixin:
             acceleration = acceleration[self._wire_tendon]
         tension = self._measured + self._reflected_mass * acceleration
         if self._friction_rows_are_wires:  # rows 0..9 of the constraint forces, always (checked at construction)
-            tension -= d.efc_force[:self._n_wires]
+            tension -= d.efc_force[: self._n_wires]
             return tension
         ne, nf = d.ne, d.nf
         if nf:

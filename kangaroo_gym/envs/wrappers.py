@@ -23,8 +23,10 @@ def _tension_env(env: gym.Env, wrapper: str) -> KangarooEnv:
     """The kangaroo env under ``env``, checking that ``env`` still takes its wire tensions (``Box(-1, 1, (10,))``)."""
     base = env.unwrapped
     if not isinstance(base, KangarooEnv) or env.action_space != base.action_space:
-        raise TypeError(f"{wrapper} works on the wire tensions: it needs a kangaroo env (or a wrapper keeping its "
-                        f"action space {getattr(base, 'action_space', None)}), got {env.action_space}")
+        raise TypeError(
+            f"{wrapper} works on the wire tensions: it needs a kangaroo env (or a wrapper keeping its "
+            f"action space {getattr(base, 'action_space', None)}), got {env.action_space}"
+        )
     return base
 
 
@@ -61,10 +63,14 @@ class JointTorqueAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
     larger of the two legs' unproduced torque).
     """
 
-    def __init__(self, env: gym.Env, normalized: bool = True,
-                 torque_limit: tuple[float, float, float] = DEFAULT_TORQUE_LIMIT, solver: str = "daqp"):
-        gym.utils.RecordConstructorArgs.__init__(self, normalized=normalized, torque_limit=torque_limit,
-                                                 solver=solver)
+    def __init__(
+        self,
+        env: gym.Env,
+        normalized: bool = True,
+        torque_limit: tuple[float, float, float] = DEFAULT_TORQUE_LIMIT,
+        solver: str = "daqp",
+    ):
+        gym.utils.RecordConstructorArgs.__init__(self, normalized=normalized, torque_limit=torque_limit, solver=solver)
         gym.Wrapper.__init__(self, env)
         base = env.unwrapped
         if not isinstance(base, KangarooEnv):
@@ -89,7 +95,7 @@ class JointTorqueAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
         wire = {name: i for i, name in enumerate(robot.WIRE_NAMES)}
         self._leg_wires = [np.array([wire[f"{side}_{w}"] for w in robot.LEG_WIRES]) for side in robot.SIDES]
         self._leg_tendons = [base._tendon[rows] for rows in self._leg_wires]
-        self._leg_dofs = [base._leg_dof[3 * k:3 * k + 3] for k in range(len(robot.SIDES))]
+        self._leg_dofs = [base._leg_dof[3 * k : 3 * k + 3] for k in range(len(robot.SIDES))]
         self._G = np.zeros((m.ntendon, m.nv))
         self._tension = np.zeros(len(robot.WIRE_NAMES))
 
@@ -118,7 +124,7 @@ class JointTorqueAction(gym.Wrapper, gym.utils.RecordConstructorArgs):
         feasible, residual = True, 0.0
         for k in range(len(robot.SIDES)):
             G = self._G[np.ix_(self._leg_tendons[k], self._leg_dofs[k])]
-            result = self._allocator.solve(G, torque[3 * k:3 * k + 3])
+            result = self._allocator.solve(G, torque[3 * k : 3 * k + 3])
             self._tension[self._leg_wires[k]] = result.tensions
             feasible &= result.feasible
             residual = max(residual, result.residual)
@@ -246,8 +252,10 @@ class InPhaseLegs(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
         n_leg = len(robot.LEG_WIRES)
         names = list(base.wire_names)
         # env action index of each wire, taken from the names so that a reordering of WIRE_NAMES cannot mix them up
-        self._index = np.array([names.index(f"{side}_{wire}") for side in robot.SIDES for wire in robot.LEG_WIRES]
-                               + [names.index(w) for w in robot.TAIL_WIRES])
+        self._index = np.array(
+            [names.index(f"{side}_{wire}") for side in robot.SIDES for wire in robot.LEG_WIRES]
+            + [names.index(w) for w in robot.TAIL_WIRES]
+        )
         n_tail = len(robot.TAIL_WIRES)
         self._source = np.array(list(range(n_leg)) * len(robot.SIDES) + list(range(n_leg, n_leg + n_tail)))
         self.action_space = spaces.Box(-1.0, 1.0, (n_leg + n_tail,), dtype=env.action_space.dtype)

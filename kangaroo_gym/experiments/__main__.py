@@ -17,18 +17,32 @@ from pathlib import Path
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m kangaroo_gym.experiments", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        prog="python -m kangaroo_gym.experiments",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     sub = p.add_subparsers(dest="experiment", required=True)
     sj = sub.add_parser("single-jump", help="hung single jump, constant joint torques through the QP ([P] §VI-A)")
     sj.add_argument("--max-tension", type=float, default=145.0, help="QP tension cap, N (paper: 145; high jump 190)")
     sj.add_argument("--duration", type=float, default=0.3, help="push duration, s (paper: 0.3)")
-    sj.add_argument("--torques", type=float, nargs=3, default=(9.6, 19.2, 1.4), metavar=("HIP", "KNEE", "ANKLE"),
-                    help="constant extension torques per leg, N m (paper: 9.6 19.2 1.4)")
+    sj.add_argument(
+        "--torques",
+        type=float,
+        nargs=3,
+        default=(9.6, 19.2, 1.4),
+        metavar=("HIP", "KNEE", "ANKLE"),
+        help="constant extension torques per leg, N m (paper: 9.6 19.2 1.4)",
+    )
     sj.add_argument("--command-delay", type=float, default=0.0, help="transport delay of the commands, s")
-    sj.add_argument("--reference-tension", type=float, default=None, metavar="N",
-                    help="QP objective ||f - f_ref||^2 with this f_ref (N) instead of the paper's ||f||^2: keeps "
-                         "every wire off its lower bound (not the paper's QP; see kangaroo_gym/allocation.py)")
+    sj.add_argument(
+        "--reference-tension",
+        type=float,
+        default=None,
+        metavar="N",
+        help="QP objective ||f - f_ref||^2 with this f_ref (N) instead of the paper's ||f||^2: keeps "
+        "every wire off its lower bound (not the paper's QP; see kangaroo_gym/allocation.py)",
+    )
     sj.add_argument("--variant", choices=("planar", "3d"), default="planar")
     sj.add_argument("--version", choices=("v1", "v0"), default="v1", help="the robot model (default v1)")
     sj.add_argument("--no-video", action="store_true", help="skip the MP4 video")
@@ -52,10 +66,16 @@ def main(argv: list[str] | None = None) -> int:
         if args.max_tension <= 0 or args.duration <= 0:
             print("error: --max-tension and --duration must be positive", file=sys.stderr)
             return 2
-        cfg = SingleJumpConfig(variant=args.variant, version=args.version, torques=tuple(args.torques), max_tension=args.max_tension,
-                               push_duration=args.duration, command_delay=args.command_delay,
-                               qp_reference=args.reference_tension,
-                               record_video=not (args.json or args.no_video))
+        cfg = SingleJumpConfig(
+            variant=args.variant,
+            version=args.version,
+            torques=tuple(args.torques),
+            max_tension=args.max_tension,
+            push_duration=args.duration,
+            command_delay=args.command_delay,
+            qp_reference=args.reference_tension,
+            record_video=not (args.json or args.no_video),
+        )
         run = run_single_jump(cfg)
         res = run["result"]
         if args.json:
@@ -82,8 +102,10 @@ def main(argv: list[str] | None = None) -> int:
         out.mkdir(parents=True, exist_ok=True)
         print("tail bend (torso fixed):")
         for name, case in res["constant"].items():
-            print(f"  {name:20s} upper {case['upper_N']:5.0f} N lower {case['lower_N']:5.0f} N: tip dz "
-                  f"{case['tip_dz_m'] * 100:6.1f} cm, joints at limit {case['joints_at_limit']}")
+            print(
+                f"  {name:20s} upper {case['upper_N']:5.0f} N lower {case['lower_N']:5.0f} N: tip dz "
+                f"{case['tip_dz_m'] * 100:6.1f} cm, joints at limit {case['joints_at_limit']}"
+            )
         for name, case in res["stiffness"].items():
             print(f"  tip drop under {20:.0f} N test load, {name}: {case['tip_drop_under_load_m'] * 100:.1f} cm")
         print(f"  anti-phase sinusoid stable: {res['sinusoid']['stable']}")

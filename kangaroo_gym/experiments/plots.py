@@ -20,7 +20,7 @@ def plot_single_jump(run: dict, path: Path) -> Path:
     t0, t1 = run["t_push"]
     fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
     for i, name in enumerate(WIRE_NAMES[:8]):
-        line, = axes[0].plot(t, s["measured"][:, i], label=name, lw=1.2)
+        (line,) = axes[0].plot(t, s["measured"][:, i], label=name, lw=1.2)
         axes[0].plot(t, s["commanded"][:, i], ls=":", color=line.get_color(), lw=0.8)
     axes[0].set_ylabel("tension (N)\nsolid measured, dotted commanded")
     axes[0].legend(fontsize=7, ncol=2)
@@ -35,8 +35,10 @@ def plot_single_jump(run: dict, path: Path) -> Path:
         ax.axvspan(t0, t1, color="0.9", zorder=0)
         ax.grid(alpha=0.3)
     r = run["result"]
-    fig.suptitle(f"single jump, cap {r['max_tension_N']:g} N: hip rise {r['hip_rise_m'] * 100:.1f} cm, "
-                 f"sole lift {r['sole_lift_m'] * 100:.1f} cm")
+    fig.suptitle(
+        f"single jump, cap {r['max_tension_N']:g} N: hip rise {r['hip_rise_m'] * 100:.1f} cm, "
+        f"sole lift {r['sole_lift_m'] * 100:.1f} cm"
+    )
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)

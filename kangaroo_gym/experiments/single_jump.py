@@ -63,8 +63,13 @@ class SingleJumpConfig:
 
 def run_single_jump(cfg: SingleJumpConfig = SingleJumpConfig()) -> dict:
     """Run the experiment; returns a dict of results and time series (``series``) and optional video frames."""
-    model = build_model(cfg.variant, version=cfg.version, belts=cfg.belt_slack, command_delay=cfg.command_delay,
-                        start_posture=cfg.hang_posture)
+    model = build_model(
+        cfg.variant,
+        version=cfg.version,
+        belts=cfg.belt_slack,
+        command_delay=cfg.command_delay,
+        start_posture=cfg.hang_posture,
+    )
     if cfg.relay_friction is not None:
         set_relay_friction(model, cfg.relay_friction, WIRE_NAMES[:8])
     phys = KangarooPhysics(model)

@@ -75,8 +75,13 @@ class TailRig:
         }
 
 
-def run_tail_bend(variant: str = "planar", sine_mean: float = 40.0, sine_amplitude: float = 25.0,
-                  sine_frequency: float = 0.5, sine_duration: float = 10.0) -> dict:
+def run_tail_bend(
+    variant: str = "planar",
+    sine_mean: float = 40.0,
+    sine_amplitude: float = 25.0,
+    sine_frequency: float = 0.5,
+    sine_duration: float = 10.0,
+) -> dict:
     """Constant cases, the stiffness comparison and anti-phase sinusoids (upper = mean + A sin wt, lower = mean -
     A sin wt; defaults PROPOSED: the paper gives no values). The first two drive periods are the transient."""
     rig = TailRig(variant)
@@ -116,13 +121,25 @@ def run_tail_bend(variant: str = "planar", sine_mean: float = 40.0, sine_amplitu
     # Stable up-down oscillation: one rise and one fall per drive period (two mean crossings), the same swing every
     # cycle (within 10 %), and a visible swing (> 2 cm).
     sinusoid = {
-        "mean_N": sine_mean, "amplitude_N": sine_amplitude, "frequency_Hz": sine_frequency,
-        "tip_z_peak_to_peak_m_per_cycle": cycles, "mean_crossings_per_cycle": crossings,
-        "stable": bool(len(cycles) >= 2 and all(c == 2 for c in crossings)
-                       and np.ptp(cycles) < 0.1 * np.mean(cycles) and np.mean(cycles) > 0.02),
+        "mean_N": sine_mean,
+        "amplitude_N": sine_amplitude,
+        "frequency_Hz": sine_frequency,
+        "tip_z_peak_to_peak_m_per_cycle": cycles,
+        "mean_crossings_per_cycle": crossings,
+        "stable": bool(
+            len(cycles) >= 2
+            and all(c == 2 for c in crossings)
+            and np.ptp(cycles) < 0.1 * np.mean(cycles)
+            and np.mean(cycles) > 0.02
+        ),
     }
     return {
-        "result": {"experiment": "tail-bend", "variant": variant, "constant": constant, "stiffness": stiffness,
-                   "sinusoid": sinusoid},
+        "result": {
+            "experiment": "tail-bend",
+            "variant": variant,
+            "constant": constant,
+            "stiffness": stiffness,
+            "sinusoid": sinusoid,
+        },
         "series": {"t": t_arr, "tip_z": z_arr, "tension": np.asarray(commands)},
     }
