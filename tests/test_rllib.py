@@ -104,13 +104,13 @@ def ray_head():
                # The env runners are the head's workers: they import this checkout's packages.
                PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
     port, client_port, dashboard_port, agent_port = _free_ports(4)
-    log = open(root / "head.log", "w")
-    head = subprocess.Popen(
-        [str(ray_cli), "start", "--head", "--block", "--port", str(port), "--ray-client-server-port", str(client_port),
-         "--dashboard-port", str(dashboard_port), "--dashboard-agent-listen-port", str(agent_port),
-         "--include-dashboard", "false", "--num-cpus", "2", "--object-store-memory", str(200 * 2**20),
-         "--temp-dir", str(root / "t"), "--disable-usage-stats"],
-        env=env, cwd=root, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    with open(root / "head.log", "w") as log:
+        head = subprocess.Popen(
+            [str(ray_cli), "start", "--head", "--block", "--port", str(port), "--ray-client-server-port",
+             str(client_port), "--dashboard-port", str(dashboard_port), "--dashboard-agent-listen-port", str(agent_port),
+             "--include-dashboard", "false", "--num-cpus", "2", "--object-store-memory", str(200 * 2**20),
+             "--temp-dir", str(root / "t"), "--disable-usage-stats"],
+            env=env, cwd=root, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     try:
         deadline = time.monotonic() + 90
         while "Ray runtime started" not in (root / "head.log").read_text():
@@ -130,7 +130,6 @@ def ray_head():
         except ProcessLookupError:
             pass
         head.wait(timeout=10)
-        log.close()
         shutil.rmtree(root, ignore_errors=True)
 
 
@@ -140,7 +139,7 @@ def test_train_on_a_cluster_started_with_ray_start(ray_head, tmp_path):
     # Unauthenticated), before any training.
     stranger = subprocess.run(
         [sys.executable, "-c", f"import ray; ray.init(address={address!r})"], cwd=tmp_path, capture_output=True,
-        text=True, timeout=60,
+        text=True, timeout=60, check=False,
         env={**{k: v for k, v in env.items() if k != "RAY_AUTH_TOKEN_PATH"}, "RAY_AUTH_TOKEN": secrets.token_hex(32)})
     assert stranger.returncode != 0 and "InvalidAuthToken" in stranger.stdout + stranger.stderr, stranger.stderr[-3000:]
 

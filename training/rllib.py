@@ -11,7 +11,8 @@ cluster; resumable through RLlib's own checkpoints.
 Needs the ``rllib`` extra (``pip install -e ".[rllib]"``; gymnasium is then 1.2.2, the release RLlib pins).
 
 ``--address``: ``local`` starts a private single-machine Ray (no dashboard) that ends with the run; ``auto`` joins the
-cluster that ``ray start`` started on this machine; ``ray://HOST:PORT`` goes through the Ray client of a remote head.
+cluster that ``ray start`` started on this machine; ``HOST:PORT`` joins the head there (``ray start --head --port``,
+the driver on the cluster's network); ``ray://HOST:PORT`` goes through the Ray client of a remote head.
 Ray's token authentication (``RAY_AUTH_MODE``, on by default since Ray 2.60) is left on: every machine of a cluster,
 and this driver, needs the head's token in ``~/.ray/auth_token`` (or in a file named by ``RAY_AUTH_TOKEN_PATH``, or in
 ``RAY_AUTH_TOKEN``): ``ray get-auth-token`` on the head prints it (a client without it, or with another, is
@@ -66,8 +67,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--env-kwargs", default=None, metavar="JSON", help="gym.make keywords as a JSON object")
     p.add_argument("--algo", choices=ALGOS, default="ppo")
     p.add_argument("--address", default="local",
-                   help="local (a private Ray on this machine), auto (the cluster `ray start` started here) or "
-                        "ray://HOST:PORT (the Ray client of a remote head); default local")
+                   help="local (a private Ray on this machine), auto (the cluster `ray start` started here), "
+                        "HOST:PORT (a head's GCS address) or ray://HOST:PORT (the Ray client of a remote head); "
+                        "default local")
     p.add_argument("--num-env-runners", type=int, default=2, help="env runner actors, 1 CPU each (0: sample in the "
                                                                    "driver)")
     p.add_argument("--num-envs-per-env-runner", type=int, default=1)
@@ -257,7 +259,9 @@ def _write_json(path: Path, data: dict) -> None:
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     os.environ.setdefault("MUJOCO_GL", "egl")
-    # The env runners inherit the driver's environment (a local cluster) and import the repo's packages from here.
+    # With --address local the env runners inherit this environment; on a cluster that `ray start` started they have
+    # the environment `ray start` had (MUJOCO_GL matters only to rendering, which they do not do), and Ray puts this
+    # driver's working directory on their sys.path (the repo's packages, when run from its root, on that machine).
     import ray
     from ray.rllib.algorithms.algorithm import Algorithm
 
