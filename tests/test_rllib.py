@@ -107,7 +107,8 @@ def ray_head():
     with open(root / "head.log", "w") as log:
         head = subprocess.Popen(
             [str(ray_cli), "start", "--head", "--block", "--port", str(port), "--ray-client-server-port",
-             str(client_port), "--dashboard-port", str(dashboard_port), "--dashboard-agent-listen-port", str(agent_port),
+             str(client_port), "--dashboard-port", str(dashboard_port),
+             "--dashboard-agent-listen-port", str(agent_port),
              "--include-dashboard", "false", "--num-cpus", "2", "--object-store-memory", str(200 * 2**20),
              "--temp-dir", str(root / "t"), "--disable-usage-stats"],
             env=env, cwd=root, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
@@ -117,7 +118,7 @@ def ray_head():
             if head.poll() is not None or time.monotonic() > deadline:
                 pytest.fail("ray start --head did not start:\n" + (root / "head.log").read_text()[-4000:])
             time.sleep(0.5)
-        yield f"127.0.0.1:{port}", env
+        yield f"127.0.0.1:{port}", f"ray://127.0.0.1:{client_port}", env
     finally:
         if head.poll() is None:
             head.send_signal(signal.SIGTERM)
@@ -134,14 +135,15 @@ def ray_head():
 
 
 def test_train_on_a_cluster_started_with_ray_start(ray_head, tmp_path):
-    address, env = ray_head
-    # Token authentication on: a client with another token is refused by the cluster (the GCS answers
-    # Unauthenticated), before any training.
-    stranger = subprocess.run(
-        [sys.executable, "-c", f"import ray; ray.init(address={address!r})"], cwd=tmp_path, capture_output=True,
-        text=True, timeout=60, check=False,
-        env={**{k: v for k, v in env.items() if k != "RAY_AUTH_TOKEN_PATH"}, "RAY_AUTH_TOKEN": secrets.token_hex(32)})
-    assert stranger.returncode != 0 and "InvalidAuthToken" in stranger.stdout + stranger.stderr, stranger.stderr[-3000:]
+    address, client_address, env = ray_head
+    # Token authentication on: a client with another token is refused by the cluster (the GCS, and the Ray client
+    # server), before any training.
+    stranger_env = {k: v for k, v in env.items() if k != "RAY_AUTH_TOKEN_PATH"}
+    stranger_env["RAY_AUTH_TOKEN"] = secrets.token_hex(32)
+    for addr, error in ((address, "InvalidAuthToken"), (client_address, "AuthenticationError")):
+        stranger = subprocess.run([sys.executable, "-c", f"import ray; ray.init(address={addr!r})"], cwd=tmp_path,
+                                  env=stranger_env, capture_output=True, text=True, timeout=60, check=False)
+        assert stranger.returncode != 0 and error in stranger.stdout + stranger.stderr, (addr, stranger.stderr[-3000:])
 
     _run("--env", "kangaroo_gym/KangarooHop-v1", "--address", address, "--num-env-runners", "2", "--iterations", "2",
          "--checkpoint-dir", str(tmp_path / "run"), "--json", str(tmp_path / "head.json"), *COMMON, cwd=tmp_path,
@@ -165,6 +167,22 @@ def test_checkpoint_path_and_scalars(tmp_path):
     (killed / "checkpoint.old" / "rllib_checkpoint.json").write_text("{}")
     assert rllib.checkpoint_path(killed) == (killed / "checkpoint.old").resolve()
     assert rllib._scalars({"a": {"b": 1, "c": float("nan"), "d": "x"}, "e": 2.5}) == {"a/b": 1.0, "e": 2.5}
+
+
+def test_env_registered_after_ray_init(monkeypatch, tmp_path):
+    """``register_env`` after ``ray.init``: a Ray client (``ray://``) connection runs none of ray.init's post-init
+    hooks, which would write an earlier registration to the cluster (its env runners then found no env)."""
+    calls = []
+    monkeypatch.setattr(rllib, "init_ray", lambda address: calls.append(("init_ray", address)))
+
+    def register():
+        calls.append(("register",))
+        raise RuntimeError("stop here")
+
+    monkeypatch.setattr(rllib, "register", register)
+    with pytest.raises(RuntimeError, match="stop here"):
+        rllib.main(["--address", "ray://127.0.0.1:10001", "--checkpoint-dir", str(tmp_path / "run")])
+    assert calls == [("init_ray", "ray://127.0.0.1:10001"), ("register",)]
 
 
 def test_arguments():

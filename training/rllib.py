@@ -265,7 +265,6 @@ def main(argv: list[str] | None = None) -> int:
     import ray
     from ray.rllib.algorithms.algorithm import Algorithm
 
-    register()
     if args.resume:
         ckpt = checkpoint_path(args.resume)
         run_dir = Path(args.checkpoint_dir) if args.checkpoint_dir else (
@@ -279,6 +278,9 @@ def main(argv: list[str] | None = None) -> int:
 
     init_ray(args.address)
     try:
+        # After ray.init: register_env writes to the cluster's KV store once Ray is up, or else at ray.init's
+        # post-init hooks, which a Ray client (ray://) connection does not run (its env runners found no env).
+        register()
         if ckpt is not None:
             algo = Algorithm.from_checkpoint(str(ckpt))
             print(f"resumed {ckpt} at iteration {algo.iteration}", flush=True)
