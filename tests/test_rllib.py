@@ -23,8 +23,20 @@ pytest.importorskip("ray.rllib")
 from training import rllib  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-KEYS = {"iterations", "env_steps", "env_steps_per_s", "sample_env_steps_per_s", "episode_return_mean", "checkpoint",
-        "history", "sessions", "versions", "env", "algo", "num_env_runners"}
+KEYS = {
+    "iterations",
+    "env_steps",
+    "env_steps_per_s",
+    "sample_env_steps_per_s",
+    "episode_return_mean",
+    "checkpoint",
+    "history",
+    "sessions",
+    "versions",
+    "env",
+    "algo",
+    "num_env_runners",
+}
 
 
 COMMON = ("--train-batch-size", "256", "--minibatch-size", "64", "--num-epochs", "1", "--quiet")
@@ -32,21 +44,39 @@ COMMON = ("--train-batch-size", "256", "--minibatch-size", "64", "--num-epochs",
 
 def _run(*args: str, cwd: Path, env: dict | None = None) -> subprocess.CompletedProcess:
     if env is None:
-        env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"),
-               "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]),
-               # The private Ray of --address local keeps token authentication on; a token of the test's own (Ray
-               # reads RAY_AUTH_TOKEN first), so that nothing is written to ~/.ray.
-               "RAY_AUTH_TOKEN": os.environ.get("RAY_AUTH_TOKEN") or secrets.token_hex(32)}
-    proc = subprocess.run([sys.executable, "-m", "training.rllib", *args], cwd=cwd, env=env, capture_output=True,
-                          text=True, timeout=400)
+        env = {
+            **os.environ,
+            "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl"),
+            "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]),
+            # The private Ray of --address local keeps token authentication on; a token of the test's own (Ray
+            # reads RAY_AUTH_TOKEN first), so that nothing is written to ~/.ray.
+            "RAY_AUTH_TOKEN": os.environ.get("RAY_AUTH_TOKEN") or secrets.token_hex(32),
+        }
+    proc = subprocess.run(
+        [sys.executable, "-m", "training.rllib", *args], cwd=cwd, env=env, capture_output=True, text=True, timeout=400
+    )
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-6000:]
     return proc
 
 
 def test_train_checkpoint_resume_and_evaluate(tmp_path):
     run_dir = tmp_path / "run"
-    _run("--env", "kangaroo_gym/KangarooHop-v1", "--address", "local", "--num-env-runners", "2", "--iterations", "1",
-         "--checkpoint-dir", str(run_dir), "--json", str(tmp_path / "first.json"), *COMMON, cwd=tmp_path)
+    _run(
+        "--env",
+        "kangaroo_gym/KangarooHop-v1",
+        "--address",
+        "local",
+        "--num-env-runners",
+        "2",
+        "--iterations",
+        "1",
+        "--checkpoint-dir",
+        str(run_dir),
+        "--json",
+        str(tmp_path / "first.json"),
+        *COMMON,
+        cwd=tmp_path,
+    )
     first = json.loads((tmp_path / "first.json").read_text())
     assert KEYS <= set(first)
     assert first["iterations"] == 1 and first["env_steps"] >= 256 and first["env_steps_per_s"] > 0
@@ -55,8 +85,9 @@ def test_train_checkpoint_resume_and_evaluate(tmp_path):
     assert (ckpt / "rllib_checkpoint.json").exists() and Path(first["checkpoint"]).resolve() == ckpt.resolve()
     assert list((run_dir / "tb").glob("events.out.tfevents.*"))
 
-    _run("--resume", str(run_dir), "--iterations", "2", "--json", str(tmp_path / "second.json"), "--quiet",
-         cwd=tmp_path)
+    _run(
+        "--resume", str(run_dir), "--iterations", "2", "--json", str(tmp_path / "second.json"), "--quiet", cwd=tmp_path
+    )
     second = json.loads((tmp_path / "second.json").read_text())
     assert second["iterations"] == 2 and len(second["history"]) == 2 and len(second["sessions"]) == 2
     assert second["sessions"][1]["start_iteration"] == 1  # Algorithm.from_checkpoint restored the counter
@@ -100,18 +131,44 @@ def ray_head():
     token.write_text(secrets.token_hex(32))
     token.chmod(0o600)
     env = {k: v for k, v in os.environ.items() if k not in ("RAY_AUTH_TOKEN", "RAY_AUTH_MODE", "RAY_ADDRESS")}
-    env.update(RAY_AUTH_TOKEN_PATH=str(token), MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"),
-               # The env runners are the head's workers: they import this checkout's packages.
-               PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]))
+    env.update(
+        RAY_AUTH_TOKEN_PATH=str(token),
+        MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"),
+        # The env runners are the head's workers: they import this checkout's packages.
+        PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")]),
+    )
     port, client_port, dashboard_port, agent_port = _free_ports(4)
     with open(root / "head.log", "w") as log:
         head = subprocess.Popen(
-            [str(ray_cli), "start", "--head", "--block", "--port", str(port), "--ray-client-server-port",
-             str(client_port), "--dashboard-port", str(dashboard_port),
-             "--dashboard-agent-listen-port", str(agent_port),
-             "--include-dashboard", "false", "--num-cpus", "2", "--object-store-memory", str(200 * 2**20),
-             "--temp-dir", str(root / "t"), "--disable-usage-stats"],
-            env=env, cwd=root, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+            [
+                str(ray_cli),
+                "start",
+                "--head",
+                "--block",
+                "--port",
+                str(port),
+                "--ray-client-server-port",
+                str(client_port),
+                "--dashboard-port",
+                str(dashboard_port),
+                "--dashboard-agent-listen-port",
+                str(agent_port),
+                "--include-dashboard",
+                "false",
+                "--num-cpus",
+                "2",
+                "--object-store-memory",
+                str(200 * 2**20),
+                "--temp-dir",
+                str(root / "t"),
+                "--disable-usage-stats",
+            ],
+            env=env,
+            cwd=root,
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )
     try:
         deadline = time.monotonic() + 90
         while "Ray runtime started" not in (root / "head.log").read_text():
@@ -141,13 +198,34 @@ def test_train_on_a_cluster_started_with_ray_start(ray_head, tmp_path):
     stranger_env = {k: v for k, v in env.items() if k != "RAY_AUTH_TOKEN_PATH"}
     stranger_env["RAY_AUTH_TOKEN"] = secrets.token_hex(32)
     for addr, error in ((address, "InvalidAuthToken"), (client_address, "AuthenticationError")):
-        stranger = subprocess.run([sys.executable, "-c", f"import ray; ray.init(address={addr!r})"], cwd=tmp_path,
-                                  env=stranger_env, capture_output=True, text=True, timeout=60, check=False)
+        stranger = subprocess.run(
+            [sys.executable, "-c", f"import ray; ray.init(address={addr!r})"],
+            cwd=tmp_path,
+            env=stranger_env,
+            capture_output=True,
+            text=True,
+            timeout=60,
+            check=False,
+        )
         assert stranger.returncode != 0 and error in stranger.stdout + stranger.stderr, (addr, stranger.stderr[-3000:])
 
-    _run("--env", "kangaroo_gym/KangarooHop-v1", "--address", address, "--num-env-runners", "2", "--iterations", "2",
-         "--checkpoint-dir", str(tmp_path / "run"), "--json", str(tmp_path / "head.json"), *COMMON, cwd=tmp_path,
-         env=env)
+    _run(
+        "--env",
+        "kangaroo_gym/KangarooHop-v1",
+        "--address",
+        address,
+        "--num-env-runners",
+        "2",
+        "--iterations",
+        "2",
+        "--checkpoint-dir",
+        str(tmp_path / "run"),
+        "--json",
+        str(tmp_path / "head.json"),
+        *COMMON,
+        cwd=tmp_path,
+        env=env,
+    )
     out = json.loads((tmp_path / "head.json").read_text())
     assert out["iterations"] == 2 and out["env_steps"] >= 512 and out["env_steps_per_s"] > 0
     assert out["num_env_runners"] == 2 and out["address"] == address

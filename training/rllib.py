@@ -61,21 +61,30 @@ ALGOS = ("ppo", "sac")
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
-    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        description=__doc__.split("\n\n")[0], formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     p.add_argument("--env", default="kangaroo_gym/KangarooHop-v1", help="kangaroo_gym env id")
     p.add_argument("--env-kwargs", default=None, metavar="JSON", help="gym.make keywords as a JSON object")
     p.add_argument("--algo", choices=ALGOS, default="ppo")
-    p.add_argument("--address", default="local",
-                   help="local (a private Ray on this machine), auto (the cluster `ray start` started here), "
-                        "HOST:PORT (a head's GCS address) or ray://HOST:PORT (the Ray client of a remote head); "
-                        "default local")
-    p.add_argument("--num-env-runners", type=int, default=2, help="env runner actors, 1 CPU each (0: sample in the "
-                                                                   "driver)")
+    p.add_argument(
+        "--address",
+        default="local",
+        help="local (a private Ray on this machine), auto (the cluster `ray start` started here), "
+        "HOST:PORT (a head's GCS address) or ray://HOST:PORT (the Ray client of a remote head); "
+        "default local",
+    )
+    p.add_argument(
+        "--num-env-runners", type=int, default=2, help="env runner actors, 1 CPU each (0: sample in the driver)"
+    )
     p.add_argument("--num-envs-per-env-runner", type=int, default=1)
     p.add_argument("--iterations", type=int, default=10, help="training iterations in all (a resumed run counts on)")
-    p.add_argument("--train-batch-size", type=int, default=None,
-                   help="env steps per iteration (PPO, default 4000) / per SGD batch (SAC, default 256)")
+    p.add_argument(
+        "--train-batch-size",
+        type=int,
+        default=None,
+        help="env steps per iteration (PPO, default 4000) / per SGD batch (SAC, default 256)",
+    )
     p.add_argument("--minibatch-size", type=int, default=128, help="PPO minibatch")
     p.add_argument("--num-epochs", type=int, default=10, help="PPO epochs per iteration")
     p.add_argument("--lr", type=float, default=None, help="learning rate (PPO default 3e-4; SAC actor/critic 3e-4)")
@@ -115,8 +124,13 @@ def build_config(args: argparse.Namespace):
         from ray.rllib.algorithms.ppo import PPOConfig
 
         config = PPOConfig().training(
-            train_batch_size_per_learner=args.train_batch_size or 4000, minibatch_size=args.minibatch_size,
-            num_epochs=args.num_epochs, lr=args.lr or 3e-4, gamma=0.99, lambda_=0.95, clip_param=0.2,
+            train_batch_size_per_learner=args.train_batch_size or 4000,
+            minibatch_size=args.minibatch_size,
+            num_epochs=args.num_epochs,
+            lr=args.lr or 3e-4,
+            gamma=0.99,
+            lambda_=0.95,
+            clip_param=0.2,
             vf_clip_param=math.inf,
         )
     else:
@@ -124,16 +138,24 @@ def build_config(args: argparse.Namespace):
 
         lr = args.lr or 3e-4
         config = SACConfig().training(
-            train_batch_size_per_learner=args.train_batch_size or 256, actor_lr=lr, critic_lr=lr, alpha_lr=lr,
-            gamma=0.99, tau=0.005, num_steps_sampled_before_learning_starts=args.sac_warmup,
+            train_batch_size_per_learner=args.train_batch_size or 256,
+            actor_lr=lr,
+            critic_lr=lr,
+            alpha_lr=lr,
+            gamma=0.99,
+            tau=0.005,
+            num_steps_sampled_before_learning_starts=args.sac_warmup,
             replay_buffer_config={"type": "EpisodeReplayBuffer", "capacity": 1_000_000},
         )
     return (
         config.environment(RAY_ENV_NAME, env_config=env_config)
         .framework("torch")
         .env_runners(num_env_runners=args.num_env_runners, num_envs_per_env_runner=args.num_envs_per_env_runner)
-        .rl_module(model_config=DefaultModelConfig(fcnet_hiddens=list(args.hiddens), fcnet_activation="tanh"
-                                                   if args.algo == "ppo" else "relu"))
+        .rl_module(
+            model_config=DefaultModelConfig(
+                fcnet_hiddens=list(args.hiddens), fcnet_activation="tanh" if args.algo == "ppo" else "relu"
+            )
+        )
         .debugging(seed=args.seed)
     )
 
@@ -246,8 +268,13 @@ def _versions() -> dict[str, str]:
 
     import kangaroo_gym
 
-    return {"python": platform.python_version(), "ray": ray.__version__, "torch": torch.__version__,
-            "gymnasium": gymnasium.__version__, "kangaroo_gym": kangaroo_gym.__version__}
+    return {
+        "python": platform.python_version(),
+        "ray": ray.__version__,
+        "torch": torch.__version__,
+        "gymnasium": gymnasium.__version__,
+        "kangaroo_gym": kangaroo_gym.__version__,
+    }
 
 
 def _write_json(path: Path, data: dict) -> None:
@@ -267,13 +294,19 @@ def main(argv: list[str] | None = None) -> int:
 
     if args.resume:
         ckpt = checkpoint_path(args.resume)
-        run_dir = Path(args.checkpoint_dir) if args.checkpoint_dir else (
-            ckpt.parent if ckpt.name in ("checkpoint", "checkpoint.old") else ckpt)
+        run_dir = (
+            Path(args.checkpoint_dir)
+            if args.checkpoint_dir
+            else (ckpt.parent if ckpt.name in ("checkpoint", "checkpoint.old") else ckpt)
+        )
         previous = json.loads((run_dir / "run.json").read_text()) if (run_dir / "run.json").exists() else {}
     else:
         ckpt, previous = None, {}
-        run_dir = Path(args.checkpoint_dir) if args.checkpoint_dir else Path(args.runs_dir) / (
-            f"{args.env.replace('/', '_')}__{args.algo}__{args.seed}__{int(time.time())}")
+        run_dir = (
+            Path(args.checkpoint_dir)
+            if args.checkpoint_dir
+            else Path(args.runs_dir) / (f"{args.env.replace('/', '_')}__{args.algo}__{args.seed}__{int(time.time())}")
+        )
     run_dir.mkdir(parents=True, exist_ok=True)
 
     init_ray(args.address)
@@ -288,17 +321,27 @@ def main(argv: list[str] | None = None) -> int:
             algo = build_config(args).build_algo()
         config = algo.config
         summary: dict[str, Any] = {
-            "env": config.env_config.get("env_id"), "env_config": dict(config.env_config),
-            "algo": type(algo).__name__.lower(), "address": args.address,
-            "num_env_runners": config.num_env_runners, "num_envs_per_env_runner": config.num_envs_per_env_runner,
-            "train_batch_size": config.train_batch_size_per_learner, "seed": config.seed,
-            "run_dir": str(run_dir), "checkpoint": None, "versions": _versions(),
-            "sessions": previous.get("sessions", []), "history": previous.get("history", []),
+            "env": config.env_config.get("env_id"),
+            "env_config": dict(config.env_config),
+            "algo": type(algo).__name__.lower(),
+            "address": args.address,
+            "num_env_runners": config.num_env_runners,
+            "num_envs_per_env_runner": config.num_envs_per_env_runner,
+            "train_batch_size": config.train_batch_size_per_learner,
+            "seed": config.seed,
+            "run_dir": str(run_dir),
+            "checkpoint": None,
+            "versions": _versions(),
+            "sessions": previous.get("sessions", []),
+            "history": previous.get("history", []),
         }
-        session = {"start": dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
-                   "command": [sys.executable, "-m", "training.rllib", *(argv if argv is not None else sys.argv[1:])],
-                   "start_iteration": algo.iteration, "address": args.address,
-                   "num_env_runners": config.num_env_runners}
+        session = {
+            "start": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+            "command": [sys.executable, "-m", "training.rllib", *(argv if argv is not None else sys.argv[1:])],
+            "start_iteration": algo.iteration,
+            "address": args.address,
+            "num_env_runners": config.num_env_runners,
+        }
         summary["sessions"].append(session)
 
         from tensorboardX import SummaryWriter
@@ -316,11 +359,15 @@ def main(argv: list[str] | None = None) -> int:
             sample_s = result.get("timers", {}).get("env_runner_sampling_timer")
             sample_s = float(sample_s) if isinstance(sample_s, (int, float)) and sample_s > 0 else None
             sample_time += sample_s or 0.0
-            row = {"iteration": algo.iteration, "num_env_steps_sampled_lifetime": steps,
-                   "env_steps": steps - steps_prev, "wall_s": round(wall, 3),
-                   "env_steps_per_s": round((steps - steps_prev) / wall, 1) if wall > 0 else None,
-                   "sample_s": None if sample_s is None else round(sample_s, 3),
-                   "episode_return_mean": ret}
+            row = {
+                "iteration": algo.iteration,
+                "num_env_steps_sampled_lifetime": steps,
+                "env_steps": steps - steps_prev,
+                "wall_s": round(wall, 3),
+                "env_steps_per_s": round((steps - steps_prev) / wall, 1) if wall > 0 else None,
+                "sample_s": None if sample_s is None else round(sample_s, 3),
+                "episode_return_mean": ret,
+            }
             steps_prev = steps
             summary["history"].append(row)
             for key, value in _scalars(result).items():
@@ -328,8 +375,11 @@ def main(argv: list[str] | None = None) -> int:
                     writer.add_scalar(key, value, global_step=steps)
             writer.flush()
             if not args.quiet:
-                print(f"iter {row['iteration']:4d}  env steps {steps:9d}  {row['env_steps_per_s']} steps/s  "
-                      f"return mean {ret if ret is None else round(ret, 2)}", flush=True)
+                print(
+                    f"iter {row['iteration']:4d}  env steps {steps:9d}  {row['env_steps_per_s']} steps/s  "
+                    f"return mean {ret if ret is None else round(ret, 2)}",
+                    flush=True,
+                )
             if algo.iteration % args.checkpoint_every == 0 or algo.iteration >= args.iterations:
                 summary["checkpoint"] = str(save_checkpoint(algo, run_dir))
                 _write_json(run_dir / "run.json", summary)
@@ -337,12 +387,17 @@ def main(argv: list[str] | None = None) -> int:
         if summary["checkpoint"] is None:  # resumed at or past --iterations: nothing trained
             summary["checkpoint"] = str(ckpt)
         session_steps = steps_prev - steps_start
-        session.update(end=dt.datetime.now(dt.timezone.utc).isoformat(timespec="seconds"),
-                       end_iteration=algo.iteration, env_steps=session_steps, train_s=round(train_time, 2),
-                       sample_s=round(sample_time, 2))
+        session.update(
+            end=dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+            end_iteration=algo.iteration,
+            env_steps=session_steps,
+            train_s=round(train_time, 2),
+            sample_s=round(sample_time, 2),
+        )
         last = summary["history"][-1] if summary["history"] else {}
         summary.update(
-            iterations=algo.iteration, env_steps=steps_prev,
+            iterations=algo.iteration,
+            env_steps=steps_prev,
             # Env steps sampled per second of algo.train() wall time in this session (sampling and learning both).
             env_steps_per_s=round(session_steps / train_time, 1) if train_time > 0 else None,
             # The same over the sampling phases only (RLlib's env_runner_sampling_timer): what the env runners give.
@@ -352,9 +407,22 @@ def main(argv: list[str] | None = None) -> int:
         _write_json(run_dir / "run.json", summary)
         if args.json:
             _write_json(Path(args.json), summary)
-        print(json.dumps({k: summary[k] for k in ("iterations", "env_steps", "env_steps_per_s",
-                                                   "sample_env_steps_per_s", "episode_return_mean", "checkpoint")}),
-              flush=True)
+        print(
+            json.dumps(
+                {
+                    k: summary[k]
+                    for k in (
+                        "iterations",
+                        "env_steps",
+                        "env_steps_per_s",
+                        "sample_env_steps_per_s",
+                        "episode_return_mean",
+                        "checkpoint",
+                    )
+                }
+            ),
+            flush=True,
+        )
         algo.stop()
         _remove_empty_logdir(algo)
     finally:
