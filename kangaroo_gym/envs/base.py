@@ -5,13 +5,14 @@ rule (``_task_reset`` and ``_task_step``) and its keyword arguments; everything 
 task lives in this package, one concern a module:
 
     base.py          ``KangarooEnv``: argument checks, the robot's indices (``robot.RobotIndex``), spaces, reset,
-                     step, render, close
+                     step
     observation.py   the observation layout (``observation_layout``, ``obs_index``) and how a step writes it
     stepping.py      the hot path: action -> wire-module control -> ``mj_step`` x frame_skip -> sensor buffers
     tension.py       the tension each wire delivers (``info["wire_tension"]``) and the -v1 overload
     info.py          the info dict, and the step that ends an episode whose physics diverged
     task_api.py      the task interface and the reward helpers every task calls
     state.py         copies and pickles that carry the episode
+    render.py        render and close (MuJoCo's renderer, the -v1 wires drawn as capsules)
 
 The data path of one ``step`` reads top to bottom:
 
@@ -28,8 +29,6 @@ which resets ``act`` and the command-delay history too.
 from __future__ import annotations
 
 import math
-import os
-import sys
 from collections.abc import Mapping
 from typing import Any
 
@@ -38,12 +37,13 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from .. import rendering, robot, wire_module
+from .. import robot, wire_module
 from ..model import SPOOL_STORE, build_model, tighten_wires
 from . import checks
 from .info import InfoMixin
 from .observation import ObservationMixin
 from .randomization import Randomizer, resolve_ranges
+from .render import RenderMixin, check_display
 from .state import EpisodeStateMixin
 from .stepping import STANDING_PRETENSION, SteppingMixin  # noqa: F401 (STANDING_PRETENSION: its old home)
 from .task_api import TaskMixin
@@ -69,17 +69,9 @@ OVERLOAD_COST_WEIGHT = 1.0
 DEFAULT_CAMERA = "track"  # envs_assets/parts/torso.xml: follows the robot's centre of mass, side view
 
 
-def _check_display() -> None:
-    """render_mode="human" opens a window: refuse it, with a Python error, where there is no display (GLFW would
-    abort the process in a C assertion)."""
-    if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-        raise RuntimeError(
-            "render_mode='human' needs a display, and this machine has none (DISPLAY and "
-            "WAYLAND_DISPLAY are unset); use render_mode='rgb_array' (headless: MUJOCO_GL=egl)"
-        )
-
-
-class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, InfoMixin, EpisodeStateMixin, gym.Env):
+class KangarooEnv(
+    TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, InfoMixin, EpisodeStateMixin, RenderMixin, gym.Env
+):
     """Base class of the kangaroo tasks; not registered itself. See a task's docstring for the documentation.
 
     Keyword arguments shared by every task (each task documents them in its Arguments table):
@@ -154,7 +146,7 @@ class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, Info
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}")
         if render_mode == "human":
-            _check_display()
+            check_display()
         min_tension = checks.number("min_tension", min_tension, 0.0)
         max_tension = checks.number("max_tension", max_tension, 0.0)
         reset_noise_scale = checks.number("reset_noise_scale", reset_noise_scale, 0.0, 0.5)  # rad, rad/s
@@ -445,33 +437,3 @@ class KangarooEnv(TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, Info
         if self.render_mode == "human":
             self.render()
         return obs.astype(np.float32), reward, terminated, False, info
-
-    def render(self):
-        if self.render_mode is None:
-            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array' to gym.make")
-            return None
-        if self.mujoco_renderer is None:
-            from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer  # imports OpenGL: only when rendering
-
-            # -v1: MuJoCo's tendons hidden and the wires drawn as straight capsules (kangaroo_gym.rendering: the
-            # 60 turns on each drum made a frame 40x slower).
-            self._draw_wires = rendering.has_drums(self.model)
-            self.mujoco_renderer = MujocoRenderer(
-                self.model,
-                self.data,
-                self._default_camera_config,
-                self._width,
-                self._height,
-                camera_name=self._camera_name,
-                visual_options=dict(rendering.HIDE_TENDONS) if self._draw_wires else {},
-            )
-        if self._draw_wires:
-            viewer = self.mujoco_renderer._get_viewer(self.render_mode)  # markers are drawn once, then cleared
-            for pos, mat, size, rgba in rendering.wire_segments(self.model, self.data):
-                viewer.add_marker(type=mujoco.mjtGeom.mjGEOM_CAPSULE, pos=pos, mat=mat, size=size, rgba=rgba)
-        return self.mujoco_renderer.render(self.render_mode)
-
-    def close(self):
-        if self.mujoco_renderer is not None:
-            self.mujoco_renderer.close()
-            self.mujoco_renderer = None
