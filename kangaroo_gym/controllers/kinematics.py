@@ -220,61 +220,92 @@ class Kinematics:
         return np.array(self._ik((side,), target, along, foot_pitch, iterations, damping))
 
     def legs_ik(self, target: np.ndarray, along: float, foot_pitch: float = 0.0, iterations: int = 6,
-                damping: float = 1e-3) -> np.ndarray:
+                damping: float = 1e-3, pitched: bool = False) -> np.ndarray:
         """(6,) ``foot_ik`` of both legs for the same target (world x, z), in one pass: the legs are independent
         chains from the torso, so each leg's answer is the one ``foot_ik`` gives it, with one forward kinematics
-        per Newton step for both."""
-        return np.array(self._ik((0, 1), target, along, foot_pitch, iterations, damping))
+        per Newton step for both. ``pitched``: from the torso pitch of the last ``pitch_scratch`` instead of the
+        posed state's."""
+        return np.array(self._ik((0, 1), target, along, foot_pitch, iterations, damping, pitched))
+
+    def pitch_scratch(self, delta: float) -> np.ndarray:
+        """Pose the scratch MjData as the posed state with the torso pitched ``delta`` rad further nose-up
+        (positions, cdof and COM: mj_kinematics, mj_comPos) and return its whole-body COM (3,); ``legs_ik(...,
+        pitched=True)`` then starts from it. The posed state is left as it is (posing it pitched and back cost two
+        more kinematics)."""
+        m, s = self.model, self._scratch
+        s.qpos[:] = self.data.qpos
+        if self.is_planar:
+            s.qpos[2] += delta
+        else:  # a rotation about the heading frame's y axis (about +y by -delta: nose-up), applied in the world frame
+            q = np.zeros(4)
+            mujoco.mju_mulQuat(q, np.array([math.cos(delta / 2), 0.0, -math.sin(delta / 2), 0.0]), s.qpos[3:7])
+            s.qpos[3:7] = q
+        mujoco.mj_kinematics(m, s)
+        mujoco.mj_comPos(m, s)
+        return s.subtree_com[self._torso].copy()
 
     def _ik(self, sides: tuple[int, ...], target, along: float, foot_pitch: float, iterations: int,
-            damping: float) -> list[float]:
+            damping: float, pitched: bool = False) -> list[float]:
         """The damped Newton steps of ``foot_ik``, on the scratch MjData: the posed state is never changed, so it
         needs no restoring (mj_kinematics, mj_comPos and mj_tendon, ~15 us per call).
 
         Each step, per leg: the residual (x, z of the sole point; foot pitch = torso pitch - hip + knee - ankle by
         the joint axes of leg.xml, so that row of the Jacobian is (-1, 1, -1)), then dq = (A^T A + damping I)^-1
-        A^T err with A the 3 x 3 Jacobian, q clipped to the joint ranges, then forward kinematics. The Jacobian is
-        mj_jac's (``point_jacobian``) with the posed state's cdof and subtree COM throughout: mj_kinematics alone
-        does not update them, so the Newton steps always were those. For a dof mj_jac's column is
-        ``cdof_lin + cdof_ang x (point - subtree_com[root])``, written out here for the leg's three hinges. The 3 x 3 algebra is in floats
-        too: numpy's per-call cost on 3-vectors is larger than the arithmetic (this was the flight's hot path,
-        ~0.2 ms a step)."""
-        m, d, s = self.model, self.data, self._scratch
-        s.qpos[:] = d.qpos
-        s.xpos[:] = d.xpos
-        s.xmat[:] = d.xmat
+        A^T err with A the 3 x 3 Jacobian (``_damped_step``, written out here), q clipped to the joint ranges,
+        then forward kinematics. The Jacobian is mj_jac's (``point_jacobian``) with the starting state's cdof and
+        subtree COM throughout: mj_kinematics alone does not update them, so the Newton steps always were those.
+        For a dof mj_jac's column is ``cdof_lin + cdof_ang x (point - subtree_com[root])``, written out here for
+        the leg's three hinges. The 3 x 3 algebra is in floats too: numpy's per-call cost on 3-vectors is larger
+        than the arithmetic (this was the flight's hot path, ~0.2 ms a step)."""
+        m, s = self.model, self._scratch
+        if pitched:  # pitch_scratch posed the scratch data, cdof and subtree COM included
+            d = s
+        else:
+            d = self.data
+            s.qpos[:] = d.qpos
+            s.xpos[:] = d.xpos
+            s.xmat[:] = d.xmat
         qpos = s.qpos
-        q, jac = {}, {}
+        tx, tz = float(target[0]), float(target[-1])
+        legs = []  # per leg: its views and ranges, its hinges' cdof and the root's subtree COM, its angles (updated)
         for side in sides:
             leg = self._legs[side]
-            q[side] = d.qpos[leg.angles].tolist()
-            jac[side] = (d.cdof[leg.dofs].tolist(), d.subtree_com[leg.root].tolist())
-        tx, tz = float(target[0]), float(target[-1])
+            legs.append([leg.xmat, leg.xpos, *leg.qpos_adr, *leg.lower, *leg.upper,
+                         *d.cdof[leg.dofs].tolist(), *d.subtree_com[leg.root].tolist(), *d.qpos[leg.angles].tolist()])
+        last = iterations - 1
         for step in range(iterations):
-            for side in sides:
-                xmat, xpos, _, _, _, adr, lo, hi = self._legs[side]
+            for state in legs:
+                (xmat, xpos, i0, i1, i2, l0, l1, l2, h0, h1, h2, hip, knee, ankle, cx, cy, cz,
+                 q0, q1, q2) = state
                 r00, r01, r02, r10, r11, r12, r20, r21, r22 = xmat.tolist()
                 x, y, z = xpos.tolist()
                 # the sole point (foot_point): xpos + xmat @ (along, 0, -0.035)
                 x, y, z = x + r00 * along - 0.035 * r02, y + r10 * along - 0.035 * r12, z + r20 * along - 0.035 * r22
                 # the x and z rows of the Jacobian at it: a (hip, knee, ankle), b
-                (hip, knee, ankle), (cx, cy, cz) = jac[side]
                 ox, oy, oz = x - cx, y - cy, z - cz
                 a0, b0 = hip[3] + (hip[1] * oz - hip[2] * oy), hip[5] + (hip[0] * oy - hip[1] * ox)
                 a1, b1 = knee[3] + (knee[1] * oz - knee[2] * oy), knee[5] + (knee[0] * oy - knee[1] * ox)
                 a2, b2 = ankle[3] + (ankle[1] * oz - ankle[2] * oy), ankle[5] + (ankle[0] * oy - ankle[1] * ox)
-                d0, d1, d2 = _damped_step((a0, a1, a2), (b0, b1, b2), tx - x, tz - z,
-                                          foot_pitch - math.atan2(r20, math.hypot(r00, r10)), damping)  # foot_pitch()
-                q0, q1, q2 = q[side]
-                q0, q1, q2 = q0 + d0, q1 + d1, q2 + d2
+                e0, e1, e2 = tx - x, tz - z, foot_pitch - math.atan2(r20, math.hypot(r00, r10))  # foot_pitch()
+                # _damped_step(a, b, e0, e1, e2, damping), the same operations
+                n00, n11, n22 = a0 * a0 + b0 * b0 + 1.0 + damping, a1 * a1 + b1 * b1 + 1.0 + damping, \
+                    a2 * a2 + b2 * b2 + 1.0 + damping
+                n01, n02, n12 = a0 * a1 + b0 * b1 - 1.0, a0 * a2 + b0 * b2 + 1.0, a1 * a2 + b1 * b2 - 1.0
+                r0, r1, r2 = a0 * e0 + b0 * e1 - e2, a1 * e0 + b1 * e1 + e2, a2 * e0 + b2 * e1 - e2
+                c00, c01, c02 = n11 * n22 - n12 * n12, n02 * n12 - n01 * n22, n01 * n12 - n02 * n11
+                c11, c12, c22 = n00 * n22 - n02 * n02, n01 * n02 - n00 * n12, n00 * n11 - n01 * n01
+                det = n00 * c00 + n01 * c01 + n02 * c02
+                q0 += (c00 * r0 + c01 * r1 + c02 * r2) / det
+                q1 += (c01 * r0 + c11 * r1 + c12 * r2) / det
+                q2 += (c02 * r0 + c12 * r1 + c22 * r2) / det
                 # np.clip's answer, on floats
-                q0 = lo[0] if q0 < lo[0] else hi[0] if q0 > hi[0] else q0
-                q1 = lo[1] if q1 < lo[1] else hi[1] if q1 > hi[1] else q1
-                q2 = lo[2] if q2 < lo[2] else hi[2] if q2 > hi[2] else q2
-                q[side] = qpos[adr[0]], qpos[adr[1]], qpos[adr[2]] = q0, q1, q2
-            if step < iterations - 1:  # the last step's posture is the answer: no kinematics needed after it
+                q0 = l0 if q0 < l0 else h0 if q0 > h0 else q0
+                q1 = l1 if q1 < l1 else h1 if q1 > h1 else q1
+                q2 = l2 if q2 < l2 else h2 if q2 > h2 else q2
+                state[17:] = qpos[i0], qpos[i1], qpos[i2] = q0, q1, q2
+            if step < last:  # the last step's posture is the answer: no kinematics needed after it
                 mujoco.mj_kinematics(m, s)
-        return [angle for side in sides for angle in q[side]]
+        return [angle for state in legs for angle in state[17:]]
 
     def leg_rates(self, side: int, along: float, foot_rate, damping: float = 1e-3) -> np.ndarray:
         """(3,) rad/s, hip, knee, ankle rates that move the sole point ``along`` m ahead of the ankle at

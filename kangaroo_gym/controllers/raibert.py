@@ -50,7 +50,6 @@ from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
-import mujoco
 import numpy as np
 
 from .base import PLANNING_MAX_TENSION, SWING_TORQUE_LIMIT, KangarooController, ground_force_metric
@@ -383,17 +382,11 @@ class RaibertHopper(KangarooController):
             if x_f * x_f + z_f * z_f > reach * reach:  # keep the target within reach
                 scale = reach / math.hypot(x_f, z_f)
                 x_f, z_f = x_f * scale, z_f * scale
-        ik_com = com
-        if self.touchdown_pitch_prediction:
-            # Inverse kinematics at the torso pitch predicted for touchdown (pitch + gain x rate x time left).
-            saved_root = kin.data.qpos[:7].copy()
-            self._pitch_pose(self.touchdown_pitch_prediction * pitch_rate * t_left)
-            ik_com = kin.com()
-        target = kin.legs_ik((ik_com[0] + x_f, ik_com[2] + z_f), self.contact_along, self.touchdown_foot_pitch)
-        if self.touchdown_pitch_prediction:
-            kin.data.qpos[:7] = saved_root  # back to the observed torso pitch (_pitch_pose left the tendons)
-            mujoco.mj_kinematics(kin.model, kin.data)
-            mujoco.mj_comPos(kin.model, kin.data)
+        ik_com, pitched = com, bool(self.touchdown_pitch_prediction)
+        if pitched:  # inverse kinematics at the torso pitch predicted for touchdown (pitch + gain x rate x time left)
+            ik_com = kin.pitch_scratch(self.touchdown_pitch_prediction * pitch_rate * t_left)
+        target = kin.legs_ik((ik_com[0] + x_f, ik_com[2] + z_f), self.contact_along, self.touchdown_foot_pitch,
+                             pitched=pitched)
         if self.swing_lead:
             # Lead the PD's lag: extrapolate the (moving) joint target by swing_lead seconds.
             previous = state.get("swing_target")
@@ -427,18 +420,6 @@ class RaibertHopper(KangarooController):
             cap = np.maximum(self.overload_guard - self.guard_impedance * reel, self.min_tension)
             tensions[:8] = np.minimum(tensions[:8], cap)
         return tensions
-
-    def _pitch_pose(self, delta: float) -> None:
-        """Pose the own model with the torso pitched ``delta`` rad further nose-up (positions and COM only)."""
-        kin = self.kin
-        if kin.is_planar:
-            kin.data.qpos[2] += delta
-        else:  # a rotation about the heading frame's y axis (about +y by -delta: nose-up), applied in the world frame
-            q = np.zeros(4)
-            mujoco.mju_mulQuat(q, np.array([math.cos(delta / 2), 0.0, -math.sin(delta / 2), 0.0]), kin.data.qpos[3:7])
-            kin.data.qpos[3:7] = q
-        mujoco.mj_kinematics(kin.model, kin.data)
-        mujoco.mj_comPos(kin.model, kin.data)
 
     def _cone_metric(self, jacobian: np.ndarray, e: np.ndarray, e_perp: np.ndarray) -> np.ndarray:
         """Metric of one leg's joint-torque error for the stance's fallback (``base.ground_force_metric``)."""
