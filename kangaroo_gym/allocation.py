@@ -128,17 +128,34 @@ class TensionAllocator:
             raise ValueError(f"G must be (n_wires={self.n_wires}, n_joints), got shape {G.shape}")
         if tau.shape != (G.shape[1],):
             raise ValueError(f"tau must have shape ({G.shape[1]},) to match G, got {tau.shape}")
-        tau_norm = math.hypot(*tau.tolist())  # also the scale of the tolerance below (hypot: 1 us less than tau @ tau)
+        f, feasible, residual = self._solve(G.tolist(), G, tau.tolist(), tau, metric, True)
+        return Allocation(np.array(f) if isinstance(f, list) else f, feasible, residual)
+
+    def solve_lists(self, rows: list, tau: list, metric: np.ndarray | Callable[[], np.ndarray] | None = None
+                    ) -> tuple[list[float], bool]:
+        """``solve`` for G given as rows of floats (n_wires lists of n_joints) and tau as floats: (tensions as
+        floats, feasible), the same tensions without the arrays, their checks and the residual (the controllers'
+        hot path: one leg's G is read from the sparse tendon Jacobian as floats, and most answers are the closed
+        form's floats)."""
+        f, feasible, _ = self._solve(rows, None, tau, None, metric, False)
+        return (f if isinstance(f, list) else f.tolist()), feasible
+
+    def _solve(self, rows: list, G: np.ndarray | None, t: list, tau: np.ndarray | None, metric,
+               want_residual: bool) -> tuple[list[float] | np.ndarray, bool, float]:
+        """``solve``'s answer (tensions, feasible, residual; the residual only with ``want_residual``) from G and tau
+        as floats (``rows``, ``t``) and, when at hand, as arrays (else built when needed)."""
+        tau_norm = math.hypot(*t)  # also the scale of the tolerance below (hypot: 1 us less than tau @ tau)
         if not math.isfinite(tau_norm * tau_norm):  # any NaN or inf (or |tau| > 1e154) in tau
             raise ValueError("tau must be finite (got NaN or inf)")
         # A NaN or inf in G makes the answer's residual NaN or inf, never within the tolerance, so G is checked on
         # the fallback path only (2 us saved per call on the fast path).
         tolerance = self.tolerance * (tau_norm if tau_norm > 1.0 else 1.0)
-        closed = self._solve_closed_form(G, tau) if self._closed_form and tau.shape[0] == 3 else None
+        closed = self._solve_closed_form(rows, t) if self._closed_form and len(t) == 3 else None
+        if closed is not None and closed[1] <= tolerance:
+            return closed[0], True, closed[1]
+        if G is None:
+            G, tau = np.array(rows, dtype=float), np.array(t, dtype=float)
         if closed is not None:
-            f, residual = closed
-            if residual <= tolerance:
-                return Allocation(np.array(f), True, residual)
             # Out of reach (the closed form is exact). G is finite: it passed the closed form's rank test, which NaN
             # and inf fail. The fallback gets -G^T as the daqp path below leaves it.
             A = self.daqp_arrays(3)[0]
@@ -152,22 +169,23 @@ class TensionAllocator:
                 r -= tau
                 residual = math.sqrt(r @ r)
                 if residual <= tolerance:
-                    return Allocation(f, True, residual)
+                    return f, True, residual
             g = G.ravel()
             if not math.isfinite(float(g @ g)):
                 raise ValueError("G must be finite (got NaN or inf)")
         # The fallback (A and tau are not kept: no copies needed)
         if metric is None:
-            return self._least_squares(A, tau)
-        if callable(metric):
-            metric = metric()
-        M = np.asarray(metric, dtype=float)
-        if M.ndim != 2 or M.shape[1] != tau.shape[0]:
-            raise ValueError(f"metric must have shape (m, {tau.shape[0]}) to match tau, got {M.shape}")
-        if not np.isfinite(M).all():
-            raise ValueError("metric must be finite (got NaN or inf)")
-        f = self._least_squares(M @ A, M @ tau).tensions
-        return Allocation(f, False, _distance(A @ f, tau))
+            f = self._box_least_squares(A, tau)
+        else:
+            if callable(metric):
+                metric = metric()
+            M = np.asarray(metric, dtype=float)
+            if M.ndim != 2 or M.shape[1] != tau.shape[0]:
+                raise ValueError(f"metric must have shape (m, {tau.shape[0]}) to match tau, got {M.shape}")
+            if not np.isfinite(M).all():
+                raise ValueError("metric must be finite (got NaN or inf)")
+            f = self._box_least_squares(M @ A, M @ tau)
+        return f, False, (_distance(A @ f, tau) if want_residual else math.nan)
 
     def _solve_qp(self, G: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray | None, np.ndarray]:
         """The backend's answer to the QP (None when it finds none) and the -G^T it was given (A)."""
@@ -189,7 +207,7 @@ class TensionAllocator:
         solution = qpsolvers.solve_problem(problem, solver=self._backend)
         return (solution.x if solution.found else None), problem.A
 
-    def _solve_closed_form(self, G: np.ndarray, tau: np.ndarray) -> tuple[list[float], float] | None:
+    def _solve_closed_form(self, rows: list, tau: list) -> tuple[list[float], float] | None:
         """The one-leg QP (4 wires, 3 joints) in closed form: (tensions, residual), the tensions within the bounds;
         None when G is (nearly) rank-deficient or not finite (then daqp answers). When tau is out of reach the
         tensions are those of the line's point in the middle of the bounds' gap, clipped: their residual fails the
@@ -197,9 +215,8 @@ class TensionAllocator:
 
         Written out in plain floats: on 4-vectors each numpy operation, and even each Python function call or
         builtin min / max, costs more than its arithmetic (this is ~2 us where numpy takes ~25 us)."""
-        rows = G.tolist()
         (x0, y0, z0), (x1, y1, z1), (x2, y2, z2), (x3, y3, z3) = rows
-        t0, t1, t2 = tau.tolist()
+        t0, t1, t2 = tau
         b0, b1, b2 = -t0, -t1, -t2  # sum_i f_i g_i = b (g_i: the rows of G): tau = -G^T f
         # n_i = (-1)^i det(G without row i), from g0 x g1 and g2 x g3: sum_i n_i g_i = 0, so n spans the null space
         # of G^T when G has rank 3
@@ -271,7 +288,8 @@ class TensionAllocator:
                                              np.concatenate([self.f_min, np.full(n_joints, -1e30)]), sense)
         return arrays
 
-    def _least_squares(self, A: np.ndarray, tau: np.ndarray) -> Allocation:
+    def _box_least_squares(self, A: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """The fallback's tensions: ``min ||A f - tau||^2 + eps ||f - f_ref||^2`` within the bounds."""
         # eps ||f||^2 or eps ||f - f_ref||^2; eps I and eps q built once (the same floats, fewer numpy calls)
         P = A.T @ A + self._eps_eye
         q = self._eps_q - A.T @ tau
@@ -282,8 +300,7 @@ class TensionAllocator:
             f = qpsolvers.solve_qp(P, q, lb=self.f_min, ub=self.f_max, solver=self._backend)
         if f is None:  # cannot happen for a strictly convex box QP; never return out-of-bounds values anyway
             f = np.linalg.lstsq(A, tau, rcond=None)[0]
-        f = np.minimum(np.maximum(f, self.f_min), self.f_max)  # np.clip's answer, without its ~3 us of Python
-        return Allocation(f, False, _distance(A @ f, tau))
+        return np.minimum(np.maximum(f, self.f_min), self.f_max)  # np.clip's answer, without its ~3 us of Python
 
 
 #: The other three wires of each wire k (in order): the rows of the 3 x 3 system with f_k = 0 (``_solve_closed_form``).

@@ -75,6 +75,9 @@ class KangarooController:
         # the env's np.where: a wire whose neutral tension is at a bound maps that side to 0 (None: no such wire)
         up_ok, down_ok = self.env_max_tension > f0, f0 > self.env_min_tension
         self._live_sides = None if up_ok.all() and down_ok.all() else (up_ok, down_ok)
+        # ... and per wire as floats (action_list)
+        self._action_map = list(zip(f0.tolist(), self._range_up.tolist(), self._range_down.tolist(), up_ok.tolist(),
+                                    down_ok.tolist()))
 
     # -- SB3 interface ------------------------------------------------------------------------------------------------
 
@@ -86,7 +89,7 @@ class KangarooController:
             start = bool(np.asarray(episode_start).reshape(-1)[0]) if episode_start is not None else False
             if st is None or start:
                 st = self.initial_state()
-            return self._act(obs, st).astype(np.float32), st
+            return np.asarray(self._act(obs, st), dtype=np.float32), st
         if obs.ndim != 2:
             raise ValueError(f"obs must be (n_obs,) or (n_envs, n_obs), got shape {obs.shape}")
         n = obs.shape[0]
@@ -107,7 +110,7 @@ class KangarooController:
         return {"t": 0.0, "phase": phase, "phase_id": 0, "phase_time": 0.0, "qp_feasible": True}
 
     def _act(self, obs: np.ndarray, state: dict[str, Any]) -> np.ndarray:
-        """Action (10,) for one observation; updates ``state`` in place."""
+        """Action (10,) for one observation (an array or a list of floats); updates ``state`` in place."""
         raise NotImplementedError
 
     # -- helpers -------------------------------------------------------------------------------------------------------
@@ -155,37 +158,56 @@ class KangarooController:
         """Wire tensions (8,) N for the six leg joint torques (N m, ``robot.LEG_JOINT_NAMES``) at the posed state;
         ``metrics``: per leg, the metric of the allocator's least-squares fallback (``TensionAllocator.solve``), or
         a function building it, called only when that leg's torques are beyond the wires."""
+        tensions, feasible = self.leg_tension_list(torques, allocator, metrics)
+        return np.array(tensions), feasible
+
+    def leg_tension_list(self, torques, allocator: TensionAllocator | None = None,
+                         metrics=None) -> tuple[list[float], bool]:
+        """``leg_tensions`` as 8 floats: each leg's G read as floats (``Kinematics.leg_moment_arm_rows``) and
+        solved by ``TensionAllocator.solve_lists`` (the same tensions, without the arrays)."""
         allocator = allocator or self.allocator
-        out = np.zeros(8)
-        feasible = True
-        for side in range(2):
-            result = allocator.solve(self.kin.leg_moment_arm_matrix(side), torques[3 * side:3 * side + 3],
-                                     None if metrics is None else metrics[side])
-            out[4 * side:4 * side + 4] = result.tensions
-            feasible &= result.feasible
-        return out, bool(feasible)
+        kin = self.kin
+        tau = np.asarray(torques, dtype=float).tolist()
+        left, left_ok = allocator.solve_lists(kin.leg_moment_arm_rows(0), tau[0:3],
+                                              None if metrics is None else metrics[0])
+        right, right_ok = allocator.solve_lists(kin.leg_moment_arm_rows(1), tau[3:6],
+                                                None if metrics is None else metrics[1])
+        return left + right, bool(left_ok and right_ok)
 
     def tail_tensions(self, moment: float, cocontraction: float) -> np.ndarray:
         """Tail (upper, lower) tensions (N) for a pitch moment on the torso (N m, + = nose-up), the reaction of the
         tail base joint's torque ``TAIL_WIRE_ARM * (upper - lower)``, on top of ``cocontraction`` N in both wires;
         within the env's least tension and the QP's cap."""
+        return np.array(self.tail_tension_list(moment, cocontraction))
+
+    def tail_tension_list(self, moment: float, cocontraction: float) -> list[float]:
+        """``tail_tensions`` as two floats."""
         difference = moment / TAIL_WIRE_ARM
         upper = cocontraction + max(difference, 0.0)
         lower = cocontraction + max(-difference, 0.0)
         lo, hi = self.env_min_tension, self.max_tension
-        return np.array([min(max(upper, lo), hi), min(max(lower, lo), hi)])  # np.clip's answer, on floats
+        return [min(max(upper, lo), hi), min(max(lower, lo), hi)]  # np.clip's answer, on floats
 
     def tension_to_action(self, tensions: np.ndarray) -> np.ndarray:
         """Commanded tensions (10,) N -> env action in [-1, 1]: the env's own mapping (``tension_to_action``, the
-        same floats: tests/test_controllers.py), from the constants read at construction, in 8 numpy calls
-        instead of the env's ~20 (a tenth of a control step's ``predict``)."""
-        f = np.minimum(np.maximum(tensions, self.env_min_tension), self.env_max_tension)  # np.clip's answer
-        offset = f - self._neutral
-        up = offset >= 0.0
-        action = offset / np.where(up, self._range_up, self._range_down)
-        if self._live_sides is not None:
-            action = np.where(np.where(up, *self._live_sides), action, 0.0)
-        return np.minimum(np.maximum(action, -1.0), 1.0)
+        same floats: tests/test_controllers.py), from the constants read at construction (``action_list``)."""
+        return np.array(self.action_list(np.asarray(tensions, dtype=float).tolist()))
+
+    def action_list(self, tensions: list[float]) -> list[float]:
+        """``tension_to_action`` on floats: per wire, the tension clipped to the env's range, its offset from the
+        neutral tension over the range on its side (0 on a side with none: the env's np.where), clipped to
+        [-1, 1]; the env's numpy operations, element by element (a tenth of the Raibert hopper's ``predict`` in
+        numpy calls on 10-vectors)."""
+        lo, hi = self.env_min_tension, self.env_max_tension
+        actions = []
+        for t, (f0, range_up, range_down, up_ok, down_ok) in zip(tensions, self._action_map):
+            offset = (lo if t < lo else hi if t > hi else t) - f0  # np.clip's answer
+            if offset >= 0.0:
+                a = offset / range_up if up_ok else 0.0
+            else:
+                a = offset / range_down if down_ok else 0.0
+            actions.append(-1.0 if a < -1.0 else 1.0 if a > 1.0 else a)
+        return actions
 
 
 def ground_force_metric(jacobian: np.ndarray, e: np.ndarray, e_perp: np.ndarray, weights) -> np.ndarray:

@@ -113,6 +113,9 @@ class Kinematics:
                         src.append(adr + columns.index(dof))
             self._leg_G_at.append(np.array(at, dtype=int))
             self._leg_G_from.append(np.array(src, dtype=int))
+        # leg_moment_arm_rows: per entry of the block (row-major), its place among those values (-1: none, a 0)
+        self._leg_G_gather = [[at.index(k) if k in at else -1 for k in range(12)]
+                              for at in (a.tolist() for a in self._leg_G_at)]
         # foot_ik's Newton steps run on a scratch copy, so the posed state needs no restoring afterwards
         self._scratch = mujoco.MjData(m)
         self._legs = []
@@ -157,6 +160,13 @@ class Kinematics:
         G = np.zeros((4, 3))
         G.flat[self._leg_G_at[side]] = self.data.ten_J[self._leg_G_from[side]]
         return G
+
+    def leg_moment_arm_rows(self, side: int) -> list[list[float]]:
+        """``leg_moment_arm_matrix(side)`` as 4 lists of 3 floats (the same values, without building the array)."""
+        v = self.data.ten_J[self._leg_G_from[side]].tolist()
+        v.append(0.0)  # what the block's structural zeros (gather index -1) read
+        g0, g1, g2, g3, g4, g5, g6, g7, g8, g9, g10, g11 = self._leg_G_gather[side]
+        return [[v[g0], v[g1], v[g2]], [v[g3], v[g4], v[g5]], [v[g6], v[g7], v[g8]], [v[g9], v[g10], v[g11]]]
 
     def tail_moment_arm_matrix(self) -> np.ndarray:
         """G (2 x 8) of the tail wires on the tail joints."""

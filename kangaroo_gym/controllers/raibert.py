@@ -264,9 +264,10 @@ class RaibertHopper(KangarooController):
         else:
             tau = self._flight(state, com, com_vel, pitch_rate, v_target)
         tensions = self._tensions(obs, state, tau, pitch, pitch_rate, metrics)
-        state.update(leg_length=length, length_rate=length_rate, torques=tau, tensions=tensions)  # diagnostics
+        state.update(leg_length=length, length_rate=length_rate, torques=tau,  # diagnostics
+                     tensions=np.array(tensions))
         self._advance(state)
-        return self.tension_to_action(tensions)
+        return self.action_list(tensions)
 
     def _update_phase(self, obs: np.ndarray, state: dict[str, Any], com_vel: np.ndarray, length: float,
                       length_rate: float, v_target: float) -> None:
@@ -403,29 +404,33 @@ class RaibertHopper(KangarooController):
         return np.minimum(np.maximum(tau, -self.swing_torque_limit), self.swing_torque_limit)  # np.clip's
 
     def _tensions(self, obs: np.ndarray, state: dict[str, Any], tau: np.ndarray, pitch: float, pitch_rate: float,
-                  metrics) -> np.ndarray:
-        """Leg wires by the QP (with the cone metric in stance), the tail servo, and the -v1 caps."""
-        tensions = np.zeros(10)
+                  metrics) -> list[float]:
+        """Leg wires by the QP (with the cone metric in stance), the tail servo, and the -v1 caps (10 floats; the
+        numpy operations they replace in comments)."""
         allocator = self._flight_allocator if state["phase"] == "flight" else None
-        tensions[:8], state["qp_feasible"] = self.leg_tensions(tau, allocator, metrics)
-        tensions[8:] = self._tail_tensions(pitch, pitch_rate)
+        legs, state["qp_feasible"] = self.leg_tension_list(tau, allocator, metrics)
         if self.landing_max_tension is not None and state["phase"] == "stance" and \
                 state["phase_time"] < self.landing_time - 1e-9:
             # The landing impact yanks the wires out against the resting drums: less tension before it.
-            tensions[:8] = np.minimum(tensions[:8], max(self.landing_max_tension, self.min_tension))
+            cap = max(self.landing_max_tension, self.min_tension)
+            legs = [cap if t > cap else t for t in legs]  # np.minimum(legs, cap)
         if self.overload_guard is not None:
             # A wire reeling in at speed v carries the rotor's momentum; when the joint stops it the cable's tension
             # peaks near T + Z v (Z = sqrt(cable stiffness x rotor mass)): cap T at guard - Z v.
-            reel = np.maximum(-self.reader(obs, "wire_velocity")[:8], 0.0)
-            cap = np.maximum(self.overload_guard - self.guard_impedance * reel, self.min_tension)
-            tensions[:8] = np.minimum(tensions[:8], cap)
-        return tensions
+            guard, impedance, floor = self.overload_guard, self.guard_impedance, self.min_tension
+            capped = []
+            for t, v in zip(legs, self.reader(obs, "wire_velocity")[:8].tolist()):
+                cap = guard - impedance * (-v if -v > 0.0 else 0.0)  # reel = np.maximum(-v, 0.0)
+                cap = cap if cap > floor else floor  # np.maximum(..., min_tension)
+                capped.append(cap if t > cap else t)  # np.minimum(legs, cap)
+            legs = capped
+        return legs + self._tail_tensions(pitch, pitch_rate)
 
     def _cone_metric(self, jacobian: np.ndarray, e: np.ndarray, e_perp: np.ndarray) -> np.ndarray:
         """Metric of one leg's joint-torque error for the stance's fallback (``base.ground_force_metric``)."""
         return ground_force_metric(jacobian, e, e_perp, self._cone_weights)
 
-    def _tail_tensions(self, pitch: float, pitch_rate: float) -> np.ndarray:
+    def _tail_tensions(self, pitch: float, pitch_rate: float) -> list[float]:
         """Tail (upper, lower) tensions (N) of the tail's pitch servo."""
         moment = -self.tail_kp * (pitch - self.pitch_target) - self.tail_kd * pitch_rate  # N m on the torso, nose-up
-        return self.tail_tensions(moment, self.tail_cocontraction)
+        return self.tail_tension_list(moment, self.tail_cocontraction)
