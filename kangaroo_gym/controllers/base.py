@@ -167,7 +167,7 @@ class KangarooController:
         solved by ``TensionAllocator.solve_lists`` (the same tensions, without the arrays)."""
         allocator = allocator or self.allocator
         kin = self.kin
-        tau = np.asarray(torques, dtype=float).tolist()
+        tau = torques if type(torques) is list else np.asarray(torques, dtype=float).tolist()
         left, left_ok = allocator.solve_lists(kin.leg_moment_arm_rows(0), tau[0:3],
                                               None if metrics is None else metrics[0])
         right, right_ok = allocator.solve_lists(kin.leg_moment_arm_rows(1), tau[3:6],

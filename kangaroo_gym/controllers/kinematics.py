@@ -237,6 +237,11 @@ class Kinematics:
         posed state's."""
         return np.array(self._ik((0, 1), target, along, foot_pitch, iterations, damping, pitched))
 
+    def legs_ik_list(self, target, along: float, foot_pitch: float = 0.0, iterations: int = 6,
+                     damping: float = 1e-3, pitched: bool = False) -> list[float]:
+        """``legs_ik`` as 6 floats."""
+        return self._ik((0, 1), target, along, foot_pitch, iterations, damping, pitched)
+
     def pitch_scratch(self, delta: float) -> np.ndarray:
         """Pose the scratch MjData as the posed state with the torso pitched ``delta`` rad further nose-up
         (positions, cdof and COM: mj_kinematics, mj_comPos) and return its whole-body COM (3,); ``legs_ik(...,
@@ -321,8 +326,12 @@ class Kinematics:
         """(3,) rad/s, hip, knee, ankle rates that move the sole point ``along`` m ahead of the ankle at
         ``foot_rate[:2]`` (world x, z; m/s) and turn the foot at ``foot_rate[2]`` (rad/s), at the posed state: the
         damped least-squares step of ``foot_ik`` (the same Jacobian rows and damping)."""
+        return np.array(self.leg_rate_list(side, along, foot_rate, damping))
+
+    def leg_rate_list(self, side: int, along: float, foot_rate, damping: float = 1e-3) -> list[float]:
+        """``leg_rates`` as 3 floats."""
         (a0, a1, a2), _, (b0, b1, b2) = self.point_jacobian(side, self.foot_point(side, along)).tolist()
-        return np.array(_damped_step((a0, a1, a2), (b0, b1, b2), *map(float, foot_rate), damping))
+        return list(_damped_step((a0, a1, a2), (b0, b1, b2), *map(float, foot_rate), damping))
 
     def leg_mass_matrix(self, side: int) -> np.ndarray:
         """(3 x 3) joint-space inertia of one leg's hip, knee, ankle (kg m^2), including the wire modules' rotor

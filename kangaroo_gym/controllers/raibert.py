@@ -213,6 +213,7 @@ class RaibertHopper(KangarooController):
             cap = min(self.flight_max_tension, self.max_tension)
             self._flight_allocator = self.make_allocator(self.min_tension, cap)
         self._has_target = "target_speed" in self.reader.layout
+        self._swing = list(zip(self.swing_kp.tolist(), self.swing_kd.tolist(), self.swing_torque_limit.tolist()))
 
     @classmethod
     def parameter_names(cls) -> list[str]:
@@ -264,7 +265,7 @@ class RaibertHopper(KangarooController):
         else:
             tau = self._flight(state, com, com_vel, pitch_rate, v_target)
         tensions = self._tensions(obs, state, tau, pitch, pitch_rate, metrics)
-        state.update(leg_length=length, length_rate=length_rate, torques=tau,  # diagnostics
+        state.update(leg_length=length, length_rate=length_rate, torques=np.asarray(tau),  # diagnostics
                      tensions=np.array(tensions))
         self._advance(state)
         return self.action_list(tensions)
@@ -348,7 +349,7 @@ class RaibertHopper(KangarooController):
         return axial * tau_axial + tau_pitch, jacobians, e_perp
 
     def _flight(self, state: dict[str, Any], com: np.ndarray, com_vel: np.ndarray, pitch_rate: float,
-                v_target: float) -> np.ndarray:
+                v_target: float) -> list[float]:
         """The CG-print foot target, velocity matching before touchdown, inverse kinematics and the swing PD."""
         kin = self.kin
         if state["phase_time"] == 0.0:
@@ -386,22 +387,28 @@ class RaibertHopper(KangarooController):
         ik_com, pitched = com, bool(self.touchdown_pitch_prediction)
         if pitched:  # inverse kinematics at the torso pitch predicted for touchdown (pitch + gain x rate x time left)
             ik_com = kin.pitch_scratch(self.touchdown_pitch_prediction * pitch_rate * t_left)
-        target = kin.legs_ik((ik_com[0] + x_f, ik_com[2] + z_f), self.contact_along, self.touchdown_foot_pitch,
-                             pitched=pitched)
+        target = kin.legs_ik_list((ik_com[0] + x_f, ik_com[2] + z_f), self.contact_along, self.touchdown_foot_pitch,
+                                  pitched=pitched)
         if self.swing_lead:
             # Lead the PD's lag: extrapolate the (moving) joint target by swing_lead seconds.
             previous = state.get("swing_target")
             state["swing_target"] = target
             if previous is not None:
-                target = target + (self.swing_lead / self.dt) * (target - previous)
-        target_rate = np.zeros(6)
+                lead = self.swing_lead / self.dt
+                target = [t + lead * (t - p) for t, p in zip(target, previous)]
+        target_rate = [0.0] * 6
         if foot_rate is not None:
             # Joint rates of that foot velocity (contact point x, z and foot pitch held), at the current posture.
-            for s in range(2):
-                target_rate[3 * s:3 * s + 3] = kin.leg_rates(s, self.contact_along, foot_rate)
-        tau = self.swing_kp * (target - kin.leg_angles()) - self.swing_kd * (kin.leg_velocities() - target_rate)
-        # Bounded so that the QP stays feasible: beyond it the least-squares answer gives up the ankle first.
-        return np.minimum(np.maximum(tau, -self.swing_torque_limit), self.swing_torque_limit)  # np.clip's
+            target_rate = kin.leg_rate_list(0, self.contact_along, foot_rate) + \
+                kin.leg_rate_list(1, self.contact_along, foot_rate)
+        # The joint PD, bounded so that the QP stays feasible: beyond it the least-squares answer gives up the ankle
+        # first (the numpy operations swing_kp * (target - q) - swing_kd * (dq - target_rate), clipped, on floats).
+        tau = []
+        for (kp, kd, limit), t, q, dq, rate in zip(self._swing, target, kin.leg_angles().tolist(),
+                                                   kin.leg_velocities().tolist(), target_rate):
+            u = kp * (t - q) - kd * (dq - rate)
+            tau.append(-limit if u < -limit else limit if u > limit else u)
+        return tau
 
     def _tensions(self, obs: np.ndarray, state: dict[str, Any], tau: np.ndarray, pitch: float, pitch_rate: float,
                   metrics) -> list[float]:
