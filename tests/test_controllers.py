@@ -3,6 +3,8 @@ and the scripted jump against the model's single-jump replica. Fast: a few secon
 
 from __future__ import annotations
 
+import math
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -519,6 +521,64 @@ def test_kinematics_shortcuts_match_numpy_and_mujoco(envs, env_id):
         rate = np.array([-0.1, 0.2, 0.0])
         np.testing.assert_allclose(kin.leg_rates(side, 0.02, rate),
                                    np.linalg.solve(A.T @ A + 1e-3 * np.eye(3), A.T @ rate), rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize("variant,version", [("planar", "v1"), ("3d", "v1"), ("planar", "v0"), ("3d", "v0")])
+def test_leg_chain_model_gives_the_feet_frames_bit_for_bit(variant, version):
+    """The inverse kinematics' forward kinematics on the legs' chains alone: the feet's frames are the whole
+    model's, bit for bit, at random postures."""
+    import mujoco
+
+    from kangaroo_gym import robot
+    from kangaroo_gym.controllers.kinematics import _leg_chain_model
+    from kangaroo_gym.model import build_model
+
+    model = build_model(variant, version=version)
+    chain, qpos = _leg_chain_model(variant, version, model)
+    assert chain.nbody == 10 and chain.ngeom == 0 and chain.nsite == 0
+    d, c = mujoco.MjData(model), mujoco.MjData(chain)
+    feet = [(model.body(f"{side}_foot").id, chain.body(f"{side}_foot").id) for side in robot.SIDES]
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        d.qpos[:] = model.qpos0 + rng.normal(0.0, 0.5, model.nq)
+        if variant == "3d":
+            d.qpos[3:7] /= np.linalg.norm(d.qpos[3:7])
+        c.qpos[:] = d.qpos[qpos]
+        mujoco.mj_kinematics(model, d)
+        mujoco.mj_kinematics(chain, c)
+        for whole, alone in feet:
+            np.testing.assert_array_equal(c.xpos[alone], d.xpos[whole])
+            np.testing.assert_array_equal(c.xmat[alone], d.xmat[whole])
+
+
+@pytest.mark.parametrize("env_id", ["kangaroo_gym/KangarooHop-v1", "kangaroo_gym/KangarooHop3D-v1"])
+def test_pitched_inverse_kinematics_is_that_of_the_pitched_posed_state(envs, env_id):
+    """pitch_scratch + legs_ik(pitched=True): the COM and joint targets of posing the own data pitched (the Raibert
+    flight's old way: pitch, solve, pose back), bit for bit, the posed state untouched."""
+    import mujoco
+
+    kin = _posed(envs[env_id]).kin
+    m, d = kin.model, kin.data
+    posed = {name: getattr(d, name).copy() for name in ("qpos", "xpos", "xmat", "cdof", "subtree_com")}
+    for delta in (0.07, -0.12):
+        com = kin.pitch_scratch(delta)
+        target = (com[0] + 0.05, com[2] - 0.45)
+        answer = kin.legs_ik(target, 0.02, 0.03, pitched=True)
+        for name, value in posed.items():
+            np.testing.assert_array_equal(getattr(d, name), value, err_msg=name)
+        if kin.is_planar:
+            d.qpos[2] += delta
+        else:
+            q = np.zeros(4)
+            mujoco.mju_mulQuat(q, np.array([math.cos(delta / 2), 0.0, -math.sin(delta / 2), 0.0]), d.qpos[3:7])
+            d.qpos[3:7] = q
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        np.testing.assert_array_equal(kin.com(), com)
+        np.testing.assert_array_equal(kin.legs_ik(target, 0.02, 0.03), answer)
+        d.qpos[:] = posed["qpos"]
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
 
 
 def test_tension_to_action_is_the_envs_mapping():

@@ -19,20 +19,21 @@ import mujoco
 import numpy as np
 
 from .. import robot
-from ..model import build_model
+from ..model import build_model, build_spec
 
 
 class _Leg(NamedTuple):
     """What ``Kinematics._ik`` reads of one leg, looked up once."""
 
-    xmat: np.ndarray  #: view of the foot's row of the scratch MjData's xmat (MjData's arrays stay where they are)
+    xmat: np.ndarray  #: view of the foot's row of the leg-chain MjData's xmat (MjData's arrays stay where they are)
     xpos: np.ndarray  #: ... and of its xpos
     dofs: slice | np.ndarray  #: hip, knee, ankle dofs (a slice where consecutive: indexing gives a view)
     root: int  #: the root body, whose subtree COM mj_jac measures from
     angles: slice | np.ndarray  #: hip, knee, ankle qpos addresses
-    qpos_adr: list[int]  #: the same as Python ints
+    qpos_adr: list[int]  #: their addresses in the leg chain's qpos, as Python ints
     lower: list[float]  #: joint ranges
     upper: list[float]
+    start: tuple  #: views of the foot's xmat and xpos rows in the own MjData and in the scratch one
 
 
 class ObservationReader:
@@ -116,15 +117,21 @@ class Kinematics:
         # leg_moment_arm_rows: per entry of the block (row-major), its place among those values (-1: none, a 0)
         self._leg_G_gather = [[at.index(k) if k in at else -1 for k in range(12)]
                               for at in (a.tolist() for a in self._leg_G_at)]
-        # foot_ik's Newton steps run on a scratch copy, so the posed state needs no restoring afterwards
+        # pitch_scratch poses a scratch copy, so the posed state needs no restoring afterwards; foot_ik's Newton
+        # steps run on the leg chains alone (_leg_chain_model: the feet's frames bit for bit, ~4x cheaper)
         self._scratch = mujoco.MjData(m)
+        self._chain_model, self._chain_qpos = _leg_chain_model(variant, version, m)
+        self._chain = mujoco.MjData(self._chain_model)
+        cm, c, s = self._chain_model, self._chain, self._scratch
         self._legs = []
         for side in range(2):
             foot, leg = self._foot[side], slice(3 * side, 3 * side + 3)
-            self._legs.append(_Leg(self._scratch.xmat[foot], self._scratch.xpos[foot], _as_slice(self._leg_dof[leg]),
-                                   int(m.body_rootid[foot]), _as_slice(self._leg_qpos[leg]),
-                                   self._leg_qpos[leg].tolist(), self._leg_range[0][leg].tolist(),
-                                   self._leg_range[1][leg].tolist()))
+            chain_foot = cm.body(f"{robot.SIDES[side]}_foot").id
+            chain_adr = [int(cm.jnt_qposadr[cm.joint(n).id]) for n in robot.LEG_JOINT_NAMES[leg]]
+            self._legs.append(_Leg(c.xmat[chain_foot], c.xpos[chain_foot], _as_slice(self._leg_dof[leg]),
+                                   int(m.body_rootid[foot]), _as_slice(self._leg_qpos[leg]), chain_adr,
+                                   self._leg_range[0][leg].tolist(), self._leg_range[1][leg].tolist(),
+                                   ((self.data.xmat[foot], self.data.xpos[foot]), (s.xmat[foot], s.xpos[foot]))))
 
     # -- posing ------------------------------------------------------------------------------------------------------
 
@@ -261,8 +268,9 @@ class Kinematics:
 
     def _ik(self, sides: tuple[int, ...], target, along: float, foot_pitch: float, iterations: int,
             damping: float, pitched: bool = False) -> list[float]:
-        """The damped Newton steps of ``foot_ik``, on the scratch MjData: the posed state is never changed, so it
-        needs no restoring (mj_kinematics, mj_comPos and mj_tendon, ~15 us per call).
+        """The damped Newton steps of ``foot_ik``, from the posed state (or with ``pitched`` the scratch one), the
+        forward kinematics between them on the leg chains' MjData (``_leg_chain_model``): the posed state is never
+        changed, so it needs no restoring (mj_kinematics, mj_comPos and mj_tendon, ~15 us per call).
 
         Each step, per leg: the residual (x, z of the sole point; foot pitch = torso pitch - hip + knee - ankle by
         the joint axes of leg.xml, so that row of the Jacobian is (-1, 1, -1)), then dq = (A^T A + damping I)^-1
@@ -272,20 +280,15 @@ class Kinematics:
         For a dof mj_jac's column is ``cdof_lin + cdof_ang x (point - subtree_com[root])``, written out here for
         the leg's three hinges. The 3 x 3 algebra is in floats too: numpy's per-call cost on 3-vectors is larger
         than the arithmetic (this was the flight's hot path, ~0.2 ms a step)."""
-        m, s = self.model, self._scratch
-        if pitched:  # pitch_scratch posed the scratch data, cdof and subtree COM included
-            d = s
-        else:
-            d = self.data
-            s.qpos[:] = d.qpos
-            s.xpos[:] = d.xpos
-            s.xmat[:] = d.xmat
-        qpos = s.qpos
+        cm, c = self._chain_model, self._chain
+        d = self._scratch if pitched else self.data  # pitch_scratch posed the scratch data, cdof and COM included
+        c.qpos[:] = d.qpos[self._chain_qpos]
+        qpos = c.qpos
         tx, tz = float(target[0]), float(target[-1])
         legs = []  # per leg: its views and ranges, its hinges' cdof and the root's subtree COM, its angles (updated)
         for side in sides:
             leg = self._legs[side]
-            legs.append([leg.xmat, leg.xpos, *leg.qpos_adr, *leg.lower, *leg.upper,
+            legs.append([*leg.start[pitched], *leg.qpos_adr, *leg.lower, *leg.upper,  # the first step at d's feet
                          *d.cdof[leg.dofs].tolist(), *d.subtree_com[leg.root].tolist(), *d.qpos[leg.angles].tolist()])
         last = iterations - 1
         for step in range(iterations):
@@ -319,7 +322,10 @@ class Kinematics:
                 q2 = l2 if q2 < l2 else h2 if q2 > h2 else q2
                 state[17:] = qpos[i0], qpos[i1], qpos[i2] = q0, q1, q2
             if step < last:  # the last step's posture is the answer: no kinematics needed after it
-                mujoco.mj_kinematics(m, s)
+                mujoco.mj_kinematics(cm, c)
+                if step == 0:  # the next steps read the chain's feet
+                    for state, side in zip(legs, sides):
+                        state[0:2] = self._legs[side].xmat, self._legs[side].xpos
         return [angle for state in legs for angle in state[17:]]
 
     def leg_rates(self, side: int, along: float, foot_rate, damping: float = 1e-3) -> np.ndarray:
@@ -345,6 +351,38 @@ class Kinematics:
         mujoco.mj_fullM(m, d, self._M)
         cols = self._leg_dof[3 * side:3 * side + 3]
         return self._M[np.ix_(cols, cols)].copy()
+
+
+def _leg_chain_model(variant: str, version: str, model: mujoco.MjModel) -> tuple[mujoco.MjModel, np.ndarray]:
+    """The model of the legs' kinematic chains alone (world, torso, each leg's bodies down to the foot; no geoms,
+    sites, tendons, actuators or sensors; unit inertias) and where its qpos sits in ``model``'s: its forward
+    kinematics gives the feet's frames bit for bit as the whole model's (the same bodies, joints and operations;
+    tests/test_controllers.py) at a fraction of the cost (no tail, spools, geoms or sites)."""
+    spec = build_spec(variant, version=version)
+    keep = set()
+    for side in robot.SIDES:
+        body = spec.body(f"{side}_foot")
+        while body is not None and body.name != "world":
+            keep.add(body.name)
+            body = body.parent
+    for group in (spec.sensors, spec.actuators, spec.tendons, spec.equalities, spec.excludes, spec.pairs, spec.keys):
+        for element in list(group):
+            spec.delete(element)
+    for element in list(spec.sites) + list(spec.geoms):
+        spec.delete(element)
+    for body in reversed(list(spec.bodies)):  # children first
+        if body.name != "world" and body.name not in keep:
+            spec.delete(body)
+    for body in spec.bodies:
+        if body.name != "world":
+            body.explicitinertial, body.mass, body.inertia = True, 1.0, [1.0, 1.0, 1.0]
+    chain = spec.compile()
+    size = {mujoco.mjtJoint.mjJNT_FREE: 7, mujoco.mjtJoint.mjJNT_BALL: 4}
+    qpos = []
+    for j in range(chain.njnt):
+        adr = int(model.jnt_qposadr[model.joint(chain.joint(j).name).id])
+        qpos += range(adr, adr + size.get(int(chain.jnt_type[j]), 1))
+    return chain, _as_slice(np.array(qpos))
 
 
 def _as_slice(indices: np.ndarray) -> slice | np.ndarray:
