@@ -122,6 +122,7 @@ class Kinematics:
         self._scratch = mujoco.MjData(m)
         self._chain_model, self._chain_qpos = _leg_chain_model(variant, version, m)
         self._chain = mujoco.MjData(self._chain_model)
+        self._chain_qpos_view = memoryview(self._chain.qpos)
         cm, c, s = self._chain_model, self._chain, self._scratch
         self._legs = []
         for side in range(2):
@@ -141,8 +142,9 @@ class Kinematics:
         # joint angles, torso height (and planar pitch), and every velocity: copied (the 3D torso velocity is in the
         # heading frame = the un-yawed world frame, its angular velocity in the body frame, unchanged by the yaw)
         d.qpos[self._qpos_to] = obs[self._qpos_from]
-        v = np.zeros(m.nv)
-        v[self._qvel_to] = obs[self._qvel_from]
+        v = obs[self._qvel_from]
+        self.qvel[self._qvel_to] = v  # the entries no observation sets (the spools') stay 0
+        d.qvel[self._qvel_to] = v
         if self.is_planar:
             d.qpos[0] = 0.0
         else:
@@ -154,8 +156,6 @@ class Kinematics:
             mujoco.mju_mulQuat(q, unyaw, np.array([w, x, y, z]))
             d.qpos[0:2] = 0.0
             d.qpos[3:7] = q
-        self.qvel = v
-        d.qvel[:] = v
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         mujoco.mj_tendon(m, d)
@@ -185,6 +185,10 @@ class Kinematics:
         """(3,) m, whole-body centre of mass (x relative to the torso root at x = 0)."""
         return self.data.subtree_com[self._torso].copy()
 
+    def com_list(self) -> list[float]:
+        """``com()`` as 3 floats."""
+        return self.data.subtree_com[self._torso].tolist()
+
     def com_velocity(self) -> np.ndarray:
         """(3,) m/s, centre-of-mass velocity from the COM Jacobian and the observed velocities."""
         mujoco.mj_jacSubtreeCom(self.model, self.data, self._jacp, self._torso)
@@ -194,11 +198,15 @@ class Kinematics:
         """(3,) m, world point on the sole line of a foot, ``along`` m from the ankle towards the toe."""
         # xpos + xmat @ (along, 0, -0.035), in floats (4 numpy calls otherwise); sole bottom: sole axis at z=-0.02,
         # radius 0.015 (leg.xml)
+        return np.array(self.foot_point_list(side, along))
+
+    def foot_point_list(self, side: int, along: float) -> list[float]:
+        """``foot_point`` as 3 floats."""
         d = self.data
         body = self._foot[side]
         x, y, z = d.xpos[body].tolist()
         r00, _, r02, r10, _, r12, r20, _, r22 = d.xmat[body].tolist()
-        return np.array([x + r00 * along - 0.035 * r02, y + r10 * along - 0.035 * r12, z + r20 * along - 0.035 * r22])
+        return [x + r00 * along - 0.035 * r02, y + r10 * along - 0.035 * r12, z + r20 * along - 0.035 * r22]
 
     def foot_point_x(self, side: int, along: float) -> float:
         """``foot_point(side, along)[0]`` (the same float), without building the point."""
@@ -229,6 +237,14 @@ class Kinematics:
     def leg_velocities(self) -> np.ndarray:
         return self.qvel[self._leg_dof].copy()
 
+    def leg_angle_list(self) -> list[float]:
+        """``leg_angles()`` as 6 floats."""
+        return self.data.qpos[self._leg_qpos].tolist()
+
+    def leg_velocity_list(self) -> list[float]:
+        """``leg_velocities()`` as 6 floats."""
+        return self.qvel[self._leg_dof].tolist()
+
     def foot_ik(self, side: int, target: np.ndarray, along: float, foot_pitch: float = 0.0,
                 iterations: int = 6, damping: float = 1e-3) -> np.ndarray:
         """Leg angles (hip, knee, ankle) that put the sole point ``along`` m ahead of the ankle at ``target``
@@ -249,9 +265,9 @@ class Kinematics:
         """``legs_ik`` as 6 floats."""
         return self._ik((0, 1), target, along, foot_pitch, iterations, damping, pitched)
 
-    def pitch_scratch(self, delta: float) -> np.ndarray:
+    def pitch_scratch(self, delta: float) -> list[float]:
         """Pose the scratch MjData as the posed state with the torso pitched ``delta`` rad further nose-up
-        (positions, cdof and COM: mj_kinematics, mj_comPos) and return its whole-body COM (3,); ``legs_ik(...,
+        (positions, cdof and COM: mj_kinematics, mj_comPos) and return its whole-body COM (3 floats); ``legs_ik(...,
         pitched=True)`` then starts from it. The posed state is left as it is (posing it pitched and back cost two
         more kinematics)."""
         m, s = self.model, self._scratch
@@ -264,7 +280,7 @@ class Kinematics:
             s.qpos[3:7] = q
         mujoco.mj_kinematics(m, s)
         mujoco.mj_comPos(m, s)
-        return s.subtree_com[self._torso].copy()
+        return s.subtree_com[self._torso].tolist()
 
     def _ik(self, sides: tuple[int, ...], target, along: float, foot_pitch: float, iterations: int,
             damping: float, pitched: bool = False) -> list[float]:
@@ -283,7 +299,7 @@ class Kinematics:
         cm, c = self._chain_model, self._chain
         d = self._scratch if pitched else self.data  # pitch_scratch posed the scratch data, cdof and COM included
         c.qpos[:] = d.qpos[self._chain_qpos]
-        qpos = c.qpos
+        qpos = self._chain_qpos_view  # a memoryview: item writes ~3x cheaper than numpy's
         tx, tz = float(target[0]), float(target[-1])
         legs = []  # per leg: its views and ranges, its hinges' cdof and the root's subtree COM, its angles (updated)
         for side in sides:

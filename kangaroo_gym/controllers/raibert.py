@@ -213,6 +213,7 @@ class RaibertHopper(KangarooController):
             cap = min(self.flight_max_tension, self.max_tension)
             self._flight_allocator = self.make_allocator(self.min_tension, cap)
         self._has_target = "target_speed" in self.reader.layout
+        self._obs_at = {name: part.start for name, part in self.reader.layout.items()}  # where each part starts
         self._swing = list(zip(self.swing_kp.tolist(), self.swing_kd.tolist(), self.swing_torque_limit.tolist()))
 
     @classmethod
@@ -234,23 +235,26 @@ class RaibertHopper(KangarooController):
                      hop_start=0.0)
         return state
 
-    def _act(self, obs: np.ndarray, state: dict[str, Any]) -> np.ndarray:
-        kin, r = self.kin, self.reader
+    def _act(self, obs: np.ndarray, state: dict[str, Any]) -> list[float]:
+        kin = self.kin
         kin.pose(obs)
-        v_target = r.scalar(obs, "target_speed") if self._has_target else self.target_speed
+        o = obs.tolist()  # the observation's scalars as floats (each numpy read costs more)
+        v_target = o[self._obs_at["target_speed"]] if self._has_target else self.target_speed
         if self.speed_command_limit is not None:
             v_target = min(v_target, self.speed_command_limit)
-        com, com_vel = kin.com(), kin.com_velocity()
-        pitch, pitch_rate = r.scalar(obs, "torso_pitch"), r.scalar(obs, "torso_pitch_rate")
-        state["hop_distance"] += float(com_vel[0]) * self.dt  # the COM's advance since the last lift-off
-        points = [kin.foot_point(s, self.contact_along) for s in range(2)]
-        leg = com - 0.5 * (points[0] + points[1])
-        leg[1] = 0.0
+        com, com_vel = kin.com_list(), kin.com_velocity()
+        velocity = com_vel.tolist()
+        pitch, pitch_rate = o[self._obs_at["torso_pitch"]], o[self._obs_at["torso_pitch_rate"]]
+        state["hop_distance"] += velocity[0] * self.dt  # the COM's advance since the last lift-off
+        p0, p1 = kin.foot_point_list(0, self.contact_along), kin.foot_point_list(1, self.contact_along)
+        points = [np.array(p0), np.array(p1)]
+        # com - (p0 + p1) / 2 across the sagittal plane (y = 0), element by element
+        leg = np.array([com[0] - 0.5 * (p0[0] + p1[0]), 0.0, com[2] - 0.5 * (p0[2] + p1[2])])
         length = math.sqrt(leg @ leg)  # np.linalg.norm's answer
         e = leg / max(length, 1e-6)
         p_vel = 0.5 * (kin.point_velocity(0, points[0]) + kin.point_velocity(1, points[1]))
         length_rate = float(e @ (com_vel - p_vel))
-        self._update_phase(obs, state, com_vel, length, length_rate, v_target)
+        self._update_phase(o, state, velocity, length, length_rate, v_target)
 
         pitch_moment = -self.pitch_kp * (pitch - self.pitch_target) - self.pitch_kd * pitch_rate
         metrics = None
@@ -263,18 +267,18 @@ class RaibertHopper(KangarooController):
             # stance steps are within the wires; a leg within them gets the exact answer whatever the metric).
             metrics = [functools.partial(self._cone_metric, J, e, e_perp) for J in jacobians]
         else:
-            tau = self._flight(state, com, com_vel, pitch_rate, v_target)
-        tensions = self._tensions(obs, state, tau, pitch, pitch_rate, metrics)
+            tau = self._flight(state, com, velocity, pitch_rate, v_target)
+        tensions = self._tensions(o, state, tau, pitch, pitch_rate, metrics)
         state.update(leg_length=length, length_rate=length_rate, torques=np.asarray(tau),  # diagnostics
                      tensions=np.array(tensions))
         self._advance(state)
         return self.action_list(tensions)
 
-    def _update_phase(self, obs: np.ndarray, state: dict[str, Any], com_vel: np.ndarray, length: float,
+    def _update_phase(self, o: list[float], state: dict[str, Any], com_vel: list[float], length: float,
                       length_rate: float, v_target: float) -> None:
         """Launch -> flight after ``launch_time``; flight -> stance at touchdown; stance -> flight at lift-off, where
-        the integral term of the foot placement is updated once per hop."""
-        foot_force = float(sum(self.reader(obs, "foot_contact").tolist()))  # np.sum's answer, without its cost
+        the integral term of the foot placement is updated once per hop (``o``: the observation as floats)."""
+        foot_force = float(sum(o[self.reader.layout["foot_contact"]]))  # np.sum's answer, without its cost
         if state["phase"] == "launch" and state["phase_time"] >= self.launch_time - 1e-9:
             self._set_phase(state, "flight")
         if state["phase"] == "flight":
@@ -348,7 +352,7 @@ class RaibertHopper(KangarooController):
         state["axial"], state["u_energy"], state["energy_target"] = axial, u_energy, energy_target
         return axial * tau_axial + tau_pitch, jacobians, e_perp
 
-    def _flight(self, state: dict[str, Any], com: np.ndarray, com_vel: np.ndarray, pitch_rate: float,
+    def _flight(self, state: dict[str, Any], com: list[float], com_vel: list[float], pitch_rate: float,
                 v_target: float) -> list[float]:
         """The CG-print foot target, velocity matching before touchdown, inverse kinematics and the swing PD."""
         kin = self.kin
@@ -404,16 +408,16 @@ class RaibertHopper(KangarooController):
         # The joint PD, bounded so that the QP stays feasible: beyond it the least-squares answer gives up the ankle
         # first (the numpy operations swing_kp * (target - q) - swing_kd * (dq - target_rate), clipped, on floats).
         tau = []
-        for (kp, kd, limit), t, q, dq, rate in zip(self._swing, target, kin.leg_angles().tolist(),
-                                                   kin.leg_velocities().tolist(), target_rate):
+        for (kp, kd, limit), t, q, dq, rate in zip(self._swing, target, kin.leg_angle_list(), kin.leg_velocity_list(),
+                                                   target_rate):
             u = kp * (t - q) - kd * (dq - rate)
             tau.append(-limit if u < -limit else limit if u > limit else u)
         return tau
 
-    def _tensions(self, obs: np.ndarray, state: dict[str, Any], tau: np.ndarray, pitch: float, pitch_rate: float,
+    def _tensions(self, o: list[float], state: dict[str, Any], tau, pitch: float, pitch_rate: float,
                   metrics) -> list[float]:
         """Leg wires by the QP (with the cone metric in stance), the tail servo, and the -v1 caps (10 floats; the
-        numpy operations they replace in comments)."""
+        numpy operations they replace in comments; ``o``: the observation as floats)."""
         allocator = self._flight_allocator if state["phase"] == "flight" else None
         legs, state["qp_feasible"] = self.leg_tension_list(tau, allocator, metrics)
         if self.landing_max_tension is not None and state["phase"] == "stance" and \
@@ -426,7 +430,7 @@ class RaibertHopper(KangarooController):
             # peaks near T + Z v (Z = sqrt(cable stiffness x rotor mass)): cap T at guard - Z v.
             guard, impedance, floor = self.overload_guard, self.guard_impedance, self.min_tension
             capped = []
-            for t, v in zip(legs, self.reader(obs, "wire_velocity")[:8].tolist()):
+            for t, v in zip(legs, o[self.reader.layout["wire_velocity"]][:8]):
                 cap = guard - impedance * (-v if -v > 0.0 else 0.0)  # reel = np.maximum(-v, 0.0)
                 cap = cap if cap > floor else floor  # np.maximum(..., min_tension)
                 capped.append(cap if t > cap else t)  # np.minimum(legs, cap)
