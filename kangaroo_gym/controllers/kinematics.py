@@ -305,21 +305,22 @@ class Kinematics:
         for side in sides:
             leg = self._legs[side]
             legs.append([*leg.start[pitched], *leg.qpos_adr, *leg.lower, *leg.upper,  # the first step at d's feet
-                         *d.cdof[leg.dofs].tolist(), *d.subtree_com[leg.root].tolist(), *d.qpos[leg.angles].tolist()])
+                         *d.cdof[leg.dofs].ravel().tolist(), *d.subtree_com[leg.root].tolist(),
+                         *d.qpos[leg.angles].tolist()])
         last = iterations - 1
         for step in range(iterations):
             for state in legs:
-                (xmat, xpos, i0, i1, i2, l0, l1, l2, h0, h1, h2, hip, knee, ankle, cx, cy, cz,
-                 q0, q1, q2) = state
+                (xmat, xpos, i0, i1, i2, l0, l1, l2, h0, h1, h2, u0, u1, u2, u3, _, u5, k0, k1, k2, k3, _, k5,
+                 w0, w1, w2, w3, _, w5, cx, cy, cz, q0, q1, q2) = state  # u, k, w: the hip's, knee's, ankle's cdof
                 r00, r01, r02, r10, r11, r12, r20, r21, r22 = xmat.tolist()
                 x, y, z = xpos.tolist()
                 # the sole point (foot_point): xpos + xmat @ (along, 0, -0.035)
                 x, y, z = x + r00 * along - 0.035 * r02, y + r10 * along - 0.035 * r12, z + r20 * along - 0.035 * r22
                 # the x and z rows of the Jacobian at it: a (hip, knee, ankle), b
                 ox, oy, oz = x - cx, y - cy, z - cz
-                a0, b0 = hip[3] + (hip[1] * oz - hip[2] * oy), hip[5] + (hip[0] * oy - hip[1] * ox)
-                a1, b1 = knee[3] + (knee[1] * oz - knee[2] * oy), knee[5] + (knee[0] * oy - knee[1] * ox)
-                a2, b2 = ankle[3] + (ankle[1] * oz - ankle[2] * oy), ankle[5] + (ankle[0] * oy - ankle[1] * ox)
+                a0, b0 = u3 + (u1 * oz - u2 * oy), u5 + (u0 * oy - u1 * ox)
+                a1, b1 = k3 + (k1 * oz - k2 * oy), k5 + (k0 * oy - k1 * ox)
+                a2, b2 = w3 + (w1 * oz - w2 * oy), w5 + (w0 * oy - w1 * ox)
                 e0, e1, e2 = tx - x, tz - z, foot_pitch - math.atan2(r20, math.hypot(r00, r10))  # foot_pitch()
                 # _damped_step(a, b, e0, e1, e2, damping), the same operations
                 n00, n11, n22 = a0 * a0 + b0 * b0 + 1.0 + damping, a1 * a1 + b1 * b1 + 1.0 + damping, \
@@ -336,13 +337,13 @@ class Kinematics:
                 q0 = l0 if q0 < l0 else h0 if q0 > h0 else q0
                 q1 = l1 if q1 < l1 else h1 if q1 > h1 else q1
                 q2 = l2 if q2 < l2 else h2 if q2 > h2 else q2
-                state[17:] = qpos[i0], qpos[i1], qpos[i2] = q0, q1, q2
+                state[32:] = qpos[i0], qpos[i1], qpos[i2] = q0, q1, q2
             if step < last:  # the last step's posture is the answer: no kinematics needed after it
                 mujoco.mj_kinematics(cm, c)
                 if step == 0:  # the next steps read the chain's feet
                     for state, side in zip(legs, sides):
                         state[0:2] = self._legs[side].xmat, self._legs[side].xpos
-        return [angle for state in legs for angle in state[17:]]
+        return [angle for state in legs for angle in state[32:]]
 
     def leg_rates(self, side: int, along: float, foot_rate, damping: float = 1e-3) -> np.ndarray:
         """(3,) rad/s, hip, knee, ankle rates that move the sole point ``along`` m ahead of the ankle at
