@@ -223,6 +223,11 @@ class Kinematics:
         mujoco.mj_jac(self.model, self.data, self._jacp, self._jacr, point, self._foot[side])
         return self._jacp @ self.qvel
 
+    def point_motion(self, side: int, point: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(``point_velocity``, ``point_jacobian``) of a point fixed in a foot, from one mj_jac."""
+        mujoco.mj_jac(self.model, self.data, self._jacp, self._jacr, point, self._foot[side])
+        return self._jacp @ self.qvel, self._jacp[:, self._legs[side].dofs].copy()
+
     def foot_pitch(self, side: int) -> float:
         """Angle (rad) of the foot's x axis (ankle to toe) above the horizontal; 0 = flat."""
         xm = self.data.xmat[self._foot[side]].reshape(3, 3)

@@ -252,17 +252,21 @@ class RaibertHopper(KangarooController):
         leg = np.array([com[0] - 0.5 * (p0[0] + p1[0]), 0.0, com[2] - 0.5 * (p0[2] + p1[2])])
         length = math.sqrt(leg @ leg)  # np.linalg.norm's answer
         e = leg / max(length, 1e-6)
-        p_vel = 0.5 * (kin.point_velocity(0, points[0]) + kin.point_velocity(1, points[1]))
+        if state["phase"] == "flight":  # the contact points' velocities (off flight with their leg Jacobians)
+            p_vel, jacobians = 0.5 * (kin.point_velocity(0, points[0]) + kin.point_velocity(1, points[1])), None
+        else:
+            (v0, j0), (v1, j1) = kin.point_motion(0, points[0]), kin.point_motion(1, points[1])
+            p_vel, jacobians = 0.5 * (v0 + v1), [j0, j1]
         length_rate = float(e @ (com_vel - p_vel))
         self._update_phase(o, state, velocity, length, length_rate, v_target)
 
         pitch_moment = -self.pitch_kp * (pitch - self.pitch_target) - self.pitch_kd * pitch_rate
         metrics = None
         if state["phase"] == "launch":
-            tau = self._launch(points, e, length, pitch_moment)
+            tau = self._launch(points, e, length, pitch_moment, jacobians)
         elif state["phase"] == "stance":
             tau, jacobians, e_perp = self._stance(obs, state, com, com_vel, points, e, length, length_rate,
-                                                  pitch_moment)
+                                                  pitch_moment, jacobians)
             # A leg beyond the wires takes the answer of the fallback with the cone metric, built only for it (most
             # stance steps are within the wires; a leg within them gets the exact answer whatever the metric).
             metrics = [functools.partial(self._cone_metric, J, e, e_perp) for J in jacobians]
@@ -307,20 +311,22 @@ class RaibertHopper(KangarooController):
         state["hop_distance"], state["hop_start"] = 0.0, state["t"] + self.dt
         self._set_phase(state, "flight")
 
-    def _launch(self, points, e: np.ndarray, length: float, pitch_moment: float) -> np.ndarray:
+    def _launch(self, points, e: np.ndarray, length: float, pitch_moment: float, jacobians=None) -> np.ndarray:
         """A push of ``launch_force`` body weights from the contact points through the COM, plus the pitch servo
-        across the leg (as the cycle hopper's and jump-land's push)."""
-        e_perp = np.array([e[2], 0.0, -e[0]])
-        force = self.launch_force * self.mass * self.gravity * e + (pitch_moment / max(length, 0.2)) * e_perp
+        across the leg (as the cycle hopper's and jump-land's push; ``jacobians``: the points', if at hand)."""
+        e0, _, e2 = e.tolist()
+        e_perp = np.array([e2, 0.0, -e0])
+        force = 0.5 * (self.launch_force * self.mass * self.gravity * e + (pitch_moment / max(length, 0.2)) * e_perp)
+        jacobians = jacobians or [self.kin.point_jacobian(s, points[s]) for s in range(2)]
         tau = np.zeros(6)
         for s in range(2):
-            tau[3 * s:3 * s + 3] = -self.kin.point_jacobian(s, points[s]).T @ (0.5 * force)
+            tau[3 * s:3 * s + 3] = -jacobians[s].T @ force
         return tau
 
-    def _stance(self, obs: np.ndarray, state: dict[str, Any], com: np.ndarray, com_vel: np.ndarray, points,
-                e: np.ndarray, length: float, length_rate: float, pitch_moment: float):
+    def _stance(self, obs: np.ndarray, state: dict[str, Any], com: list[float], com_vel: np.ndarray, points,
+                e: np.ndarray, length: float, length_rate: float, pitch_moment: float, jacobians=None):
         """The virtual spring with energy shaping, the pitch servo across the leg and (3D) the roll servo: joint
-        torques (6,), the legs' contact Jacobians and e_perp (for the cone metric)."""
+        torques (6,), the legs' contact Jacobians (``jacobians``, if at hand) and e_perp (for the cone metric)."""
         vx = float(com_vel[0])
         compression = self.rest_length - length
         energy = (0.5 * self.mass * float(com_vel @ com_vel) + self.mass * self.gravity * com[2]
@@ -339,12 +345,14 @@ class RaibertHopper(KangarooController):
         axial = max(self.stiffness * compression - self.damping * length_rate + u_energy, 0.0)  # the ground pushes
         if self.axial_force_max is not None:
             axial = min(axial, self.axial_force_max * self.mass * self.gravity)
-        e_perp = np.array([e[2], 0.0, -e[0]])  # e turned by -90 deg about y: a force along it pitches nose-up
-        jacobians = [self.kin.point_jacobian(s, points[s]) for s in range(2)]
+        e0, _, e2 = e.tolist()
+        e_perp = np.array([e2, 0.0, -e0])  # e turned by -90 deg about y: a force along it pitches nose-up
+        jacobians = jacobians or [self.kin.point_jacobian(s, points[s]) for s in range(2)]
         tau_axial, tau_pitch = np.zeros(6), np.zeros(6)
+        half_e, pitch_force = 0.5 * e, 0.5 * (pitch_moment / max(length, 0.2)) * e_perp  # per leg
         for s in range(2):
-            tau_axial[3 * s:3 * s + 3] = -jacobians[s].T @ (0.5 * e)
-            tau_pitch[3 * s:3 * s + 3] = -jacobians[s].T @ (0.5 * (pitch_moment / max(length, 0.2)) * e_perp)
+            tau_axial[3 * s:3 * s + 3] = -jacobians[s].T @ half_e
+            tau_pitch[3 * s:3 * s + 3] = -jacobians[s].T @ pitch_force
         delta = self.roll_forces(obs, points, e, self.roll_kp, self.roll_kd)  # 3D roll servo; 0 on the planar model
         if delta:
             for s in range(2):
@@ -400,11 +408,9 @@ class RaibertHopper(KangarooController):
             if previous is not None:
                 lead = self.swing_lead / self.dt
                 target = [t + lead * (t - p) for t, p in zip(target, previous)]
-        target_rate = [0.0] * 6
+        target_rate = [0.0] * 6  # joint rates of foot_rate (contact point x, z and foot pitch held), at the posture
         if foot_rate is not None:
-            # Joint rates of that foot velocity (contact point x, z and foot pitch held), at the current posture.
-            target_rate = kin.leg_rate_list(0, self.contact_along, foot_rate) + \
-                kin.leg_rate_list(1, self.contact_along, foot_rate)
+            target_rate = [rate for s in (0, 1) for rate in kin.leg_rate_list(s, self.contact_along, foot_rate)]
         # The joint PD, bounded so that the QP stays feasible: beyond it the least-squares answer gives up the ankle
         # first (the numpy operations swing_kp * (target - q) - swing_kd * (dq - target_rate), clipped, on floats).
         tau = []
@@ -416,8 +422,8 @@ class RaibertHopper(KangarooController):
 
     def _tensions(self, o: list[float], state: dict[str, Any], tau, pitch: float, pitch_rate: float,
                   metrics) -> list[float]:
-        """Leg wires by the QP (with the cone metric in stance), the tail servo, and the -v1 caps (10 floats; the
-        numpy operations they replace in comments; ``o``: the observation as floats)."""
+        """Leg wires by the QP (with the cone metric in stance), the -v1 caps, the tail servo's wires (10 floats;
+        the numpy operations they replace in comments; ``o``: the observation as floats)."""
         allocator = self._flight_allocator if state["phase"] == "flight" else None
         legs, state["qp_feasible"] = self.leg_tension_list(tau, allocator, metrics)
         if self.landing_max_tension is not None and state["phase"] == "stance" and \
@@ -435,13 +441,10 @@ class RaibertHopper(KangarooController):
                 cap = cap if cap > floor else floor  # np.maximum(..., min_tension)
                 capped.append(cap if t > cap else t)  # np.minimum(legs, cap)
             legs = capped
-        return legs + self._tail_tensions(pitch, pitch_rate)
+        # the tail's pitch servo: N m on the torso, nose-up
+        moment = -self.tail_kp * (pitch - self.pitch_target) - self.tail_kd * pitch_rate
+        return legs + self.tail_tension_list(moment, self.tail_cocontraction)
 
     def _cone_metric(self, jacobian: np.ndarray, e: np.ndarray, e_perp: np.ndarray) -> np.ndarray:
         """Metric of one leg's joint-torque error for the stance's fallback (``base.ground_force_metric``)."""
         return ground_force_metric(jacobian, e, e_perp, self._cone_weights)
-
-    def _tail_tensions(self, pitch: float, pitch_rate: float) -> list[float]:
-        """Tail (upper, lower) tensions (N) of the tail's pitch servo."""
-        moment = -self.tail_kp * (pitch - self.pitch_target) - self.tail_kd * pitch_rate  # N m on the torso, nose-up
-        return self.tail_tension_list(moment, self.tail_cocontraction)
