@@ -41,7 +41,7 @@ import numpy as np
 
 from .. import robot
 from .base import SWING_TORQUE_LIMIT, KangarooController
-from .posture import STANDING_POSTURE, balance_torques, cop_under_com, joint_pd, support_torques
+from .posture import STANDING_POSTURE, balance_torques, cop_under_com, support_torques
 
 #: Parameters that ``speed_schedule`` may set.
 SCHEDULABLE = ("push_force", "push_time", "push_max_time", "push_lean", "lean_speed_gain", "max_lean", "balance_time",
@@ -135,6 +135,9 @@ class CycleHopper(KangarooController):
         self.speed_command_limit = float(speed_command_limit)
         self.latch_push_speed = bool(latch_push_speed)
         self._swing_limit = np.tile(SWING_TORQUE_LIMIT, 2)  # N m, within what the wires give
+        # the flight's joint PD per joint as floats: (kp, kd, limit) of joint_pd and the clip
+        self._swing = list(zip(np.resize(self.swing_kp, 6).tolist(), np.resize(self.swing_kd, 6).tolist(),
+                               self._swing_limit.tolist()))
         self._cache: tuple[float, dict[str, float]] | None = None
 
     def __getattr__(self, name: str):  # push_force, balance_time, ... at the constructor's values
@@ -212,9 +215,11 @@ class CycleHopper(KangarooController):
             x_f = p["placement_time"] * v + p["placement_gain"] * (v - v_target) + p["placement_offset"]
             x_f = min(max(x_f, -0.3), 0.3)
             z_f = -float(np.sqrt(max(p["leg_length"] ** 2 - x_f ** 2, 0.01)))
-            target = kin.legs_ik((com[0] + x_f, com[2] + z_f), 0.03, 0.0)
-            tau = np.minimum(np.maximum(joint_pd(kin, target, self.swing_kp, self.swing_kd), -self._swing_limit),
-                             self._swing_limit)
+            target = kin.legs_ik_list((com[0] + x_f, com[2] + z_f), 0.03, 0.0)
+            tau = []  # joint_pd's kp (target - q) - kd dq within the swing limit (np.minimum / np.maximum), on floats
+            for (kp, kd, limit), t, q, dq in zip(self._swing, target, kin.leg_angle_list(), kin.leg_velocity_list()):
+                u = kp * (t - q) - kd * dq
+                tau.append(-limit if u < -limit else limit if u > limit else u)
         else:
             tau = balance_torques(kin, pitch, rate, STANDING_POSTURE, pitch_target=p["pitch_target"],
                                   pitch_kp=p["balance_pitch_kp"], pitch_kd=p["balance_pitch_kd"])
@@ -225,15 +230,13 @@ class CycleHopper(KangarooController):
                                      np.array([0.0, 0.0, 1.0]), self.roll_kp, self.roll_kd)
             if delta:
                 tau = tau + support_torques(kin, [[0.0, 0.0, delta], [0.0, 0.0, -delta]], along)
-        state["torques"] = tau  # diagnostics, as the Raibert hopper's
-        tensions = np.empty(10)
-        tensions[:8], state["qp_feasible"] = self.leg_tensions(tau)
-        tensions[8:] = self._tail_tensions(p, pitch, rate)
+        state["torques"] = np.asarray(tau)  # diagnostics, as the Raibert hopper's
+        legs, state["qp_feasible"] = self.leg_tension_list(tau)
         self._advance(state)
-        return self.tension_to_action(tensions)
+        return self.action_list(legs + self._tail_tensions(p, pitch, rate))
 
-    def _tail_tensions(self, p: dict[str, float], pitch: float, rate: float) -> np.ndarray:
+    def _tail_tensions(self, p: dict[str, float], pitch: float, rate: float) -> list[float]:
         """Tail (upper, lower) tensions (N): co-contraction plus the pitch moment (``KangarooController.tail_tensions``,
         the upper wire pitching the torso nose-up)."""
         moment = p["tail_kp"] * (p["pitch_target"] - pitch) - p["tail_kd"] * rate  # N m on the torso, nose-up
-        return self.tail_tensions(moment, p["tail_tension"])
+        return self.tail_tension_list(moment, p["tail_tension"])
