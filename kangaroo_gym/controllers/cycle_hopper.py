@@ -184,11 +184,12 @@ class CycleHopper(KangarooController):
     def _act(self, obs: np.ndarray, state: dict[str, Any]) -> np.ndarray:
         kin, r = self.kin, self.reader
         kin.pose(obs)
-        v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
+        o, at = obs.tolist(), r.layout  # the observation's scalars as floats
+        v_target = o[at["target_speed"].start] if self._has_target else self.default_target_speed
         v_target = min(v_target, self.speed_command_limit)
         p = self.parameters_at(v_target)
-        feet = float(sum(r(obs, "foot_contact").tolist()))  # np.sum's answer for two
-        pitch, rate = r.scalar(obs, "torso_pitch"), r.scalar(obs, "torso_pitch_rate")
+        feet = float(sum(o[at["foot_contact"]]))  # np.sum's answer for two
+        pitch, rate = o[at["torso_pitch"].start], o[at["torso_pitch_rate"].start]
         phase, elapsed = state["phase"], state["phase_time"]
         if phase == "balance" and elapsed >= p["balance_time"] - 1e-9:
             settled = (abs(pitch - p["pitch_target"]) < p["launch_pitch_window"]
@@ -211,10 +212,10 @@ class CycleHopper(KangarooController):
             lean = min(max(p["push_lean"] + p["lean_speed_gain"] * (v_target - v_lean), 0.0), p["max_lean"])
             tau = self._push_torques(p, lean, pitch, rate)
         elif state["phase"] == "flight":
-            com = kin.com()
+            com = kin.com_list()
             x_f = p["placement_time"] * v + p["placement_gain"] * (v - v_target) + p["placement_offset"]
             x_f = min(max(x_f, -0.3), 0.3)
-            z_f = -float(np.sqrt(max(p["leg_length"] ** 2 - x_f ** 2, 0.01)))
+            z_f = -math.sqrt(max(p["leg_length"] ** 2 - x_f ** 2, 0.01))  # np.sqrt's answer (both IEEE)
             target = kin.legs_ik_list((com[0] + x_f, com[2] + z_f), 0.03, 0.0)
             tau = []  # joint_pd's kp (target - q) - kd dq within the swing limit (np.minimum / np.maximum), on floats
             for (kp, kd, limit), t, q, dq in zip(self._swing, target, kin.leg_angle_list(), kin.leg_velocity_list()):
