@@ -153,14 +153,15 @@ class TensionAllocator:
         closed = self._solve_closed_form(rows, t) if self._closed_form and len(t) == 3 else None
         if closed is not None and closed[1] <= tolerance:
             return closed[0], True, closed[1]
-        if G is None:
-            G, tau = np.array(rows, dtype=float), np.array(t, dtype=float)
         if closed is not None:
             # Out of reach (the closed form is exact). G is finite: it passed the closed form's rank test, which NaN
-            # and inf fail. The fallback gets -G^T as the daqp path below leaves it.
-            A = self.daqp_arrays(3)[0]
-            np.negative(G.T, out=A)
+            # and inf fail. The fallback gets -G^T as the daqp path below leaves it (np.negative's floats).
+            (x0, y0, z0), (x1, y1, z1), (x2, y2, z2), (x3, y3, z3) = rows
+            A = np.array([[-x0, -x1, -x2, -x3], [-y0, -y1, -y2, -y3], [-z0, -z1, -z2, -z3]], dtype=float)
+            tau = np.array(t, dtype=float) if tau is None else tau
         else:
+            if G is None:
+                G, tau = np.array(rows, dtype=float), np.array(t, dtype=float)
             f, A = self._solve_qp(G, tau)
             if f is not None:
                 # a fresh array per solve: clipped in place
@@ -185,7 +186,7 @@ class TensionAllocator:
             if not np.isfinite(M).all():
                 raise ValueError("metric must be finite (got NaN or inf)")
             f = self._box_least_squares(M @ A, M @ tau)
-        return f, False, (_distance(A @ f, tau) if want_residual else math.nan)
+        return f, False, (_distance(A @ np.array(f), tau) if want_residual else math.nan)
 
     def _solve_qp(self, G: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray | None, np.ndarray]:
         """The backend's answer to the QP (None when it finds none) and the -G^T it was given (A)."""
@@ -288,8 +289,8 @@ class TensionAllocator:
                                              np.concatenate([self.f_min, np.full(n_joints, -1e30)]), sense)
         return arrays
 
-    def _box_least_squares(self, A: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """The fallback's tensions: ``min ||A f - tau||^2 + eps ||f - f_ref||^2`` within the bounds."""
+    def _box_least_squares(self, A: np.ndarray, tau: np.ndarray) -> list[float]:
+        """The fallback's tensions (floats): ``min ||A f - tau||^2 + eps ||f - f_ref||^2`` within the bounds."""
         # eps ||f||^2 or eps ||f - f_ref||^2; eps I and eps q built once (the same floats, fewer numpy calls)
         P = A.T @ A + self._eps_eye
         q = self._eps_q - A.T @ tau
@@ -300,7 +301,8 @@ class TensionAllocator:
             f = qpsolvers.solve_qp(P, q, lb=self.f_min, ub=self.f_max, solver=self._backend)
         if f is None:  # cannot happen for a strictly convex box QP; never return out-of-bounds values anyway
             f = np.linalg.lstsq(A, tau, rcond=None)[0]
-        return np.minimum(np.maximum(f, self.f_min), self.f_max)  # np.clip's answer, without its ~3 us of Python
+        # np.minimum(np.maximum(f, f_min), f_max), on floats
+        return [lo if x < lo else hi if x > hi else x for x, (lo, hi) in zip(f.tolist(), self._bounds)]
 
 
 #: The other three wires of each wire k (in order): the rows of the 3 x 3 system with f_k = 0 (``_solve_closed_form``).
