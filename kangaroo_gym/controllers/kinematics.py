@@ -122,7 +122,6 @@ class Kinematics:
         self._scratch = mujoco.MjData(m)
         self._chain_model, self._chain_qpos = _leg_chain_model(variant, version, m)
         self._chain = mujoco.MjData(self._chain_model)
-        self._chain_qpos_view = memoryview(self._chain.qpos)
         cm, c, s = self._chain_model, self._chain, self._scratch
         self._legs = []
         for side in range(2):
@@ -304,7 +303,7 @@ class Kinematics:
         cm, c = self._chain_model, self._chain
         d = self._scratch if pitched else self.data  # pitch_scratch posed the scratch data, cdof and COM included
         c.qpos[:] = d.qpos[self._chain_qpos]
-        qpos = self._chain_qpos_view  # a memoryview: item writes ~3x cheaper than numpy's
+        qpos = memoryview(c.qpos)  # item writes ~3x cheaper than numpy's (made per call: controllers pickle)
         tx, tz = float(target[0]), float(target[-1])
         legs = []  # per leg: its views and ranges, its hinges' cdof and the root's subtree COM, its angles (updated)
         for side in sides:
