@@ -136,9 +136,9 @@ class KangarooController:
         observation (orientation quaternion, body angular velocity); (0, 0) on the planar model."""
         if self.kin.is_planar:
             return 0.0, 0.0
-        w, x, y, z = self.reader(obs, "torso_orientation")
+        w, x, y, z = self.reader(obs, "torso_orientation").tolist()
         roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-        return float(roll), float(self.reader(obs, "torso_angular_velocity")[0])
+        return roll, float(self.reader(obs, "torso_angular_velocity")[0])
 
     def roll_forces(self, obs: np.ndarray, points, direction: np.ndarray, kp: float, kd: float) -> float:
         """Roll servo by the two feet pushing unequally (the legs have no abduction joint): the force ``delta``

@@ -148,7 +148,8 @@ class Kinematics:
             d.qpos[0] = 0.0
         else:
             quat = np.asarray(r(obs, "torso_orientation"), dtype=float)
-            w, x, y, z = (quat / max(math.sqrt(quat @ quat), 1e-9)).tolist()  # np.linalg.norm's answer
+            size = max(math.sqrt(quat @ quat), 1e-9)  # np.linalg.norm's answer
+            w, x, y, z = [c / size for c in quat.tolist()]  # quat / size, on floats
             yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
             unyaw = np.array([math.cos(-yaw / 2), 0.0, 0.0, math.sin(-yaw / 2)])
             q = np.zeros(4)
