@@ -71,8 +71,12 @@ def main(argv: list[str] | None = None) -> dict:
     parser.add_argument("--steps", type=int, default=500, help="control steps per repeat")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
-    parser.add_argument("--clock", choices=sorted(CLOCKS), default="wall",
-                        help="wall: time.perf_counter; cpu: this process's CPU time (steadier on a shared machine)")
+    parser.add_argument(
+        "--clock",
+        choices=sorted(CLOCKS),
+        default="wall",
+        help="wall: time.perf_counter; cpu: this process's CPU time (steadier on a shared machine)",
+    )
     args = parser.parse_args(argv)
     results = {}
     for name, env_id in CASES:
@@ -84,8 +88,9 @@ def main(argv: list[str] | None = None) -> dict:
         width = max(len(k) for k in results)
         print(f"{'controller @ env'.ljust(width)}  predict (us)  env.step (us)  predict / step")
         for key, r in results.items():
-            print(f"{key.ljust(width)}  {r['predict_us']:12.1f}  {r['env_step_us']:13.1f}  "
-                  f"{r['predict_over_step']:14.2f}")
+            print(
+                f"{key.ljust(width)}  {r['predict_us']:12.1f}  {r['env_step_us']:13.1f}  {r['predict_over_step']:14.2f}"
+            )
     return results
 
 

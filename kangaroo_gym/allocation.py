@@ -72,14 +72,23 @@ class TensionAllocator:
             the bounds): minimize ``||f - f_ref||^2`` instead (see the module docstring).
     """
 
-    def __init__(self, n_wires: int, f_min: float | np.ndarray = 0.0, f_max: float | np.ndarray = PAPER_MAX_TENSION,
-                 solver: str = "daqp", tolerance: float = 1e-6, regularization: float = 1e-8,
-                 reference: float | np.ndarray | None = None):
+    def __init__(
+        self,
+        n_wires: int,
+        f_min: float | np.ndarray = 0.0,
+        f_max: float | np.ndarray = PAPER_MAX_TENSION,
+        solver: str = "daqp",
+        tolerance: float = 1e-6,
+        regularization: float = 1e-8,
+        reference: float | np.ndarray | None = None,
+    ):
         self._closed_form = solver == "closed-form"
         backend = "daqp" if self._closed_form else solver.removeprefix("qpsolvers:")
         if backend not in qpsolvers.available_solvers:
-            raise ValueError(f"unknown or uninstalled QP solver {solver!r}; available: {qpsolvers.available_solvers} "
-                             f"or 'closed-form'")
+            raise ValueError(
+                f"unknown or uninstalled QP solver {solver!r}; available: {qpsolvers.available_solvers} "
+                f"or 'closed-form'"
+            )
         # daqp's own entry point, without qpsolvers' per-call Python (also the closed form's backup)
         self._direct = solver in ("daqp", "closed-form")
         self.n_wires = int(n_wires)
@@ -119,8 +128,9 @@ class TensionAllocator:
         self._bounds = list(zip(self.f_min.tolist(), self.f_max.tolist()))
         self._reference = [0.0] * n if self.reference is None else self.reference.tolist()
 
-    def solve(self, G: np.ndarray, tau: np.ndarray,
-              metric: np.ndarray | Callable[[], np.ndarray] | None = None) -> Allocation:
+    def solve(
+        self, G: np.ndarray, tau: np.ndarray, metric: np.ndarray | Callable[[], np.ndarray] | None = None
+    ) -> Allocation:
         """Tensions for joint torques ``tau`` (n_joints,) given ``G = dL/dq`` (n_wires x n_joints); ``metric``
         (m x n_joints), if given, weighs the least-squares fallback's torque error (module docstring); it may be a
         function returning that matrix, then called only when the fallback runs (when building it costs)."""
@@ -130,22 +140,42 @@ class TensionAllocator:
             raise ValueError(f"G must be (n_wires={self.n_wires}, n_joints), got shape {G.shape}")
         if tau.shape != (G.shape[1],):
             raise ValueError(f"tau must have shape ({G.shape[1]},) to match G, got {tau.shape}")
-        tau_norm = math.hypot(*tau.tolist())  # also the scale of the tolerance below (hypot: 1 us less than tau @ tau)
+        f, feasible, residual = self._solve(G.tolist(), G, tau.tolist(), tau, metric, True)
+        return Allocation(np.array(f) if isinstance(f, list) else f, feasible, residual)
+
+    def solve_lists(
+        self, rows: list, tau: list, metric: np.ndarray | Callable[[], np.ndarray] | None = None
+    ) -> tuple[list[float], bool]:
+        """``solve`` for G given as rows of floats (n_wires lists of n_joints) and tau as floats: (tensions as
+        floats, feasible), the same tensions without the arrays, their checks and the residual (the controllers'
+        hot path: one leg's G is read from the sparse tendon Jacobian as floats, and most answers are the closed
+        form's floats)."""
+        f, feasible, _ = self._solve(rows, None, tau, None, metric, False)
+        return (f if isinstance(f, list) else f.tolist()), feasible
+
+    def _solve(
+        self, rows: list, G: np.ndarray | None, t: list, tau: np.ndarray | None, metric, want_residual: bool
+    ) -> tuple[list[float] | np.ndarray, bool, float]:
+        """``solve``'s answer (tensions, feasible, residual; the residual only with ``want_residual``) from G and tau
+        as floats (``rows``, ``t``) and, when at hand, as arrays (else built when needed)."""
+        tau_norm = math.hypot(*t)  # also the scale of the tolerance below (hypot: 1 us less than tau @ tau)
         if not math.isfinite(tau_norm * tau_norm):  # any NaN or inf (or |tau| > 1e154) in tau
             raise ValueError("tau must be finite (got NaN or inf)")
         # A NaN or inf in G makes the answer's residual NaN or inf, never within the tolerance, so G is checked on
         # the fallback path only (2 us saved per call on the fast path).
         tolerance = self.tolerance * (tau_norm if tau_norm > 1.0 else 1.0)
-        closed = self._solve_closed_form(G, tau) if self._closed_form and tau.shape[0] == 3 else None
+        closed = self._solve_closed_form(rows, t) if self._closed_form and len(t) == 3 else None
+        if closed is not None and closed[1] <= tolerance:
+            return closed[0], True, closed[1]
         if closed is not None:
-            f, residual = closed
-            if residual <= tolerance:
-                return Allocation(np.array(f), True, residual)
             # Out of reach (the closed form is exact). G is finite: it passed the closed form's rank test, which NaN
-            # and inf fail. The fallback gets -G^T as the daqp path below leaves it.
-            A = self.daqp_arrays(3)[0]
-            np.negative(G.T, out=A)
+            # and inf fail. The fallback gets -G^T as the daqp path below leaves it (np.negative's floats).
+            (x0, y0, z0), (x1, y1, z1), (x2, y2, z2), (x3, y3, z3) = rows
+            A = np.array([[-x0, -x1, -x2, -x3], [-y0, -y1, -y2, -y3], [-z0, -z1, -z2, -z3]], dtype=float)
+            tau = np.array(t, dtype=float) if tau is None else tau
         else:
+            if G is None:
+                G, tau = np.array(rows, dtype=float), np.array(t, dtype=float)
             f, A = self._solve_qp(G, tau)
             if f is not None:
                 # a fresh array per solve: clipped in place
@@ -154,29 +184,30 @@ class TensionAllocator:
                 r -= tau
                 residual = math.sqrt(r @ r)
                 if residual <= tolerance:
-                    return Allocation(f, True, residual)
+                    return f, True, residual
             g = G.ravel()
             if not math.isfinite(float(g @ g)):
                 raise ValueError("G must be finite (got NaN or inf)")
         # The fallback (A and tau are not kept: no copies needed)
         if metric is None:
-            return self._least_squares(A, tau)
-        if callable(metric):
-            metric = metric()
-        M = np.asarray(metric, dtype=float)
-        if M.ndim != 2 or M.shape[1] != tau.shape[0]:
-            raise ValueError(f"metric must have shape (m, {tau.shape[0]}) to match tau, got {M.shape}")
-        if not np.isfinite(M).all():
-            raise ValueError("metric must be finite (got NaN or inf)")
-        f = self._least_squares(M @ A, M @ tau).tensions
-        return Allocation(f, False, _distance(A @ f, tau))
+            f = self._box_least_squares(A, tau)
+        else:
+            if callable(metric):
+                metric = metric()
+            M = np.asarray(metric, dtype=float)
+            if M.ndim != 2 or M.shape[1] != tau.shape[0]:
+                raise ValueError(f"metric must have shape (m, {tau.shape[0]}) to match tau, got {M.shape}")
+            if not np.isfinite(M).all():
+                raise ValueError("metric must be finite (got NaN or inf)")
+            f = self._box_least_squares(M @ A, M @ tau)
+        return f, False, (_distance(A @ np.array(f), tau) if want_residual else math.nan)
 
     def _solve_qp(self, G: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray | None, np.ndarray]:
         """The backend's answer to the QP (None when it finds none) and the -G^T it was given (A)."""
         if self._direct:
             A, upper, lower, sense = self.daqp_arrays(tau.shape[0])
             np.negative(G.T, out=A)
-            upper[self.n_wires:] = tau
+            upper[self.n_wires :] = tau
             f, _, exitflag, _ = daqp.solve(self._eye, self._q, A, upper, lower, sense)
             return (f if exitflag > 0 else None), A
         # One qpsolvers Problem per joint count, reused: its equality rows are overwritten in place, which saves
@@ -184,14 +215,19 @@ class TensionAllocator:
         problem = self._problems.get(tau.shape[0])
         if problem is None:
             problem = self._problems[tau.shape[0]] = qpsolvers.Problem(
-                self._eye, self._q, A=np.zeros((tau.shape[0], self.n_wires)), b=np.zeros(tau.shape[0]),
-                lb=self.f_min, ub=self.f_max)
+                self._eye,
+                self._q,
+                A=np.zeros((tau.shape[0], self.n_wires)),
+                b=np.zeros(tau.shape[0]),
+                lb=self.f_min,
+                ub=self.f_max,
+            )
         np.negative(G.T, out=problem.A)
         problem.b[:] = tau
         solution = qpsolvers.solve_problem(problem, solver=self._backend)
         return (solution.x if solution.found else None), problem.A
 
-    def _solve_closed_form(self, G: np.ndarray, tau: np.ndarray) -> tuple[list[float], float] | None:
+    def _solve_closed_form(self, rows: list, tau: list) -> tuple[list[float], float] | None:
         """The one-leg QP (4 wires, 3 joints) in closed form: (tensions, residual), the tensions within the bounds;
         None when G is (nearly) rank-deficient or not finite (then daqp answers). When tau is out of reach the
         tensions are those of the line's point in the middle of the bounds' gap, clipped: their residual fails the
@@ -199,9 +235,8 @@ class TensionAllocator:
 
         Written out in plain floats: on 4-vectors each numpy operation, and even each Python function call or
         builtin min / max, costs more than its arithmetic (this is ~2 us where numpy takes ~25 us)."""
-        rows = G.tolist()
         (x0, y0, z0), (x1, y1, z1), (x2, y2, z2), (x3, y3, z3) = rows
-        t0, t1, t2 = tau.tolist()
+        t0, t1, t2 = tau
         b0, b1, b2 = -t0, -t1, -t2  # sum_i f_i g_i = b (g_i: the rows of G): tau = -G^T f
         # n_i = (-1)^i det(G without row i), from g0 x g1 and g2 x g3: sum_i n_i g_i = 0, so n spans the null space
         # of G^T when G has rank 3
@@ -217,8 +252,9 @@ class TensionAllocator:
         (xp, yp, zp), (xq, yq, zq), (xr, yr, zr) = rows[p], rows[q], rows[r]
         # Hadamard: |det(g_p, g_q, g_r)| <= |g_p| |g_q| |g_r|; far below it G is rank-deficient (its null space
         # 2-D or more) or nearly so. A NaN or inf in G fails the test too.
-        if not size[k] * size[k] > 1e-18 * ((xp * xp + yp * yp + zp * zp) * (xq * xq + yq * yq + zq * zq)
-                                            * (xr * xr + yr * yr + zr * zr)):
+        if not size[k] * size[k] > 1e-18 * (
+            (xp * xp + yp * yp + zp * zp) * (xq * xq + yq * yq + zq * zq) * (xr * xr + yr * yr + zr * zr)
+        ):
             return None
         det = n[k] if k % 2 == 0 else -n[k]
         f = [0.0, 0.0, 0.0, 0.0]
@@ -244,7 +280,8 @@ class TensionAllocator:
         r0, r1, r2, r3 = self._reference
         n0, n1, n2, n3 = n
         t = ((r0 - f[0]) * n0 + (r1 - f[1]) * n1 + (r2 - f[2]) * n2 + (r3 - f[3]) * n3) / (
-            n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)
+            n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3
+        )
         if lo <= hi:
             t = lo if t < lo else hi if t > hi else t
         elif lo < math.inf and hi > -math.inf:
@@ -269,11 +306,16 @@ class TensionAllocator:
             n = self.n_wires
             sense = np.zeros(n + n_joints, dtype=c_int)
             sense[n:] = 5  # equality rows
-            arrays = self._daqp[n_joints] = (np.zeros((n_joints, n)), np.concatenate([self.f_max, np.zeros(n_joints)]),
-                                             np.concatenate([self.f_min, np.full(n_joints, -1e30)]), sense)
+            arrays = self._daqp[n_joints] = (
+                np.zeros((n_joints, n)),
+                np.concatenate([self.f_max, np.zeros(n_joints)]),
+                np.concatenate([self.f_min, np.full(n_joints, -1e30)]),
+                sense,
+            )
         return arrays
 
-    def _least_squares(self, A: np.ndarray, tau: np.ndarray) -> Allocation:
+    def _box_least_squares(self, A: np.ndarray, tau: np.ndarray) -> list[float]:
+        """The fallback's tensions (floats): ``min ||A f - tau||^2 + eps ||f - f_ref||^2`` within the bounds."""
         # eps ||f||^2 or eps ||f - f_ref||^2; eps I and eps q built once (the same floats, fewer numpy calls)
         P = A.T @ A + self._eps_eye
         q = self._eps_q - A.T @ tau
@@ -284,8 +326,8 @@ class TensionAllocator:
             f = qpsolvers.solve_qp(P, q, lb=self.f_min, ub=self.f_max, solver=self._backend)
         if f is None:  # cannot happen for a strictly convex box QP; never return out-of-bounds values anyway
             f = np.linalg.lstsq(A, tau, rcond=None)[0]
-        f = np.minimum(np.maximum(f, self.f_min), self.f_max)  # np.clip's answer, without its ~3 us of Python
-        return Allocation(f, False, _distance(A @ f, tau))
+        # np.minimum(np.maximum(f, f_min), f_max), on floats
+        return [lo if x < lo else hi if x > hi else x for x, (lo, hi) in zip(f.tolist(), self._bounds)]
 
 
 #: The other three wires of each wire k (in order): the rows of the 3 x 3 system with f_k = 0 (``_solve_closed_form``).

@@ -114,8 +114,9 @@ def test_a_metric_weighs_the_least_squares_fallback_and_leaves_exact_answers_alo
     assert error(weighted) < error(plain) - 1.0  # the heavily weighted torque is nearer its target...
     assert weighted.residual > plain.residual + 1.0  # ...at the cost of the others (plain minimises the sum)
     easy = np.array([9.6, 19.2, 1.4])
-    np.testing.assert_array_equal(allocator.solve(leg_G, easy, metric=M).tensions,
-                                  allocator.solve(leg_G, easy).tensions)
+    np.testing.assert_array_equal(
+        allocator.solve(leg_G, easy, metric=M).tensions, allocator.solve(leg_G, easy).tensions
+    )
     with pytest.raises(ValueError, match="metric must have shape"):
         allocator.solve(leg_G, tau, metric=np.eye(2))
     with pytest.raises(ValueError, match="metric must be finite"):
@@ -213,6 +214,7 @@ def test_daqp_called_directly_gives_the_answers_of_qpsolvers_bit_for_bit(leg_G, 
 
 # -- the closed form (solver="closed-form", what the controllers use) -------------------------------------------------
 
+
 def _random_problems(leg_G, rng, n):
     """G around the real leg's (each entry scaled by 1 + 0.3 N(0, 1)) and fully random, torques from easy to far
     out of reach, a weighted fallback for every third."""
@@ -221,8 +223,10 @@ def _random_problems(leg_G, rng, n):
         yield G, rng.normal(0.0, (1.0, 3.0, 8.0, 15.0, 30.0)[i % 5], 3), rng.normal(size=(3, 3)) if i % 3 == 0 else None
 
 
-@pytest.mark.parametrize("f_min, f_max, reference", [(0.0, 450.0, None), (10.0, 145.0, None), (51.0, 463.0, None),
-                                                      (10.0, 450.0, 60.0), (51.0, 463.0, 200.0)])
+@pytest.mark.parametrize(
+    "f_min, f_max, reference",
+    [(0.0, 450.0, None), (10.0, 145.0, None), (51.0, 463.0, None), (10.0, 450.0, 60.0), (51.0, 463.0, 200.0)],
+)
 def test_closed_form_matches_daqp_on_random_problems(leg_G, f_min, f_max, reference):
     """The closed form gives daqp's answer (to 1e-9 N; daqp's own rounding is ~1e-10 N, the closed form's ~1e-12 N
     against a 50-digit solve) and daqp's feasibility verdict; out of reach both take the same fallback, bit for
@@ -260,8 +264,12 @@ def test_closed_form_degenerate_legs(leg_G):
     parallel = leg_G.copy()
     parallel[:, 1] = 2.0 * parallel[:, 0]
     # torques in the range of a rank-deficient G^T half of the time (the others are out of reach)
-    in_range = {"coplanar": lambda t: t, "exact": lambda t: t, "no_joint": lambda t: np.array([t[0], t[1], 0.0]),
-                "parallel": lambda t: np.array([t[0], 2.0 * t[0], t[2]])}
+    in_range = {
+        "coplanar": lambda t: t,
+        "exact": lambda t: t,
+        "no_joint": lambda t: np.array([t[0], t[1], 0.0]),
+        "parallel": lambda t: np.array([t[0], 2.0 * t[0], t[2]]),
+    }
     rng = np.random.default_rng(5)
     kinds = set()
     for name, G in (("coplanar", coplanar), ("exact", exact), ("no_joint", no_joint), ("parallel", parallel)):
@@ -283,15 +291,18 @@ def test_closed_form_bad_input_and_shapes(leg_G):
         closed.solve(leg_G, np.array([np.nan, 0.0, 0.0]))
     # another joint count or wire count: daqp, the same answers as solver="daqp"
     G2 = leg_G[:, :2]
-    np.testing.assert_array_equal(closed.solve(G2, np.array([3.0, 5.0])).tensions,
-                                  TensionAllocator(4).solve(G2, np.array([3.0, 5.0])).tensions)
+    np.testing.assert_array_equal(
+        closed.solve(G2, np.array([3.0, 5.0])).tensions, TensionAllocator(4).solve(G2, np.array([3.0, 5.0])).tensions
+    )
     p = KangarooPhysics(variant="planar")
     p.reset("home")
     cols = np.concatenate([p._leg_dof, p._tail_dof[:1]])
     G10 = p.moment_arm_matrix()[:, cols]
     tau = np.array([9.6, 19.2, 1.4, 9.6, 19.2, 1.4, 2.0])
-    np.testing.assert_array_equal(TensionAllocator(10, 0.0, 450.0, solver="closed-form").solve(G10, tau).tensions,
-                                  TensionAllocator(10, 0.0, 450.0).solve(G10, tau).tensions)
+    np.testing.assert_array_equal(
+        TensionAllocator(10, 0.0, 450.0, solver="closed-form").solve(G10, tau).tensions,
+        TensionAllocator(10, 0.0, 450.0).solve(G10, tau).tensions,
+    )
 
 
 def test_a_metric_function_is_called_only_for_the_fallback(leg_G):
@@ -300,9 +311,12 @@ def test_a_metric_function_is_called_only_for_the_fallback(leg_G):
     def metric():
         calls.append(1)
         return np.diag([20.0, 1.0, 1.0])
+
     allocator = TensionAllocator(4, 10.0, 145.0, solver="closed-form")
     assert allocator.solve(leg_G, np.array([9.6, 19.2, 1.4]), metric=metric).feasible and not calls
     far = np.array([60.0, 80.0, 30.0])
-    np.testing.assert_array_equal(allocator.solve(leg_G, far, metric=metric).tensions,
-                                  allocator.solve(leg_G, far, metric=np.diag([20.0, 1.0, 1.0])).tensions)
+    np.testing.assert_array_equal(
+        allocator.solve(leg_G, far, metric=metric).tensions,
+        allocator.solve(leg_G, far, metric=np.diag([20.0, 1.0, 1.0])).tensions,
+    )
     assert len(calls) == 1

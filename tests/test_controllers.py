@@ -3,21 +3,33 @@ and the scripted jump against the model's single-jump replica. Fast: a few secon
 
 from __future__ import annotations
 
+import math
+
 import gymnasium as gym
 import numpy as np
 import pytest
 
 import kangaroo_gym.envs  # noqa: F401  (registers the ids)
-from kangaroo_gym.controllers import (CONTROLLERS, CycleHopper, RaibertHopper, ScriptedJump, ScriptedTailSit,
-                                     make_controller)
+from kangaroo_gym.controllers import (
+    CONTROLLERS,
+    CycleHopper,
+    RaibertHopper,
+    ScriptedJump,
+    ScriptedTailSit,
+    make_controller,
+)
 from kangaroo_gym.controllers.scripted import PAPER_JUMP_CAP, PAPER_PUSH_TIME, PRETENSION
 from kangaroo_gym.experiments.single_jump import SingleJumpConfig, run_single_jump
 
-ENV_FOR = {"raibert": "kangaroo_gym/KangarooHop-v1", "hop-cycle": "kangaroo_gym/KangarooHop-v1",
-           "jump-paper": "kangaroo_gym/KangarooJump-v1",
-           "jump-max": "kangaroo_gym/KangarooJump-v1", "jump-land": "kangaroo_gym/KangarooJump-v1",
-           "tailsit": "kangaroo_gym/KangarooTailSit-v1",
-           "tailsit-paper": "kangaroo_gym/KangarooTailSit-v1"}
+ENV_FOR = {
+    "raibert": "kangaroo_gym/KangarooHop-v1",
+    "hop-cycle": "kangaroo_gym/KangarooHop-v1",
+    "jump-paper": "kangaroo_gym/KangarooJump-v1",
+    "jump-max": "kangaroo_gym/KangarooJump-v1",
+    "jump-land": "kangaroo_gym/KangarooJump-v1",
+    "tailsit": "kangaroo_gym/KangarooTailSit-v1",
+    "tailsit-paper": "kangaroo_gym/KangarooTailSit-v1",
+}
 
 
 @pytest.fixture(scope="module")
@@ -66,11 +78,11 @@ def test_scripted_jump_schedule(envs):
     tensions = np.array(tensions)
     n_wait, n_push = int(round(0.05 / c.dt)), int(round(PAPER_PUSH_TIME / c.dt))
     assert phases[:n_wait] == ["wait"] * n_wait
-    assert phases[n_wait:n_wait + n_push] == ["push"] * n_push
-    assert set(phases[n_wait + n_push:]) == {"release"}
+    assert phases[n_wait : n_wait + n_push] == ["push"] * n_push
+    assert set(phases[n_wait + n_push :]) == {"release"}
     np.testing.assert_allclose(tensions[:n_wait], PRETENSION, atol=1e-4)
-    np.testing.assert_allclose(tensions[n_wait + n_push:], PRETENSION, atol=1e-4)
-    push = tensions[n_wait:n_wait + n_push, :8]
+    np.testing.assert_allclose(tensions[n_wait + n_push :], PRETENSION, atol=1e-4)
+    push = tensions[n_wait : n_wait + n_push, :8]
     assert push.max() <= PAPER_CAP_TOL and push.min() >= PRETENSION - 1e-4
     assert np.all(push.max(axis=0)[[0, 1, 2]] > PRETENSION + 20.0)  # the extensors do the work
     np.testing.assert_allclose(tensions[:, 8:], PRETENSION, atol=1e-4)  # tail not driven
@@ -127,7 +139,7 @@ def test_adapted_tail_sit_keyframes(envs):
     """The crouch passes through its keyframes: tail tensions equal the keyframe's at each keyframe time, the phase
     turns from crouch to hold at the last one."""
     env = envs["kangaroo_gym/KangarooTailSit-v1"]
-    c = ScriptedTailSit.adapted(env)  # the -v1 preset's keyframes (scripted.V1_SIT)
+    c = ScriptedTailSit.adapted(env)  # the -v1 preset's keyframes (scripted_sit.V1_SIT)
     obs = _obs(env)
     state, rows = None, {}
     last = c.keyframe_times[-1]
@@ -181,13 +193,28 @@ def test_raibert_speed_integral_uses_the_lift_off_or_the_hop_mean_speed(envs, ho
     speed_integral_hop_mean the COM's mean speed since the last lift-off (here 0.8 m/s, the lift-off 1.0 m/s)."""
     env = envs["kangaroo_gym/KangarooHop-v1"]
     gain = 0.05
-    c = RaibertHopper(env, launch_time=0.0, touchdown_descending=False, liftoff_extending=False,
-                      liftoff_at_rest_length=False, speed_integral_gain=gain, speed_integral_hop_mean=hop_mean)
+    c = RaibertHopper(
+        env,
+        launch_time=0.0,
+        touchdown_descending=False,
+        liftoff_extending=False,
+        liftoff_at_rest_length=False,
+        speed_integral_gain=gain,
+        speed_integral_hop_mean=hop_mean,
+    )
     air = _obs(env, foot_contact=[0.0, 0.0], target_speed=1.0, torso_velocity=[1.0, 0.0])
     c.kin.pose(air)
     v_liftoff = float(c.kin.com_velocity()[0])  # the whole-body COM at the hand-made posture
-    state = dict(c.initial_state(), phase="stance", phase_id=1, phase_time=0.2, hops=3, t=0.4,
-                 hop_distance=0.8 * 0.4, hop_start=0.0)  # 0.4 s since the last lift-off at 0.8 m/s
+    state = dict(
+        c.initial_state(),
+        phase="stance",
+        phase_id=1,
+        phase_time=0.2,
+        hops=3,
+        t=0.4,
+        hop_distance=0.8 * 0.4,
+        hop_start=0.0,
+    )  # 0.4 s since the last lift-off at 0.8 m/s
     _, state = c.predict(air, state)
     assert state["phase"] == "flight" and state["hops"] == 4
     if hop_mean:  # the lift-off step's advance counts too
@@ -209,8 +236,14 @@ def test_raibert_cone_metric_keeps_the_support_when_the_wires_cannot_give_the_st
 
     def stance(pitch_rate):
         # preset=None: the law with the -v0 gains (the -v1 preset caps the stance tensions differently)
-        c = RaibertHopper(env, preset=None, launch_time=0.0, liftoff_extending=False,
-                          liftoff_at_rest_length=False, cone_weights=(3.0, 1.0, 10.0))
+        c = RaibertHopper(
+            env,
+            preset=None,
+            launch_time=0.0,
+            liftoff_extending=False,
+            liftoff_at_rest_length=False,
+            cone_weights=(3.0, 1.0, 10.0),
+        )
         obs = ground.copy()
         obs[env.unwrapped.obs_index("torso_pitch_rate")] = pitch_rate
         state = dict(c.initial_state(), phase="stance", phase_id=1, phase_time=0.02, hops=3)
@@ -349,8 +382,10 @@ def test_raibert_roll_servo_pushes_harder_on_the_low_side_in_3d(envs):
     leg[1] = 0.0
     e = leg / np.linalg.norm(leg)
     extra = tilted - tilted_off
-    push = [float(np.linalg.lstsq(-kin.point_jacobian(s, points[s]).T, extra[3 * s:3 * s + 3], rcond=None)[0] @ e)
-            for s in range(2)]
+    push = [
+        float(np.linalg.lstsq(-kin.point_jacobian(s, points[s]).T, extra[3 * s : 3 * s + 3], rcond=None)[0] @ e)
+        for s in range(2)
+    ]
     assert push[0] < -1.0 and push[1] > 1.0  # less on the raised left foot, more on the low right one
     assert push[0] == pytest.approx(-push[1], rel=1e-6)
     planar = envs["kangaroo_gym/KangarooHop-v1"]
@@ -433,7 +468,7 @@ def test_cycle_hopper_roll_servo_only_acts_in_3d(envs):
     vertical = []
     for side in range(2):
         J = kin.point_jacobian(side, kin.foot_point(side, 0.0))
-        force = np.linalg.lstsq(-J.T, extra[3 * side:3 * side + 3], rcond=None)[0]
+        force = np.linalg.lstsq(-J.T, extra[3 * side : 3 * side + 3], rcond=None)[0]
         vertical.append(force[2])
     assert vertical[0] < -1.0 and vertical[1] > 1.0
     planar = envs["kangaroo_gym/KangarooHop-v1"]
@@ -447,6 +482,7 @@ def test_cycle_hopper_roll_servo_only_acts_in_3d(envs):
 
 
 # -- the hot path's shortcuts (issue 25): each gives what the plain numpy / MuJoCo way gives -------------------------
+
 
 def _posed(env, seed=3, steps=25):
     """A controller on ``env`` posed at an observation a few random steps after a reset (legs bent, moving)."""
@@ -467,8 +503,8 @@ def _reference_foot_ik(kin, side, target, along, foot_pitch, iterations=6, dampi
     d = mujoco.MjData(kin.model)
     d.qpos[:], d.xpos[:], d.xmat[:] = kin.data.qpos, kin.data.xpos, kin.data.xmat
     d.cdof[:], d.subtree_com[:] = kin.data.cdof, kin.data.subtree_com
-    adr, dofs = kin._leg_qpos[3 * side:3 * side + 3], kin._leg_dof[3 * side:3 * side + 3]
-    lo, hi = kin._leg_range[0][3 * side:3 * side + 3], kin._leg_range[1][3 * side:3 * side + 3]
+    adr, dofs = kin._leg_qpos[3 * side : 3 * side + 3], kin._leg_dof[3 * side : 3 * side + 3]
+    lo, hi = kin._leg_range[0][3 * side : 3 * side + 3], kin._leg_range[1][3 * side : 3 * side + 3]
     foot = kin._foot[side]
     q = d.qpos[adr].copy()
     jacp = np.zeros((3, kin.model.nv))
@@ -477,8 +513,11 @@ def _reference_foot_ik(kin, side, target, along, foot_pitch, iterations=6, dampi
         mujoco.mj_jac(kin.model, d, jacp, None, point, foot)
         xm = d.xmat[foot].reshape(3, 3)
         A = np.vstack([jacp[0, dofs], jacp[2, dofs], [-1.0, 1.0, -1.0]])
-        err = [target[0] - point[0], target[-1] - point[2], foot_pitch - np.arctan2(xm[2, 0], np.hypot(xm[0, 0],
-                                                                                                          xm[1, 0]))]
+        err = [
+            target[0] - point[0],
+            target[-1] - point[2],
+            foot_pitch - np.arctan2(xm[2, 0], np.hypot(xm[0, 0], xm[1, 0])),
+        ]
         q = np.clip(q + np.linalg.solve(A.T @ A + damping * np.eye(3), A.T @ np.array(err)), lo, hi)
         d.qpos[adr] = q
         mujoco.mj_kinematics(kin.model, d)
@@ -495,11 +534,14 @@ def test_kinematics_shortcuts_match_numpy_and_mujoco(envs, env_id):
     dense = np.zeros((m.ntendon, m.nv))
     mujoco.mju_sparse2dense(dense, d.ten_J, m.ten_J_rownnz, m.ten_J_rowadr, m.ten_J_colind)
     for side in range(2):
-        rows, cols = kin._tendon[4 * side:4 * side + 4], kin._leg_dof[3 * side:3 * side + 3]
+        rows, cols = kin._tendon[4 * side : 4 * side + 4], kin._leg_dof[3 * side : 3 * side + 3]
         np.testing.assert_array_equal(kin.leg_moment_arm_matrix(side), dense[np.ix_(rows, cols)])
         for along in (0.0, 0.03, 0.17):
-            np.testing.assert_allclose(kin.foot_point(side, along), d.xpos[kin._foot[side]]
-                                       + d.xmat[kin._foot[side]].reshape(3, 3) @ [along, 0.0, -0.035], atol=1e-15)
+            np.testing.assert_allclose(
+                kin.foot_point(side, along),
+                d.xpos[kin._foot[side]] + d.xmat[kin._foot[side]].reshape(3, 3) @ [along, 0.0, -0.035],
+                atol=1e-15,
+            )
     # inverse kinematics: the scratch-data, float version against the numpy one; the posed state untouched
     posed = {name: getattr(d, name).copy() for name in ("qpos", "xpos", "xmat", "cdof", "subtree_com", "ten_J")}
     com = kin.com()
@@ -508,8 +550,8 @@ def test_kinematics_shortcuts_match_numpy_and_mujoco(envs, env_id):
         both = kin.legs_ik(target, 0.02, pitch)
         for side in range(2):
             reference = _reference_foot_ik(kin, side, target, 0.02, pitch)
-            np.testing.assert_allclose(both[3 * side:3 * side + 3], reference, rtol=0.0, atol=1e-10)  # rad
-            np.testing.assert_array_equal(kin.foot_ik(side, target, 0.02, pitch), both[3 * side:3 * side + 3])
+            np.testing.assert_allclose(both[3 * side : 3 * side + 3], reference, rtol=0.0, atol=1e-10)  # rad
+            np.testing.assert_array_equal(kin.foot_ik(side, target, 0.02, pitch), both[3 * side : 3 * side + 3])
     for name, value in posed.items():
         np.testing.assert_array_equal(getattr(d, name), value, err_msg=name)
     # joint rates of a foot velocity: the damped least squares of np.linalg.solve
@@ -517,17 +559,82 @@ def test_kinematics_shortcuts_match_numpy_and_mujoco(envs, env_id):
         J = kin.point_jacobian(side, kin.foot_point(side, 0.02))
         A = np.vstack([J[0], J[2], [-1.0, 1.0, -1.0]])
         rate = np.array([-0.1, 0.2, 0.0])
-        np.testing.assert_allclose(kin.leg_rates(side, 0.02, rate),
-                                   np.linalg.solve(A.T @ A + 1e-3 * np.eye(3), A.T @ rate), rtol=1e-12, atol=1e-14)
+        np.testing.assert_allclose(
+            kin.leg_rates(side, 0.02, rate),
+            np.linalg.solve(A.T @ A + 1e-3 * np.eye(3), A.T @ rate),
+            rtol=1e-12,
+            atol=1e-14,
+        )
+
+
+@pytest.mark.parametrize("variant,version", [("planar", "v1"), ("3d", "v1"), ("planar", "v0"), ("3d", "v0")])
+def test_leg_chain_model_gives_the_feet_frames_bit_for_bit(variant, version):
+    """The inverse kinematics' forward kinematics on the legs' chains alone: the feet's frames are the whole
+    model's, bit for bit, at random postures."""
+    import mujoco
+
+    from kangaroo_gym import robot
+    from kangaroo_gym.controllers.leg_chain import leg_chain_model
+    from kangaroo_gym.model import build_model
+
+    model = build_model(variant, version=version)
+    chain, qpos = leg_chain_model(variant, version, model)
+    assert chain.nbody == 10 and chain.ngeom == 0 and chain.nsite == 0
+    d, c = mujoco.MjData(model), mujoco.MjData(chain)
+    feet = [(model.body(f"{side}_foot").id, chain.body(f"{side}_foot").id) for side in robot.SIDES]
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        d.qpos[:] = model.qpos0 + rng.normal(0.0, 0.5, model.nq)
+        if variant == "3d":
+            d.qpos[3:7] /= np.linalg.norm(d.qpos[3:7])
+        c.qpos[:] = d.qpos[qpos]
+        mujoco.mj_kinematics(model, d)
+        mujoco.mj_kinematics(chain, c)
+        for whole, alone in feet:
+            np.testing.assert_array_equal(c.xpos[alone], d.xpos[whole])
+            np.testing.assert_array_equal(c.xmat[alone], d.xmat[whole])
+
+
+@pytest.mark.parametrize("env_id", ["kangaroo_gym/KangarooHop-v1", "kangaroo_gym/KangarooHop3D-v1"])
+def test_pitched_inverse_kinematics_is_that_of_the_pitched_posed_state(envs, env_id):
+    """pitch_scratch + legs_ik(pitched=True): the COM and joint targets of posing the own data pitched (the Raibert
+    flight's old way: pitch, solve, pose back), bit for bit, the posed state untouched."""
+    import mujoco
+
+    kin = _posed(envs[env_id]).kin
+    m, d = kin.model, kin.data
+    posed = {name: getattr(d, name).copy() for name in ("qpos", "xpos", "xmat", "cdof", "subtree_com")}
+    for delta in (0.07, -0.12):
+        com = kin.pitch_scratch(delta)
+        target = (com[0] + 0.05, com[2] - 0.45)
+        answer = kin.legs_ik(target, 0.02, 0.03, pitched=True)
+        for name, value in posed.items():
+            np.testing.assert_array_equal(getattr(d, name), value, err_msg=name)
+        if kin.is_planar:
+            d.qpos[2] += delta
+        else:
+            q = np.zeros(4)
+            mujoco.mju_mulQuat(q, np.array([math.cos(delta / 2), 0.0, -math.sin(delta / 2), 0.0]), d.qpos[3:7])
+            d.qpos[3:7] = q
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        np.testing.assert_array_equal(kin.com(), com)
+        np.testing.assert_array_equal(kin.legs_ik(target, 0.02, 0.03), answer)
+        d.qpos[:] = posed["qpos"]
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
 
 
 def test_tension_to_action_is_the_envs_mapping():
     """The controllers map tensions to actions from the env's constants read at construction: the same floats as
     the env's own ``tension_to_action``, below, within and above the range, -v0 (midpoint) and -v1 (standing)."""
     rng = np.random.default_rng(2)
-    for env_id, options in (("kangaroo_gym/KangarooHop-v1", {}), ("kangaroo_gym/KangarooJump-v0", {}),
-                            ("kangaroo_gym/KangarooTailSit3D-v1", {}),
-                            ("kangaroo_gym/KangarooJump-v1", {"neutral_tension": "midpoint"})):
+    for env_id, options in (
+        ("kangaroo_gym/KangarooHop-v1", {}),
+        ("kangaroo_gym/KangarooJump-v0", {}),
+        ("kangaroo_gym/KangarooTailSit3D-v1", {}),
+        ("kangaroo_gym/KangarooJump-v1", {"neutral_tension": "midpoint"}),
+    ):
         env = gym.make(env_id, **options)
         base, c = env.unwrapped, ScriptedJump.paper(env)
         edges = [base.neutral_tension, np.full(10, base.min_tension), np.full(10, base.max_tension)]
@@ -551,5 +658,6 @@ def test_raibert_cone_metric_is_the_pseudo_inverse(envs):
         t_moment = np.cross(t_axial, t_across)
         t_moment /= max(np.linalg.norm(t_moment), 1e-9)
         reference = c.cone_weights[:, None] * np.linalg.pinv(np.column_stack([t_axial, t_across, t_moment]))
-        np.testing.assert_allclose(c._cone_metric(J, e, e_perp), reference, rtol=0.0,
-                                   atol=1e-12 * np.abs(reference).max())
+        np.testing.assert_allclose(
+            c._cone_metric(J, e, e_perp), reference, rtol=0.0, atol=1e-12 * np.abs(reference).max()
+        )

@@ -9,7 +9,8 @@ import pytest
 
 import kangaroo_gym.envs  # noqa: F401  (registers the ids)
 from kangaroo_gym.controllers import ScriptedJump, ScriptedTailSit, make_controller
-from kangaroo_gym.controllers.scripted import SIT_KEYFRAME_TIMES, SIT_KEYFRAMES, V1_LAND, V1_SIT
+from kangaroo_gym.controllers.scripted import V1_LAND
+from kangaroo_gym.controllers.scripted_sit import SIT_KEYFRAME_TIMES, SIT_KEYFRAMES, V1_SIT
 
 JUMP_V1, SIT_V1 = "kangaroo_gym/KangarooJump-v1", "kangaroo_gym/KangarooTailSit-v1"
 JUMP_V0, SIT_V0 = "kangaroo_gym/KangarooJump-v0", "kangaroo_gym/KangarooTailSit-v0"

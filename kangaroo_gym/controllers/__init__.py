@@ -11,7 +11,8 @@ the env's ``MjData``, so it can drive an env in another process, or a robot. See
 from .base import KangarooController
 from .cycle_hopper import CycleHopper
 from .raibert import RaibertGains, RaibertHopper
-from .scripted import ScriptedJump, ScriptedTailSit
+from .scripted import ScriptedJump
+from .scripted_sit import ScriptedTailSit
 
 #: Built-in controllers by name (``evaluation.evaluate --policy NAME``): name -> factory(env) -> controller.
 CONTROLLERS = {
@@ -34,5 +35,13 @@ def make_controller(name: str, env, **kwargs) -> KangarooController:
     return factory(env, **kwargs)
 
 
-__all__ = ["KangarooController", "CycleHopper", "RaibertGains", "RaibertHopper", "ScriptedJump", "ScriptedTailSit",
-           "CONTROLLERS", "make_controller"]
+__all__ = [
+    "KangarooController",
+    "CycleHopper",
+    "RaibertGains",
+    "RaibertHopper",
+    "ScriptedJump",
+    "ScriptedTailSit",
+    "CONTROLLERS",
+    "make_controller",
+]

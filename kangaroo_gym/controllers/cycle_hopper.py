@@ -41,13 +41,34 @@ import numpy as np
 
 from .. import robot
 from .base import SWING_TORQUE_LIMIT, KangarooController
-from .posture import STANDING_POSTURE, balance_torques, cop_under_com, joint_pd, support_torques
+from .posture import STANDING_POSTURE, balance_torques, cop_under_com, support_torques
 
 #: Parameters that ``speed_schedule`` may set.
-SCHEDULABLE = ("push_force", "push_time", "push_max_time", "push_lean", "lean_speed_gain", "max_lean", "balance_time",
-               "max_balance_time", "placement_time", "placement_gain", "placement_offset", "leg_length",
-               "push_pitch_kp", "push_pitch_kd", "balance_pitch_kp", "balance_pitch_kd", "pitch_target",
-               "launch_pitch_window", "launch_rate_window", "tail_tension", "tail_kp", "tail_kd", "cop_limit")
+SCHEDULABLE = (
+    "push_force",
+    "push_time",
+    "push_max_time",
+    "push_lean",
+    "lean_speed_gain",
+    "max_lean",
+    "balance_time",
+    "max_balance_time",
+    "placement_time",
+    "placement_gain",
+    "placement_offset",
+    "leg_length",
+    "push_pitch_kp",
+    "push_pitch_kd",
+    "balance_pitch_kp",
+    "balance_pitch_kd",
+    "pitch_target",
+    "launch_pitch_window",
+    "launch_rate_window",
+    "tail_tension",
+    "tail_kp",
+    "tail_kd",
+    "cop_limit",
+)
 
 #: Schedule over the target speed (``speed_schedule``); empty: the searches found no faster gait that survives
 #: (docs/findings.md), so the constructor's defaults hold at every target up to ``speed_command_limit``.
@@ -93,33 +114,72 @@ class CycleHopper(KangarooController):
     # Defaults: five successive cross-entropy searches at the 1.0 m/s target, each started from the previous best:
     # the last one's best, unrounded (the gait is sensitive), with push_lean 0.091 from a hand sweep chosen on
     # held-out seeds 200-219 (success 11/20, against 8/20 at 0.079).
-    def __init__(self, env: gym.Env, target_speed: float = 1.0, push_force: float = 2.2098, push_time: float = 0.1215,
-                 push_lean: float = 0.091, lean_speed_gain: float = 0.0019, max_lean: float = 0.5,
-                 push_pitch_kp: float = 18.5558, push_pitch_kd: float = 4.0257, cop_limit: float = 0.1566,
-                 balance_time: float = 0.0684, max_balance_time: float | None = 0.0932,
-                 launch_pitch_window: float = 0.3174, launch_rate_window: float = 3.174,
-                 balance_pitch_kp: float = 83.1204, balance_pitch_kd: float = 12.1126, pitch_target: float | None = 0.3436,
-                 placement_time: float = 0.0551, placement_gain: float = 0.0549, placement_offset: float = 0.0161,
-                 leg_length: float = 0.477, swing_kp=(57.0492, 37.9969, 6.4584), swing_kd=(2.8525, 1.9052, 0.3229),
-                 tail_tension: float = 19.9943, tail_kp: float = 7.1181, tail_kd: float = -0.2577,
-                 contact_threshold: float = 30.0, min_flight_time: float = 0.05, max_tension: float = 500.0,
-                 speed_schedule: dict | None = None, speed_command_limit: float = 1.0,
-                 push_max_time: float | None = 0.1271, latch_push_speed: bool = False, roll_kp: float = 2000.0,
-                 roll_kd: float = 200.0):
+    def __init__(
+        self,
+        env: gym.Env,
+        target_speed: float = 1.0,
+        push_force: float = 2.2098,
+        push_time: float = 0.1215,
+        push_lean: float = 0.091,
+        lean_speed_gain: float = 0.0019,
+        max_lean: float = 0.5,
+        push_pitch_kp: float = 18.5558,
+        push_pitch_kd: float = 4.0257,
+        cop_limit: float = 0.1566,
+        balance_time: float = 0.0684,
+        max_balance_time: float | None = 0.0932,
+        launch_pitch_window: float = 0.3174,
+        launch_rate_window: float = 3.174,
+        balance_pitch_kp: float = 83.1204,
+        balance_pitch_kd: float = 12.1126,
+        pitch_target: float | None = 0.3436,
+        placement_time: float = 0.0551,
+        placement_gain: float = 0.0549,
+        placement_offset: float = 0.0161,
+        leg_length: float = 0.477,
+        swing_kp=(57.0492, 37.9969, 6.4584),
+        swing_kd=(2.8525, 1.9052, 0.3229),
+        tail_tension: float = 19.9943,
+        tail_kp: float = 7.1181,
+        tail_kd: float = -0.2577,
+        contact_threshold: float = 30.0,
+        min_flight_time: float = 0.05,
+        max_tension: float = 500.0,
+        speed_schedule: dict | None = None,
+        speed_command_limit: float = 1.0,
+        push_max_time: float | None = 0.1271,
+        latch_push_speed: bool = False,
+        roll_kp: float = 2000.0,
+        roll_kd: float = 200.0,
+    ):
         super().__init__(env, max_tension=max_tension)
         self.roll_kp, self.roll_kd = float(roll_kp), float(roll_kd)
         self.default_target_speed = float(target_speed)
         self.params = dict(
-            push_force=push_force, push_time=push_time, push_lean=push_lean, lean_speed_gain=lean_speed_gain,
+            push_force=push_force,
+            push_time=push_time,
+            push_lean=push_lean,
+            lean_speed_gain=lean_speed_gain,
             push_max_time=push_time if push_max_time is None else push_max_time,
-            max_lean=max_lean, push_pitch_kp=push_pitch_kp, push_pitch_kd=push_pitch_kd, cop_limit=cop_limit,
+            max_lean=max_lean,
+            push_pitch_kp=push_pitch_kp,
+            push_pitch_kd=push_pitch_kd,
+            cop_limit=cop_limit,
             balance_time=balance_time,
             max_balance_time=balance_time if max_balance_time is None else max_balance_time,
-            launch_pitch_window=launch_pitch_window, launch_rate_window=launch_rate_window,
-            balance_pitch_kp=balance_pitch_kp, balance_pitch_kd=balance_pitch_kd,
+            launch_pitch_window=launch_pitch_window,
+            launch_rate_window=launch_rate_window,
+            balance_pitch_kp=balance_pitch_kp,
+            balance_pitch_kd=balance_pitch_kd,
             pitch_target=float(robot.STANDING_PITCH) if pitch_target is None else pitch_target,
-            placement_time=placement_time, placement_gain=placement_gain, placement_offset=placement_offset,
-            leg_length=leg_length, tail_tension=tail_tension, tail_kp=tail_kp, tail_kd=tail_kd)
+            placement_time=placement_time,
+            placement_gain=placement_gain,
+            placement_offset=placement_offset,
+            leg_length=leg_length,
+            tail_tension=tail_tension,
+            tail_kp=tail_kp,
+            tail_kd=tail_kd,
+        )
         self.params = {k: float(v) for k, v in self.params.items()}
         if speed_schedule is None:  # the default schedule, for the parameters left at their defaults
             defaults = {k: v.default for k, v in inspect.signature(CycleHopper.__init__).parameters.items()}
@@ -135,6 +195,10 @@ class CycleHopper(KangarooController):
         self.speed_command_limit = float(speed_command_limit)
         self.latch_push_speed = bool(latch_push_speed)
         self._swing_limit = np.tile(SWING_TORQUE_LIMIT, 2)  # N m, within what the wires give
+        # the flight's joint PD per joint as floats: (kp, kd, limit) of joint_pd and the clip
+        self._swing = list(
+            zip(np.resize(self.swing_kp, 6).tolist(), np.resize(self.swing_kd, 6).tolist(), self._swing_limit.tolist())
+        )
         self._cache: tuple[float, dict[str, float]] | None = None
 
     def __getattr__(self, name: str):  # push_force, balance_time, ... at the constructor's values
@@ -175,21 +239,21 @@ class CycleHopper(KangarooController):
                 e /= math.sqrt(e @ e)
             e_perp = np.array([e[2], 0.0, -e[0]])  # a force along it pitches nose-up (raibert.py)
             force = 0.5 * (p["push_force"] * self.mass * self.gravity * e + moment / max(length, 0.2) * e_perp)
-            tau[3 * side:3 * side + 3] = -kin.point_jacobian(side, point).T @ force
+            tau[3 * side : 3 * side + 3] = -kin.point_jacobian(side, point).T @ force
         return tau
 
     def _act(self, obs: np.ndarray, state: dict[str, Any]) -> np.ndarray:
         kin, r = self.kin, self.reader
         kin.pose(obs)
-        v_target = r.scalar(obs, "target_speed") if self._has_target else self.default_target_speed
+        o, at = obs.tolist(), r.layout  # the observation's scalars as floats
+        v_target = o[at["target_speed"].start] if self._has_target else self.default_target_speed
         v_target = min(v_target, self.speed_command_limit)
         p = self.parameters_at(v_target)
-        feet = float(sum(r(obs, "foot_contact").tolist()))  # np.sum's answer for two
-        pitch, rate = r.scalar(obs, "torso_pitch"), r.scalar(obs, "torso_pitch_rate")
+        feet = float(sum(o[at["foot_contact"]]))  # np.sum's answer for two
+        pitch, rate = o[at["torso_pitch"].start], o[at["torso_pitch_rate"].start]
         phase, elapsed = state["phase"], state["phase_time"]
         if phase == "balance" and elapsed >= p["balance_time"] - 1e-9:
-            settled = (abs(pitch - p["pitch_target"]) < p["launch_pitch_window"]
-                       and abs(rate) < p["launch_rate_window"])
+            settled = abs(pitch - p["pitch_target"]) < p["launch_pitch_window"] and abs(rate) < p["launch_rate_window"]
             if settled or elapsed >= p["max_balance_time"] - 1e-9:
                 self._set_phase(state, "push")
         elif phase == "push" and elapsed >= p["push_time"] - 1e-9:
@@ -208,32 +272,44 @@ class CycleHopper(KangarooController):
             lean = min(max(p["push_lean"] + p["lean_speed_gain"] * (v_target - v_lean), 0.0), p["max_lean"])
             tau = self._push_torques(p, lean, pitch, rate)
         elif state["phase"] == "flight":
-            com = kin.com()
+            com = kin.com_list()
             x_f = p["placement_time"] * v + p["placement_gain"] * (v - v_target) + p["placement_offset"]
             x_f = min(max(x_f, -0.3), 0.3)
-            z_f = -float(np.sqrt(max(p["leg_length"] ** 2 - x_f ** 2, 0.01)))
-            target = kin.legs_ik((com[0] + x_f, com[2] + z_f), 0.03, 0.0)
-            tau = np.minimum(np.maximum(joint_pd(kin, target, self.swing_kp, self.swing_kd), -self._swing_limit),
-                             self._swing_limit)
+            z_f = -math.sqrt(max(p["leg_length"] ** 2 - x_f**2, 0.01))  # np.sqrt's answer (both IEEE)
+            target = kin.legs_ik_list((com[0] + x_f, com[2] + z_f), 0.03, 0.0)
+            tau = []  # joint_pd's kp (target - q) - kd dq within the swing limit (np.minimum / np.maximum), on floats
+            for (kp, kd, limit), t, q, dq in zip(self._swing, target, kin.leg_angle_list(), kin.leg_velocity_list()):
+                u = kp * (t - q) - kd * dq
+                tau.append(-limit if u < -limit else limit if u > limit else u)
         else:
-            tau = balance_torques(kin, pitch, rate, STANDING_POSTURE, pitch_target=p["pitch_target"],
-                                  pitch_kp=p["balance_pitch_kp"], pitch_kd=p["balance_pitch_kd"])
+            tau = balance_torques(
+                kin,
+                pitch,
+                rate,
+                STANDING_POSTURE,
+                pitch_target=p["pitch_target"],
+                pitch_kp=p["balance_pitch_kp"],
+                pitch_kd=p["balance_pitch_kd"],
+            )
         if state["phase"] != "flight" and not kin.is_planar:
             # 3D: roll servo, the feet carrying unequal shares of the force
             along = [cop_under_com(kin, side) for side in range(2)]
-            delta = self.roll_forces(obs, [kin.foot_point(side, along[side]) for side in range(2)],
-                                     np.array([0.0, 0.0, 1.0]), self.roll_kp, self.roll_kd)
+            delta = self.roll_forces(
+                obs,
+                [kin.foot_point(side, along[side]) for side in range(2)],
+                np.array([0.0, 0.0, 1.0]),
+                self.roll_kp,
+                self.roll_kd,
+            )
             if delta:
                 tau = tau + support_torques(kin, [[0.0, 0.0, delta], [0.0, 0.0, -delta]], along)
-        state["torques"] = tau  # diagnostics, as the Raibert hopper's
-        tensions = np.empty(10)
-        tensions[:8], state["qp_feasible"] = self.leg_tensions(tau)
-        tensions[8:] = self._tail_tensions(p, pitch, rate)
+        state["torques"] = np.asarray(tau)  # diagnostics, as the Raibert hopper's
+        legs, state["qp_feasible"] = self.leg_tension_list(tau)
         self._advance(state)
-        return self.tension_to_action(tensions)
+        return self.action_list(legs + self._tail_tensions(p, pitch, rate))
 
-    def _tail_tensions(self, p: dict[str, float], pitch: float, rate: float) -> np.ndarray:
+    def _tail_tensions(self, p: dict[str, float], pitch: float, rate: float) -> list[float]:
         """Tail (upper, lower) tensions (N): co-contraction plus the pitch moment (``KangarooController.tail_tensions``,
         the upper wire pitching the torso nose-up)."""
         moment = p["tail_kp"] * (p["pitch_target"] - pitch) - p["tail_kd"] * rate  # N m on the torso, nose-up
-        return self.tail_tensions(moment, p["tail_tension"])
+        return self.tail_tension_list(moment, p["tail_tension"])

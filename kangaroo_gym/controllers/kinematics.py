@@ -19,21 +19,23 @@ import mujoco
 import numpy as np
 
 from .. import robot
-from ..robot import SOLE_DEPTH
 from ..model import build_model
+from ..robot import SOLE_DEPTH
+from .leg_chain import as_slice, chain_ik, damped_step, leg_chain_model
 
 
 class _Leg(NamedTuple):
-    """What ``Kinematics._ik`` reads of one leg, looked up once."""
+    """What ``leg_chain.chain_ik`` reads of one leg, looked up once."""
 
-    xmat: np.ndarray  #: view of the foot's row of the scratch MjData's xmat (MjData's arrays stay where they are)
+    xmat: np.ndarray  #: view of the foot's row of the leg-chain MjData's xmat (MjData's arrays stay where they are)
     xpos: np.ndarray  #: ... and of its xpos
     dofs: slice | np.ndarray  #: hip, knee, ankle dofs (a slice where consecutive: indexing gives a view)
     root: int  #: the root body, whose subtree COM mj_jac measures from
     angles: slice | np.ndarray  #: hip, knee, ankle qpos addresses
-    qpos_adr: list[int]  #: the same as Python ints
+    qpos_adr: list[int]  #: their addresses in the leg chain's qpos, as Python ints
     lower: list[float]  #: joint ranges
     upper: list[float]
+    start: tuple  #: views of the foot's xmat and xpos rows in the own MjData and in the scratch one
 
 
 class ObservationReader:
@@ -105,24 +107,43 @@ class Kinematics:
         self._leg_G_at, self._leg_G_from = [], []
         for side in range(2):
             at, src = [], []
-            for i, tendon in enumerate(self._tendon[4 * side:4 * side + 4]):
+            for i, tendon in enumerate(self._tendon[4 * side : 4 * side + 4]):
                 adr, nnz = m.ten_J_rowadr[tendon], m.ten_J_rownnz[tendon]
-                columns = list(m.ten_J_colind[adr:adr + nnz])
-                for j, dof in enumerate(self._leg_dof[3 * side:3 * side + 3]):
+                columns = list(m.ten_J_colind[adr : adr + nnz])
+                for j, dof in enumerate(self._leg_dof[3 * side : 3 * side + 3]):
                     if dof in columns:
                         at.append(3 * i + j)
                         src.append(adr + columns.index(dof))
             self._leg_G_at.append(np.array(at, dtype=int))
             self._leg_G_from.append(np.array(src, dtype=int))
-        # foot_ik's Newton steps run on a scratch copy, so the posed state needs no restoring afterwards
+        # leg_moment_arm_rows: per entry of the block (row-major), its place among those values (-1: none, a 0)
+        self._leg_G_gather = [
+            [at.index(k) if k in at else -1 for k in range(12)] for at in (a.tolist() for a in self._leg_G_at)
+        ]
+        # pitch_scratch poses a scratch copy, so the posed state needs no restoring afterwards; foot_ik's Newton
+        # steps run on the leg chains alone (leg_chain.leg_chain_model: the feet's frames bit for bit, ~4x cheaper)
         self._scratch = mujoco.MjData(m)
+        self._chain_model, self._chain_qpos = leg_chain_model(variant, version, m)
+        self._chain = mujoco.MjData(self._chain_model)
+        cm, c, s = self._chain_model, self._chain, self._scratch
         self._legs = []
         for side in range(2):
             foot, leg = self._foot[side], slice(3 * side, 3 * side + 3)
-            self._legs.append(_Leg(self._scratch.xmat[foot], self._scratch.xpos[foot], _as_slice(self._leg_dof[leg]),
-                                   int(m.body_rootid[foot]), _as_slice(self._leg_qpos[leg]),
-                                   self._leg_qpos[leg].tolist(), self._leg_range[0][leg].tolist(),
-                                   self._leg_range[1][leg].tolist()))
+            chain_foot = cm.body(f"{robot.SIDES[side]}_foot").id
+            chain_adr = [int(cm.jnt_qposadr[cm.joint(n).id]) for n in robot.LEG_JOINT_NAMES[leg]]
+            self._legs.append(
+                _Leg(
+                    c.xmat[chain_foot],
+                    c.xpos[chain_foot],
+                    as_slice(self._leg_dof[leg]),
+                    int(m.body_rootid[foot]),
+                    as_slice(self._leg_qpos[leg]),
+                    chain_adr,
+                    self._leg_range[0][leg].tolist(),
+                    self._leg_range[1][leg].tolist(),
+                    ((self.data.xmat[foot], self.data.xpos[foot]), (s.xmat[foot], s.xpos[foot])),
+                )
+            )
 
     # -- posing ------------------------------------------------------------------------------------------------------
 
@@ -132,21 +153,21 @@ class Kinematics:
         # joint angles, torso height (and planar pitch), and every velocity: copied (the 3D torso velocity is in the
         # heading frame = the un-yawed world frame, its angular velocity in the body frame, unchanged by the yaw)
         d.qpos[self._qpos_to] = obs[self._qpos_from]
-        v = np.zeros(m.nv)
-        v[self._qvel_to] = obs[self._qvel_from]
+        v = obs[self._qvel_from]
+        self.qvel[self._qvel_to] = v  # the entries no observation sets (the spools') stay 0
+        d.qvel[self._qvel_to] = v
         if self.is_planar:
             d.qpos[0] = 0.0
         else:
             quat = np.asarray(r(obs, "torso_orientation"), dtype=float)
-            w, x, y, z = (quat / max(math.sqrt(quat @ quat), 1e-9)).tolist()  # np.linalg.norm's answer
+            size = max(math.sqrt(quat @ quat), 1e-9)  # np.linalg.norm's answer
+            w, x, y, z = [c / size for c in quat.tolist()]  # quat / size, on floats
             yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
             unyaw = np.array([math.cos(-yaw / 2), 0.0, 0.0, math.sin(-yaw / 2)])
             q = np.zeros(4)
             mujoco.mju_mulQuat(q, unyaw, np.array([w, x, y, z]))
             d.qpos[0:2] = 0.0
             d.qpos[3:7] = q
-        self.qvel = v
-        d.qvel[:] = v
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         mujoco.mj_tendon(m, d)
@@ -159,6 +180,13 @@ class Kinematics:
         G.flat[self._leg_G_at[side]] = self.data.ten_J[self._leg_G_from[side]]
         return G
 
+    def leg_moment_arm_rows(self, side: int) -> list[list[float]]:
+        """``leg_moment_arm_matrix(side)`` as 4 lists of 3 floats (the same values, without building the array)."""
+        v = self.data.ten_J[self._leg_G_from[side]].tolist()
+        v.append(0.0)  # what the block's structural zeros (gather index -1) read
+        g0, g1, g2, g3, g4, g5, g6, g7, g8, g9, g10, g11 = self._leg_G_gather[side]
+        return [[v[g0], v[g1], v[g2]], [v[g3], v[g4], v[g5]], [v[g6], v[g7], v[g8]], [v[g9], v[g10], v[g11]]]
+
     def tail_moment_arm_matrix(self) -> np.ndarray:
         """G (2 x 8) of the tail wires on the tail joints."""
         m, d = self.model, self.data
@@ -169,6 +197,10 @@ class Kinematics:
         """(3,) m, whole-body centre of mass (x relative to the torso root at x = 0)."""
         return self.data.subtree_com[self._torso].copy()
 
+    def com_list(self) -> list[float]:
+        """``com()`` as 3 floats."""
+        return self.data.subtree_com[self._torso].tolist()
+
     def com_velocity(self) -> np.ndarray:
         """(3,) m/s, centre-of-mass velocity from the COM Jacobian and the observed velocities."""
         mujoco.mj_jacSubtreeCom(self.model, self.data, self._jacp, self._torso)
@@ -177,11 +209,15 @@ class Kinematics:
     def foot_point(self, side: int, along: float) -> np.ndarray:
         """(3,) m, world point on the sole line of a foot, ``along`` m from the ankle towards the toe."""
         # xpos + xmat @ (along, 0, -SOLE_DEPTH), in floats (4 numpy calls otherwise)
+        return np.array(self.foot_point_list(side, along))
+
+    def foot_point_list(self, side: int, along: float) -> list[float]:
+        """``foot_point`` as 3 floats."""
         d, h = self.data, SOLE_DEPTH
         body = self._foot[side]
         x, y, z = d.xpos[body].tolist()
         r00, _, r02, r10, _, r12, r20, _, r22 = d.xmat[body].tolist()
-        return np.array([x + r00 * along - h * r02, y + r10 * along - h * r12, z + r20 * along - h * r22])
+        return [x + r00 * along - h * r02, y + r10 * along - h * r12, z + r20 * along - h * r22]
 
     def foot_point_x(self, side: int, along: float) -> float:
         """``foot_point(side, along)[0]`` (the same float), without building the point."""
@@ -198,6 +234,11 @@ class Kinematics:
         mujoco.mj_jac(self.model, self.data, self._jacp, self._jacr, point, self._foot[side])
         return self._jacp @ self.qvel
 
+    def point_motion(self, side: int, point: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(``point_velocity``, ``point_jacobian``) of a point fixed in a foot, from one mj_jac."""
+        mujoco.mj_jac(self.model, self.data, self._jacp, self._jacr, point, self._foot[side])
+        return self._jacp @ self.qvel, self._jacp[:, self._legs[side].dofs].copy()
+
     def foot_pitch(self, side: int) -> float:
         """Angle (rad) of the foot's x axis (ankle to toe) above the horizontal; 0 = flat."""
         xm = self.data.xmat[self._foot[side]].reshape(3, 3)
@@ -212,76 +253,82 @@ class Kinematics:
     def leg_velocities(self) -> np.ndarray:
         return self.qvel[self._leg_dof].copy()
 
-    def foot_ik(self, side: int, target: np.ndarray, along: float, foot_pitch: float = 0.0,
-                iterations: int = 6, damping: float = 1e-3) -> np.ndarray:
+    def leg_angle_list(self) -> list[float]:
+        """``leg_angles()`` as 6 floats."""
+        return self.data.qpos[self._leg_qpos].tolist()
+
+    def leg_velocity_list(self) -> list[float]:
+        """``leg_velocities()`` as 6 floats."""
+        return self.qvel[self._leg_dof].tolist()
+
+    def foot_ik(
+        self,
+        side: int,
+        target: np.ndarray,
+        along: float,
+        foot_pitch: float = 0.0,
+        iterations: int = 6,
+        damping: float = 1e-3,
+    ) -> np.ndarray:
         """Leg angles (hip, knee, ankle) that put the sole point ``along`` m ahead of the ankle at ``target``
         (world x, z) with the foot at ``foot_pitch`` (rad), torso as posed; damped Newton steps, clipped to the
         joint ranges. The posed state is left as it is (``legs_ik``, which this is for one leg)."""
-        return np.array(self._ik((side,), target, along, foot_pitch, iterations, damping))
+        return np.array(chain_ik(self, (side,), target, along, foot_pitch, iterations, damping))
 
-    def legs_ik(self, target: np.ndarray, along: float, foot_pitch: float = 0.0, iterations: int = 6,
-                damping: float = 1e-3) -> np.ndarray:
+    def legs_ik(
+        self,
+        target: np.ndarray,
+        along: float,
+        foot_pitch: float = 0.0,
+        iterations: int = 6,
+        damping: float = 1e-3,
+        pitched: bool = False,
+    ) -> np.ndarray:
         """(6,) ``foot_ik`` of both legs for the same target (world x, z), in one pass: the legs are independent
         chains from the torso, so each leg's answer is the one ``foot_ik`` gives it, with one forward kinematics
-        per Newton step for both."""
-        return np.array(self._ik((0, 1), target, along, foot_pitch, iterations, damping))
+        per Newton step for both. ``pitched``: from the torso pitch of the last ``pitch_scratch`` instead of the
+        posed state's."""
+        return np.array(chain_ik(self, (0, 1), target, along, foot_pitch, iterations, damping, pitched))
 
-    def _ik(self, sides: tuple[int, ...], target, along: float, foot_pitch: float, iterations: int,
-            damping: float) -> list[float]:
-        """The damped Newton steps of ``foot_ik``, on the scratch MjData: the posed state is never changed, so it
-        needs no restoring (mj_kinematics, mj_comPos and mj_tendon, ~15 us per call).
+    def legs_ik_list(
+        self,
+        target,
+        along: float,
+        foot_pitch: float = 0.0,
+        iterations: int = 6,
+        damping: float = 1e-3,
+        pitched: bool = False,
+    ) -> list[float]:
+        """``legs_ik`` as 6 floats."""
+        return chain_ik(self, (0, 1), target, along, foot_pitch, iterations, damping, pitched)
 
-        Each step, per leg: the residual (x, z of the sole point; foot pitch = torso pitch - hip + knee - ankle by
-        the joint axes of leg.xml, so that row of the Jacobian is (-1, 1, -1)), then dq = (A^T A + damping I)^-1
-        A^T err with A the 3 x 3 Jacobian, q clipped to the joint ranges, then forward kinematics. The Jacobian is
-        mj_jac's (``point_jacobian``) with the posed state's cdof and subtree COM throughout: mj_kinematics alone
-        does not update them, so the Newton steps always were those. For a dof mj_jac's column is
-        ``cdof_lin + cdof_ang x (point - subtree_com[root])``, written out here for the leg's three hinges. The 3 x 3 algebra is in floats
-        too: numpy's per-call cost on 3-vectors is larger than the arithmetic (this was the flight's hot path,
-        ~0.2 ms a step)."""
-        m, d, s = self.model, self.data, self._scratch
-        s.qpos[:] = d.qpos
-        s.xpos[:] = d.xpos
-        s.xmat[:] = d.xmat
-        qpos = s.qpos
-        q, jac = {}, {}
-        for side in sides:
-            leg = self._legs[side]
-            q[side] = d.qpos[leg.angles].tolist()
-            jac[side] = (d.cdof[leg.dofs].tolist(), d.subtree_com[leg.root].tolist())
-        tx, tz, h = float(target[0]), float(target[-1]), SOLE_DEPTH
-        for step in range(iterations):
-            for side in sides:
-                xmat, xpos, _, _, _, adr, lo, hi = self._legs[side]
-                r00, r01, r02, r10, r11, r12, r20, r21, r22 = xmat.tolist()
-                x, y, z = xpos.tolist()
-                # the sole point (foot_point): xpos + xmat @ (along, 0, -SOLE_DEPTH)
-                x, y, z = x + r00 * along - h * r02, y + r10 * along - h * r12, z + r20 * along - h * r22
-                # the x and z rows of the Jacobian at it: a (hip, knee, ankle), b
-                (hip, knee, ankle), (cx, cy, cz) = jac[side]
-                ox, oy, oz = x - cx, y - cy, z - cz
-                a0, b0 = hip[3] + (hip[1] * oz - hip[2] * oy), hip[5] + (hip[0] * oy - hip[1] * ox)
-                a1, b1 = knee[3] + (knee[1] * oz - knee[2] * oy), knee[5] + (knee[0] * oy - knee[1] * ox)
-                a2, b2 = ankle[3] + (ankle[1] * oz - ankle[2] * oy), ankle[5] + (ankle[0] * oy - ankle[1] * ox)
-                d0, d1, d2 = _damped_step((a0, a1, a2), (b0, b1, b2), tx - x, tz - z,
-                                          foot_pitch - math.atan2(r20, math.hypot(r00, r10)), damping)  # foot_pitch()
-                q0, q1, q2 = q[side]
-                q0, q1, q2 = q0 + d0, q1 + d1, q2 + d2
-                # np.clip's answer, on floats
-                q0 = lo[0] if q0 < lo[0] else hi[0] if q0 > hi[0] else q0
-                q1 = lo[1] if q1 < lo[1] else hi[1] if q1 > hi[1] else q1
-                q2 = lo[2] if q2 < lo[2] else hi[2] if q2 > hi[2] else q2
-                q[side] = qpos[adr[0]], qpos[adr[1]], qpos[adr[2]] = q0, q1, q2
-            if step < iterations - 1:  # the last step's posture is the answer: no kinematics needed after it
-                mujoco.mj_kinematics(m, s)
-        return [angle for side in sides for angle in q[side]]
+    def pitch_scratch(self, delta: float) -> list[float]:
+        """Pose the scratch MjData as the posed state with the torso pitched ``delta`` rad further nose-up
+        (positions, cdof and COM: mj_kinematics, mj_comPos) and return its whole-body COM (3 floats); ``legs_ik(...,
+        pitched=True)`` then starts from it. The posed state is left as it is (posing it pitched and back cost two
+        more kinematics)."""
+        m, s = self.model, self._scratch
+        s.qpos[:] = self.data.qpos
+        if self.is_planar:
+            s.qpos[2] += delta
+        else:  # a rotation about the heading frame's y axis (about +y by -delta: nose-up), applied in the world frame
+            q = np.zeros(4)
+            mujoco.mju_mulQuat(q, np.array([math.cos(delta / 2), 0.0, -math.sin(delta / 2), 0.0]), s.qpos[3:7])
+            s.qpos[3:7] = q
+        mujoco.mj_kinematics(m, s)
+        mujoco.mj_comPos(m, s)
+        return s.subtree_com[self._torso].tolist()
 
     def leg_rates(self, side: int, along: float, foot_rate, damping: float = 1e-3) -> np.ndarray:
         """(3,) rad/s, hip, knee, ankle rates that move the sole point ``along`` m ahead of the ankle at
         ``foot_rate[:2]`` (world x, z; m/s) and turn the foot at ``foot_rate[2]`` (rad/s), at the posed state: the
         damped least-squares step of ``foot_ik`` (the same Jacobian rows and damping)."""
+        return np.array(self.leg_rate_list(side, along, foot_rate, damping))
+
+    def leg_rate_list(self, side: int, along: float, foot_rate, damping: float = 1e-3) -> list[float]:
+        """``leg_rates`` as 3 floats."""
         (a0, a1, a2), _, (b0, b1, b2) = self.point_jacobian(side, self.foot_point(side, along)).tolist()
-        return np.array(_damped_step((a0, a1, a2), (b0, b1, b2), *map(float, foot_rate), damping))
+        return list(damped_step((a0, a1, a2), (b0, b1, b2), *map(float, foot_rate), damping))
 
     def leg_mass_matrix(self, side: int) -> np.ndarray:
         """(3 x 3) joint-space inertia of one leg's hip, knee, ankle (kg m^2), including the wire modules' rotor
@@ -293,30 +340,5 @@ class Kinematics:
         if self._M is None:
             self._M = np.zeros((m.nv, m.nv))
         mujoco.mj_fullM(m, d, self._M)
-        cols = self._leg_dof[3 * side:3 * side + 3]
+        cols = self._leg_dof[3 * side : 3 * side + 3]
         return self._M[np.ix_(cols, cols)].copy()
-
-
-def _as_slice(indices: np.ndarray) -> slice | np.ndarray:
-    """Consecutive indices as a slice (indexing with it is a view, several times cheaper than with an array)."""
-    if len(indices) and np.all(np.diff(indices) == 1):
-        return slice(int(indices[0]), int(indices[-1]) + 1)
-    return indices
-
-
-def _damped_step(a, b, e0: float, e1: float, e2: float, damping: float) -> tuple[float, float, float]:
-    """dq = (A^T A + damping I)^-1 A^T e for A = [a; b; (-1, 1, -1)] (the x and z rows of a sole point's Jacobian
-    on hip, knee, ankle, then the foot pitch's: foot pitch = torso pitch - hip + knee - ankle by the joint axes of
-    leg.xml). Written out in floats (Cramer's rule: the matrix is symmetric positive definite, well conditioned by
-    the damping), several times cheaper than np.linalg.solve on 3 x 3."""
-    a0, a1, a2 = a
-    b0, b1, b2 = b
-    n00, n11, n22 = a0 * a0 + b0 * b0 + 1.0 + damping, a1 * a1 + b1 * b1 + 1.0 + damping, \
-        a2 * a2 + b2 * b2 + 1.0 + damping
-    n01, n02, n12 = a0 * a1 + b0 * b1 - 1.0, a0 * a2 + b0 * b2 + 1.0, a1 * a2 + b1 * b2 - 1.0
-    r0, r1, r2 = a0 * e0 + b0 * e1 - e2, a1 * e0 + b1 * e1 + e2, a2 * e0 + b2 * e1 - e2
-    c00, c01, c02 = n11 * n22 - n12 * n12, n02 * n12 - n01 * n22, n01 * n12 - n02 * n11  # adjugate, symmetric
-    c11, c12, c22 = n00 * n22 - n02 * n02, n01 * n02 - n00 * n12, n00 * n11 - n01 * n01
-    det = n00 * c00 + n01 * c01 + n02 * c02
-    return ((c00 * r0 + c01 * r1 + c02 * r2) / det, (c01 * r0 + c11 * r1 + c12 * r2) / det,
-            (c02 * r0 + c12 * r1 + c22 * r2) / det)

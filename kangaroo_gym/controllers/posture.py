@@ -26,7 +26,7 @@ def support_torques(kin: Kinematics, force: np.ndarray, along: float | np.ndarra
     for side in range(2):
         point = kin.foot_point(side, float(alongs[side]))
         J = kin.point_jacobian(side, point)
-        tau[3 * side:3 * side + 3] = -J.T @ forces[side]
+        tau[3 * side : 3 * side + 3] = -J.T @ forces[side]
     return tau
 
 
@@ -51,7 +51,7 @@ def push_through_com_torques(kin: Kinematics, weight_force: float, lean: float =
         if lean:
             e[0] += lean
             e /= math.sqrt(e @ e)
-        tau[3 * side:3 * side + 3] = -kin.point_jacobian(side, point).T @ (0.5 * weight_force * e)
+        tau[3 * side : 3 * side + 3] = -kin.point_jacobian(side, point).T @ (0.5 * weight_force * e)
     return tau
 
 
@@ -69,10 +69,18 @@ def _per_joint(x) -> np.ndarray:
     return np.concatenate((x, x)) if x.shape == (3,) else np.resize(x, 6)
 
 
-
-def balance_torques(kin: Kinematics, pitch: float, pitch_rate: float, posture=STANDING_POSTURE,
-                    kp=(60.0, 60.0, 10.0), kd=(3.0, 3.0, 0.5), pitch_target: float = float(robot.STANDING_PITCH),
-                    pitch_kp: float = 100.0, pitch_kd: float = 10.0, support: float = 1.0) -> np.ndarray:
+def balance_torques(
+    kin: Kinematics,
+    pitch: float,
+    pitch_rate: float,
+    posture=STANDING_POSTURE,
+    kp=(60.0, 60.0, 10.0),
+    kd=(3.0, 3.0, 0.5),
+    pitch_target: float = float(robot.STANDING_PITCH),
+    pitch_kp: float = 100.0,
+    pitch_kd: float = 10.0,
+    support: float = 1.0,
+) -> np.ndarray:
     """Joint torques (6,) N m that hold the robot standing: each foot carries ``support`` x half the weight with its
     centre of pressure under the COM (clipped to the sole), joint PD towards ``posture``, and a hip servo on the
     torso pitch (hip extension pitches the torso nose-up while the feet are planted)."""

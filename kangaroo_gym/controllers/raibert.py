@@ -42,136 +42,17 @@ where it runs out: docs/baseline.md, docs/findings.md.
 
 from __future__ import annotations
 
-import dataclasses
 import functools
-import json
 import math
-from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
-import mujoco
 import numpy as np
 
-from .base import PLANNING_MAX_TENSION, SWING_TORQUE_LIMIT, KangarooController, ground_force_metric
+from .base import KangarooController, ground_force_metric
+from .raibert_gains import PRESETS, RaibertGains
 
-
-@dataclasses.dataclass(frozen=True)
-class RaibertGains:
-    """The Raibert hopper's gains and options (units in brackets; see the module docstring for the law).
-
-    The defaults are the -v0 gains (cross-entropy searches at 1.0 and 1.5 m/s on KangarooHop-v0); ``PRESETS`` holds
-    one set per env version. ``replace(**changes)`` gives a modified copy, ``load(path)`` the ``"params"`` of a
-    ``python -m evaluation.tune`` output over a preset. Vectors (hip, knee, ankle) apply to both legs."""
-
-    target_speed: float = 1.0  # [m/s] v* when the observation has no target_speed
-    speed_command_limit: float | None = 1.5  # [m/s] fastest v* followed; None: no limit
-    # stance: the virtual spring and energy shaping
-    stance_time: float = 0.1089  # [s] T_s*, sets k = m (pi / T_s*)^2
-    rest_length: float = 0.5037  # [m] l0
-    touchdown_length: float = 0.4508  # [m] l_td
-    damping: float = 143.5402  # [N s/m] b
-    apex_height: float = 0.0632  # [m] h*
-    apex_height_speed: float = 0.0077  # [m per m/s] h* growth above speed_reference
-    energy_gain: float = 41.0211  # [N/J] K_E
-    energy_force_max: float = 337.1852  # [N] saturation of u_E
-    axial_force_max: float | None = 3.9003  # [body weights] cap of the force along the leg; None: none
-    cone_weights: tuple = (3.0, 1.0, 10.0)  # [N, N, N m] the fallback's weights: along, across, contact moment
-    contact_along: float = 0.0258  # [m] centre of pressure ahead of the ankle
-    # stance: the pitch servo
-    pitch_target: float | None = 0.5659  # [rad] phi*; None: the env's standing pitch
-    pitch_kp: float = 9.9691  # [N m/rad]
-    pitch_kd: float = 11.7667  # [N m s/rad]
-    liftoff_pitch_rate: float = 0.98  # [rad/s] w* while the leg extends ...
-    liftoff_pitch_rate_speed: float = 1.1401  # [rad/s per m/s] ... plus this times v_x
-    roll_kp: float = 400.0  # [N m/rad] 3D roll servo in stance
-    roll_kd: float = 40.0  # [N m s/rad]
-    # phase changes
-    touchdown_force: float = 20.0  # [N] summed foot touch force of touchdown / lift-off
-    min_stance_time: float = 0.051  # [s]
-    min_flight_time: float = 0.05  # [s]
-    touchdown_descending: bool = True  # a touchdown only while the COM descends
-    liftoff_extending: bool = True  # a lift-off only while the leg extends
-    liftoff_at_rest_length: bool = True  # also lift off at l0 while extending
-    # launch from standing
-    launch_force: float = 2.393  # [body weights]
-    launch_time: float = 0.1343  # [s]; 0: the episode starts in stance
-    # flight: foot placement
-    speed_gain: float = 0.051  # [s] k_v
-    speed_integral_gain: float = 0.0166  # [m per m/s] per hop
-    speed_integral_limit: float = 0.0563  # [m]
-    speed_integral_hop_mean: bool = True  # the integral on the hop's mean speed (else the lift-off speed)
-    placement_offset: float = -0.015  # [m] x_0
-    touchdown_length_speed: float = -0.0229  # [m per m/s] l_td change above speed_reference
-    speed_reference: float = 0.75  # [m/s]
-    touchdown_speed_matching: float = 0.0317  # fraction of v_x the foot target moves back before touchdown
-    touchdown_descent_matching: float = 0.0319  # fraction of the touchdown v_z it moves up
-    matching_window: float = 0.0753  # [s]
-    touchdown_pitch_prediction: float = 0.0541  # gain on dphi/dt x time left for the inverse kinematics' pitch
-    touchdown_foot_pitch: float = 0.0582  # [rad] foot angle held in flight (+: toe up)
-    # flight: the joint PD
-    swing_kp: tuple = (104.8116, 69.8744, 11.9522)  # [N m/rad]
-    swing_kd: tuple = (5.24058, 3.49372, 0.588416)  # [N m s/rad]
-    swing_torque_limit: tuple = SWING_TORQUE_LIMIT  # [N m]
-    swing_lead: float = 0.0017  # [s] the joint targets extrapolated this far ahead
-    # tail
-    tail_kp: float = 2.6993  # [N m/rad]
-    tail_kd: float = 0.133  # [N m s/rad]
-    tail_cocontraction: float = 106.1327  # [N]
-    # tensions
-    max_tension: float = PLANNING_MAX_TENSION  # [N] the QP's cap
-    min_tension: float | None = None  # [N] the QP's floor; None: the env's pretension
-    flight_max_tension: float | None = None  # [N] the cap in flight; None: max_tension
-    landing_max_tension: float | None = None  # [N] the cap in the first landing_time of a stance; None: none
-    landing_time: float = 0.03  # [s]
-    overload_guard: float | None = None  # [N] each wire at most guard - impedance x reel-in speed; None: off
-    guard_impedance: float = 600.0  # [N s/m]
-
-    def replace(self, **changes) -> RaibertGains:
-        unknown = sorted(set(changes) - set(self.as_dict()))
-        if unknown:
-            raise TypeError(f"unknown RaibertHopper arguments {unknown}; known: {sorted(self.as_dict())}")
-        return dataclasses.replace(self, **changes)
-
-    def as_dict(self) -> dict[str, Any]:
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
-
-    @classmethod
-    def load(cls, path: str | Path, base: RaibertGains | None = None) -> RaibertGains:
-        """A ``python -m evaluation.tune raibert ... --out PATH`` output's ``"gains"`` (the whole set), or with ``base``
-        its ``"params"`` (the searched values) over ``base``; or a JSON object of arguments over ``base`` or -v0's."""
-        data = json.loads(Path(path).read_text())
-        if "config" in data:  # a tune output
-            data = data["gains"] if base is None and "gains" in data else data["params"]
-        return (base or cls()).replace(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
-
-
-#: Gain presets by env version (``env.unwrapped.version``). -v1: the final mean, unrounded, of
-#:     python -m evaluation.tune raibert --env kangaroo_gym/KangarooHop-v1 --target-speed 1.0 1.5 --seeds 100-102
-#:         --seconds 10 --iterations 27 --population 10 --sigma 0.08 --rng 5 --init '{"min_tension": 40,
-#:         "overload_guard": 700, "guard_impedance": 400, "flight_max_tension": 450, "landing_max_tension": 450,
-#:         "landing_time": 0.03}' --out raibert_v1.json
-PRESETS: dict[str, RaibertGains] = {
-    "v0": RaibertGains(),
-    "v1": RaibertGains(
-        min_tension=51.06021642775115, max_tension=462.93457405050276, flight_max_tension=459.3722968979496,
-        swing_kp=(109.11049321058317, 72.74032880705543, 12.442424664364747),
-        swing_kd=(4.613617754876388, 3.075745169917592, 0.5180202391440155),
-        swing_torque_limit=(29.03274535181263, 29.03274535181263, 7.742065427150035),
-        stance_time=0.11045770868907011, rest_length=0.4982177971362941, touchdown_length=0.46726519872572864,
-        damping=141.46820197249122, apex_height=0.07236393357885858, energy_gain=40.6465172139245,
-        energy_force_max=353.7204992726475, axial_force_max=4.04512470927861, pitch_target=0.5395795701762771,
-        pitch_kp=1.7372683012271801, pitch_kd=8.050455619103378, speed_gain=0.056025043616509236,
-        tail_kp=2.286986459862969, tail_kd=0.1683130150324608, tail_cocontraction=123.15136465663134,
-        contact_along=0.01922852707656755, touchdown_foot_pitch=0.020504867262151547,
-        launch_force=2.463770652769925, launch_time=0.1430552412355771, liftoff_pitch_rate=1.8136616298833075,
-        liftoff_pitch_rate_speed=1.5090389260398789, speed_integral_gain=0.0170091059165826,
-        speed_integral_limit=0.053232662353687094, placement_offset=-0.009166641976443332,
-        touchdown_speed_matching=0.10759364562743018, touchdown_descent_matching=0.07135883229460745,
-        matching_window=0.06849927894778103, touchdown_length_speed=-0.03499620177407097,
-        apex_height_speed=0.001503058950491953, overload_guard=696.1280387259653,
-        guard_impedance=379.24032181618657, landing_max_tension=450.0, landing_time=0.024858766741524672),
-}
+__all__ = ["PRESETS", "RaibertGains", "RaibertHopper"]
 
 
 class RaibertHopper(KangarooController):
@@ -214,6 +95,8 @@ class RaibertHopper(KangarooController):
             cap = min(self.flight_max_tension, self.max_tension)
             self._flight_allocator = self.make_allocator(self.min_tension, cap)
         self._has_target = "target_speed" in self.reader.layout
+        self._obs_at = {name: part.start for name, part in self.reader.layout.items()}  # where each part starts
+        self._swing = list(zip(self.swing_kp.tolist(), self.swing_kd.tolist(), self.swing_torque_limit.tolist()))
 
     @classmethod
     def parameter_names(cls) -> list[str]:
@@ -230,50 +113,71 @@ class RaibertHopper(KangarooController):
         # The episode starts standing on the ground (launch, or with launch_time 0 a stance), the "last stance" the
         # desired one.
         state.update(dict(phase="launch", phase_id=2) if self.launch_time > 0.0 else dict(phase="stance", phase_id=1))
-        state.update(stance_time=self.stance_time, hops=0, energy=0.0, placement_integral=0.0, hop_distance=0.0,
-                     hop_start=0.0)
+        state.update(
+            stance_time=self.stance_time, hops=0, energy=0.0, placement_integral=0.0, hop_distance=0.0, hop_start=0.0
+        )
         return state
 
-    def _act(self, obs: np.ndarray, state: dict[str, Any]) -> np.ndarray:
-        kin, r = self.kin, self.reader
+    def _act(self, obs: np.ndarray, state: dict[str, Any]) -> list[float]:
+        kin = self.kin
         kin.pose(obs)
-        v_target = r.scalar(obs, "target_speed") if self._has_target else self.target_speed
+        o = obs.tolist()  # the observation's scalars as floats (each numpy read costs more)
+        v_target = o[self._obs_at["target_speed"]] if self._has_target else self.target_speed
         if self.speed_command_limit is not None:
             v_target = min(v_target, self.speed_command_limit)
-        com, com_vel = kin.com(), kin.com_velocity()
-        pitch, pitch_rate = r.scalar(obs, "torso_pitch"), r.scalar(obs, "torso_pitch_rate")
-        state["hop_distance"] += float(com_vel[0]) * self.dt  # the COM's advance since the last lift-off
-        points = [kin.foot_point(s, self.contact_along) for s in range(2)]
-        leg = com - 0.5 * (points[0] + points[1])
-        leg[1] = 0.0
+        com, com_vel = kin.com_list(), kin.com_velocity()
+        velocity = com_vel.tolist()
+        pitch, pitch_rate = o[self._obs_at["torso_pitch"]], o[self._obs_at["torso_pitch_rate"]]
+        state["hop_distance"] += velocity[0] * self.dt  # the COM's advance since the last lift-off
+        p0, p1 = kin.foot_point_list(0, self.contact_along), kin.foot_point_list(1, self.contact_along)
+        points = [np.array(p0), np.array(p1)]
+        # com - (p0 + p1) / 2 across the sagittal plane (y = 0), element by element
+        leg = np.array([com[0] - 0.5 * (p0[0] + p1[0]), 0.0, com[2] - 0.5 * (p0[2] + p1[2])])
         length = math.sqrt(leg @ leg)  # np.linalg.norm's answer
         e = leg / max(length, 1e-6)
-        p_vel = 0.5 * (kin.point_velocity(0, points[0]) + kin.point_velocity(1, points[1]))
+        if state["phase"] == "flight":  # the contact points' velocities (off flight with their leg Jacobians)
+            p_vel, jacobians = 0.5 * (kin.point_velocity(0, points[0]) + kin.point_velocity(1, points[1])), None
+        else:
+            (v0, j0), (v1, j1) = kin.point_motion(0, points[0]), kin.point_motion(1, points[1])
+            p_vel, jacobians = 0.5 * (v0 + v1), [j0, j1]
         length_rate = float(e @ (com_vel - p_vel))
-        self._update_phase(obs, state, com_vel, length, length_rate, v_target)
+        self._update_phase(o, state, velocity, length, length_rate, v_target)
 
         pitch_moment = -self.pitch_kp * (pitch - self.pitch_target) - self.pitch_kd * pitch_rate
         metrics = None
         if state["phase"] == "launch":
-            tau = self._launch(points, e, length, pitch_moment)
+            tau = self._launch(points, e, length, pitch_moment, jacobians)
         elif state["phase"] == "stance":
-            tau, jacobians, e_perp = self._stance(obs, state, com, com_vel, points, e, length, length_rate,
-                                                  pitch_moment)
+            tau, jacobians, e_perp = self._stance(
+                obs, state, com, com_vel, points, e, length, length_rate, pitch_moment, jacobians
+            )
             # A leg beyond the wires takes the answer of the fallback with the cone metric, built only for it (most
             # stance steps are within the wires; a leg within them gets the exact answer whatever the metric).
             metrics = [functools.partial(self._cone_metric, J, e, e_perp) for J in jacobians]
         else:
-            tau = self._flight(state, com, com_vel, pitch_rate, v_target)
-        tensions = self._tensions(obs, state, tau, pitch, pitch_rate, metrics)
-        state.update(leg_length=length, length_rate=length_rate, torques=tau, tensions=tensions)  # diagnostics
+            tau = self._flight(state, com, velocity, pitch_rate, v_target)
+        tensions = self._tensions(o, state, tau, pitch, pitch_rate, metrics)
+        state.update(
+            leg_length=length,
+            length_rate=length_rate,
+            torques=np.asarray(tau),  # diagnostics
+            tensions=np.array(tensions),
+        )
         self._advance(state)
-        return self.tension_to_action(tensions)
+        return self.action_list(tensions)
 
-    def _update_phase(self, obs: np.ndarray, state: dict[str, Any], com_vel: np.ndarray, length: float,
-                      length_rate: float, v_target: float) -> None:
+    def _update_phase(
+        self,
+        o: list[float],
+        state: dict[str, Any],
+        com_vel: list[float],
+        length: float,
+        length_rate: float,
+        v_target: float,
+    ) -> None:
         """Launch -> flight after ``launch_time``; flight -> stance at touchdown; stance -> flight at lift-off, where
-        the integral term of the foot placement is updated once per hop."""
-        foot_force = float(sum(self.reader(obs, "foot_contact").tolist()))  # np.sum's answer, without its cost
+        the integral term of the foot placement is updated once per hop (``o``: the observation as floats)."""
+        foot_force = float(sum(o[self.reader.layout["foot_contact"]]))  # np.sum's answer, without its cost
         if state["phase"] == "launch" and state["phase_time"] >= self.launch_time - 1e-9:
             self._set_phase(state, "flight")
         if state["phase"] == "flight":
@@ -284,10 +188,15 @@ class RaibertHopper(KangarooController):
         # Lift-off only when the feet leave the ground (a swing command while they still touch would drag them), and
         # only while the leg extends (the touch signal also drops in the landing bounce); or at l0 while extending.
         extending = (length_rate > 0.0 and state["phase"] == "stance") or not self.liftoff_extending
-        at_rest = (self.liftoff_at_rest_length and state["phase"] == "stance" and length_rate > 0.0
-                   and length >= self.rest_length)
+        at_rest = (
+            self.liftoff_at_rest_length
+            and state["phase"] == "stance"
+            and length_rate > 0.0
+            and length >= self.rest_length
+        )
         if state["phase_time"] < self.min_stance_time or not (
-                (foot_force < self.touchdown_force and extending) or at_rest):
+            (foot_force < self.touchdown_force and extending) or at_rest
+        ):
             return
         state["stance_time"] = state["phase_time"]
         state["hops"] += 1
@@ -296,30 +205,50 @@ class RaibertHopper(KangarooController):
             if self.speed_integral_hop_mean and state["hops"] > 1:  # hop 1 includes the launch from rest
                 # over the steps since the hop's first (hop_start), this one included
                 v_hop = state["hop_distance"] / (state["t"] + self.dt - state["hop_start"])
-            state["placement_integral"] = float(np.clip(
-                state["placement_integral"] + self.speed_integral_gain * (v_hop - v_target),
-                -self.speed_integral_limit, self.speed_integral_limit))
+            state["placement_integral"] = float(
+                np.clip(
+                    state["placement_integral"] + self.speed_integral_gain * (v_hop - v_target),
+                    -self.speed_integral_limit,
+                    self.speed_integral_limit,
+                )
+            )
         state["hop_distance"], state["hop_start"] = 0.0, state["t"] + self.dt
         self._set_phase(state, "flight")
 
-    def _launch(self, points, e: np.ndarray, length: float, pitch_moment: float) -> np.ndarray:
+    def _launch(self, points, e: np.ndarray, length: float, pitch_moment: float, jacobians=None) -> np.ndarray:
         """A push of ``launch_force`` body weights from the contact points through the COM, plus the pitch servo
-        across the leg (as the cycle hopper's and jump-land's push)."""
-        e_perp = np.array([e[2], 0.0, -e[0]])
-        force = self.launch_force * self.mass * self.gravity * e + (pitch_moment / max(length, 0.2)) * e_perp
+        across the leg (as the cycle hopper's and jump-land's push; ``jacobians``: the points', if at hand)."""
+        e0, _, e2 = e.tolist()
+        e_perp = np.array([e2, 0.0, -e0])
+        force = 0.5 * (self.launch_force * self.mass * self.gravity * e + (pitch_moment / max(length, 0.2)) * e_perp)
+        jacobians = jacobians or [self.kin.point_jacobian(s, points[s]) for s in range(2)]
         tau = np.zeros(6)
         for s in range(2):
-            tau[3 * s:3 * s + 3] = -self.kin.point_jacobian(s, points[s]).T @ (0.5 * force)
+            tau[3 * s : 3 * s + 3] = -jacobians[s].T @ force
         return tau
 
-    def _stance(self, obs: np.ndarray, state: dict[str, Any], com: np.ndarray, com_vel: np.ndarray, points,
-                e: np.ndarray, length: float, length_rate: float, pitch_moment: float):
+    def _stance(
+        self,
+        obs: np.ndarray,
+        state: dict[str, Any],
+        com: list[float],
+        com_vel: np.ndarray,
+        points,
+        e: np.ndarray,
+        length: float,
+        length_rate: float,
+        pitch_moment: float,
+        jacobians=None,
+    ):
         """The virtual spring with energy shaping, the pitch servo across the leg and (3D) the roll servo: joint
-        torques (6,), the legs' contact Jacobians and e_perp (for the cone metric)."""
+        torques (6,), the legs' contact Jacobians (``jacobians``, if at hand) and e_perp (for the cone metric)."""
         vx = float(com_vel[0])
         compression = self.rest_length - length
-        energy = (0.5 * self.mass * float(com_vel @ com_vel) + self.mass * self.gravity * com[2]
-                  + 0.5 * self.stiffness * compression * compression)
+        energy = (
+            0.5 * self.mass * float(com_vel @ com_vel)
+            + self.mass * self.gravity * com[2]
+            + 0.5 * self.stiffness * compression * compression
+        )
         apex = self.apex_height + self.apex_height_speed * max(vx - self.speed_reference, 0.0)
         energy_target = self.mass * self.gravity * (self.rest_length + apex) + 0.5 * self.mass * vx * vx
         state["energy"] = energy
@@ -334,21 +263,24 @@ class RaibertHopper(KangarooController):
         axial = max(self.stiffness * compression - self.damping * length_rate + u_energy, 0.0)  # the ground pushes
         if self.axial_force_max is not None:
             axial = min(axial, self.axial_force_max * self.mass * self.gravity)
-        e_perp = np.array([e[2], 0.0, -e[0]])  # e turned by -90 deg about y: a force along it pitches nose-up
-        jacobians = [self.kin.point_jacobian(s, points[s]) for s in range(2)]
+        e0, _, e2 = e.tolist()
+        e_perp = np.array([e2, 0.0, -e0])  # e turned by -90 deg about y: a force along it pitches nose-up
+        jacobians = jacobians or [self.kin.point_jacobian(s, points[s]) for s in range(2)]
         tau_axial, tau_pitch = np.zeros(6), np.zeros(6)
+        half_e, pitch_force = 0.5 * e, 0.5 * (pitch_moment / max(length, 0.2)) * e_perp  # per leg
         for s in range(2):
-            tau_axial[3 * s:3 * s + 3] = -jacobians[s].T @ (0.5 * e)
-            tau_pitch[3 * s:3 * s + 3] = -jacobians[s].T @ (0.5 * (pitch_moment / max(length, 0.2)) * e_perp)
+            tau_axial[3 * s : 3 * s + 3] = -jacobians[s].T @ half_e
+            tau_pitch[3 * s : 3 * s + 3] = -jacobians[s].T @ pitch_force
         delta = self.roll_forces(obs, points, e, self.roll_kp, self.roll_kd)  # 3D roll servo; 0 on the planar model
         if delta:
             for s in range(2):
-                tau_pitch[3 * s:3 * s + 3] += -jacobians[s].T @ ((delta if s == 0 else -delta) * e)
+                tau_pitch[3 * s : 3 * s + 3] += -jacobians[s].T @ ((delta if s == 0 else -delta) * e)
         state["axial"], state["u_energy"], state["energy_target"] = axial, u_energy, energy_target
         return axial * tau_axial + tau_pitch, jacobians, e_perp
 
-    def _flight(self, state: dict[str, Any], com: np.ndarray, com_vel: np.ndarray, pitch_rate: float,
-                v_target: float) -> np.ndarray:
+    def _flight(
+        self, state: dict[str, Any], com: list[float], com_vel: list[float], pitch_rate: float, v_target: float
+    ) -> list[float]:
         """The CG-print foot target, velocity matching before touchdown, inverse kinematics and the swing PD."""
         kin = self.kin
         if state["phase_time"] == 0.0:
@@ -361,7 +293,7 @@ class RaibertHopper(KangarooController):
         if self.touchdown_length_speed:
             leg_target += self.touchdown_length_speed * (v - self.speed_reference)
             leg_target = min(leg_target, 0.98 * self.rest_length)
-        z_f = -math.sqrt(max(leg_target ** 2 - x_f ** 2, 0.01))
+        z_f = -math.sqrt(max(leg_target**2 - x_f**2, 0.01))
         state["foot_target"] = (x_f, z_f)
         # Time left until the foot target reaches the floor (ballistic COM).
         vz = float(com_vel[2])
@@ -383,68 +315,61 @@ class RaibertHopper(KangarooController):
             if x_f * x_f + z_f * z_f > reach * reach:  # keep the target within reach
                 scale = reach / math.hypot(x_f, z_f)
                 x_f, z_f = x_f * scale, z_f * scale
-        ik_com = com
-        if self.touchdown_pitch_prediction:
-            # Inverse kinematics at the torso pitch predicted for touchdown (pitch + gain x rate x time left).
-            saved_root = kin.data.qpos[:7].copy()
-            self._pitch_pose(self.touchdown_pitch_prediction * pitch_rate * t_left)
-            ik_com = kin.com()
-        target = kin.legs_ik((ik_com[0] + x_f, ik_com[2] + z_f), self.contact_along, self.touchdown_foot_pitch)
-        if self.touchdown_pitch_prediction:
-            kin.data.qpos[:7] = saved_root  # back to the observed torso pitch (_pitch_pose left the tendons)
-            mujoco.mj_kinematics(kin.model, kin.data)
-            mujoco.mj_comPos(kin.model, kin.data)
+        ik_com, pitched = com, bool(self.touchdown_pitch_prediction)
+        if pitched:  # inverse kinematics at the torso pitch predicted for touchdown (pitch + gain x rate x time left)
+            ik_com = kin.pitch_scratch(self.touchdown_pitch_prediction * pitch_rate * t_left)
+        target = kin.legs_ik_list(
+            (ik_com[0] + x_f, ik_com[2] + z_f), self.contact_along, self.touchdown_foot_pitch, pitched=pitched
+        )
         if self.swing_lead:
             # Lead the PD's lag: extrapolate the (moving) joint target by swing_lead seconds.
             previous = state.get("swing_target")
             state["swing_target"] = target
             if previous is not None:
-                target = target + (self.swing_lead / self.dt) * (target - previous)
-        target_rate = np.zeros(6)
+                lead = self.swing_lead / self.dt
+                target = [t + lead * (t - p) for t, p in zip(target, previous)]
+        target_rate = [0.0] * 6  # joint rates of foot_rate (contact point x, z and foot pitch held), at the posture
         if foot_rate is not None:
-            # Joint rates of that foot velocity (contact point x, z and foot pitch held), at the current posture.
-            for s in range(2):
-                target_rate[3 * s:3 * s + 3] = kin.leg_rates(s, self.contact_along, foot_rate)
-        tau = self.swing_kp * (target - kin.leg_angles()) - self.swing_kd * (kin.leg_velocities() - target_rate)
-        # Bounded so that the QP stays feasible: beyond it the least-squares answer gives up the ankle first.
-        return np.minimum(np.maximum(tau, -self.swing_torque_limit), self.swing_torque_limit)  # np.clip's
+            target_rate = [rate for s in (0, 1) for rate in kin.leg_rate_list(s, self.contact_along, foot_rate)]
+        # The joint PD, bounded so that the QP stays feasible: beyond it the least-squares answer gives up the ankle
+        # first (the numpy operations swing_kp * (target - q) - swing_kd * (dq - target_rate), clipped, on floats).
+        tau = []
+        for (kp, kd, limit), t, q, dq, rate in zip(
+            self._swing, target, kin.leg_angle_list(), kin.leg_velocity_list(), target_rate
+        ):
+            u = kp * (t - q) - kd * (dq - rate)
+            tau.append(-limit if u < -limit else limit if u > limit else u)
+        return tau
 
-    def _tensions(self, obs: np.ndarray, state: dict[str, Any], tau: np.ndarray, pitch: float, pitch_rate: float,
-                  metrics) -> np.ndarray:
-        """Leg wires by the QP (with the cone metric in stance), the tail servo, and the -v1 caps."""
-        tensions = np.zeros(10)
+    def _tensions(
+        self, o: list[float], state: dict[str, Any], tau, pitch: float, pitch_rate: float, metrics
+    ) -> list[float]:
+        """Leg wires by the QP (with the cone metric in stance), the -v1 caps, the tail servo's wires (10 floats;
+        the numpy operations they replace in comments; ``o``: the observation as floats)."""
         allocator = self._flight_allocator if state["phase"] == "flight" else None
-        tensions[:8], state["qp_feasible"] = self.leg_tensions(tau, allocator, metrics)
-        tensions[8:] = self._tail_tensions(pitch, pitch_rate)
-        if self.landing_max_tension is not None and state["phase"] == "stance" and \
-                state["phase_time"] < self.landing_time - 1e-9:
+        legs, state["qp_feasible"] = self.leg_tension_list(tau, allocator, metrics)
+        if (
+            self.landing_max_tension is not None
+            and state["phase"] == "stance"
+            and state["phase_time"] < self.landing_time - 1e-9
+        ):
             # The landing impact yanks the wires out against the resting drums: less tension before it.
-            tensions[:8] = np.minimum(tensions[:8], max(self.landing_max_tension, self.min_tension))
+            cap = max(self.landing_max_tension, self.min_tension)
+            legs = [cap if t > cap else t for t in legs]  # np.minimum(legs, cap)
         if self.overload_guard is not None:
             # A wire reeling in at speed v carries the rotor's momentum; when the joint stops it the cable's tension
             # peaks near T + Z v (Z = sqrt(cable stiffness x rotor mass)): cap T at guard - Z v.
-            reel = np.maximum(-self.reader(obs, "wire_velocity")[:8], 0.0)
-            cap = np.maximum(self.overload_guard - self.guard_impedance * reel, self.min_tension)
-            tensions[:8] = np.minimum(tensions[:8], cap)
-        return tensions
-
-    def _pitch_pose(self, delta: float) -> None:
-        """Pose the own model with the torso pitched ``delta`` rad further nose-up (positions and COM only)."""
-        kin = self.kin
-        if kin.is_planar:
-            kin.data.qpos[2] += delta
-        else:  # a rotation about the heading frame's y axis (about +y by -delta: nose-up), applied in the world frame
-            q = np.zeros(4)
-            mujoco.mju_mulQuat(q, np.array([math.cos(delta / 2), 0.0, -math.sin(delta / 2), 0.0]), kin.data.qpos[3:7])
-            kin.data.qpos[3:7] = q
-        mujoco.mj_kinematics(kin.model, kin.data)
-        mujoco.mj_comPos(kin.model, kin.data)
+            guard, impedance, floor = self.overload_guard, self.guard_impedance, self.min_tension
+            capped = []
+            for t, v in zip(legs, o[self.reader.layout["wire_velocity"]][:8]):
+                cap = guard - impedance * (-v if -v > 0.0 else 0.0)  # reel = np.maximum(-v, 0.0)
+                cap = cap if cap > floor else floor  # np.maximum(..., min_tension)
+                capped.append(cap if t > cap else t)  # np.minimum(legs, cap)
+            legs = capped
+        # the tail's pitch servo: N m on the torso, nose-up
+        moment = -self.tail_kp * (pitch - self.pitch_target) - self.tail_kd * pitch_rate
+        return legs + self.tail_tension_list(moment, self.tail_cocontraction)
 
     def _cone_metric(self, jacobian: np.ndarray, e: np.ndarray, e_perp: np.ndarray) -> np.ndarray:
         """Metric of one leg's joint-torque error for the stance's fallback (``base.ground_force_metric``)."""
         return ground_force_metric(jacobian, e, e_perp, self._cone_weights)
-
-    def _tail_tensions(self, pitch: float, pitch_rate: float) -> np.ndarray:
-        """Tail (upper, lower) tensions (N) of the tail's pitch servo."""
-        moment = -self.tail_kp * (pitch - self.pitch_target) - self.tail_kd * pitch_rate  # N m on the torso, nose-up
-        return self.tail_tensions(moment, self.tail_cocontraction)
