@@ -367,6 +367,7 @@ NAME_LOOKUP = re.compile(
 NAME_LOOKUPS_ALLOWED = {
     "kangaroo_gym/robot.py": "the robot layer's index (RobotIndex)",
     "kangaroo_gym/model.py": "builds and edits the model (MjSpec) by name",
+    "kangaroo_gym/controllers/leg_chain.py": "builds the legs' chain model (MjSpec) and maps its joints by name",
     "kangaroo_gym/physics.py": "named accessors: joint_angle(name), reset(keyframe)",
     "kangaroo_gym/envs/base.py": "checks a render camera name, not a robot part",
     "kangaroo_gym/analysis/model.py": "the analysis model's own MJCF (a toe-ankle-knee-hip chain), not the robot",
