@@ -38,7 +38,7 @@ class Task:
     Attributes:
         name: the ids' name (``"KangarooHop"`` -> ``kangaroo_gym/KangarooHop-v1``, ``kangaroo_gym/KangarooHop3D-v1``).
         entry_point: the env class as a Gymnasium entry-point string (``"module:Class"``), imported at ``gym.make``.
-        max_episode_steps: the ``TimeLimit`` of the registration, at the default 100 Hz control (frame_skip 10).
+        max_episode_steps: the ``TimeLimit`` of the registration, at the default 100 Hz control.
         metrics: the task's metrics in the harness table, after the common ones (``kangaroo_gym.metrics``).
         episode_metrics: computes the task's metrics of an episode (``EpisodeMetrics``).
         info_key: an ``info`` key only this task's env gives: how an episode recorded without an env id is told apart.
@@ -114,7 +114,8 @@ def _hop_metrics(infos: Sequence[dict[str, Any]], dt: float, hold: float) -> dic
 
 def _tail_sit_metrics(infos: Sequence[dict[str, Any]], dt: float, hold: float) -> dict[str, float]:
     """tail_load_fraction: its mean over the last ``hold`` s of the episode; peak_contact_force_N: the largest total
-    ground force, every physics step (``info["peak_contact_force"]`` at the last step)."""
+    ground force of a control step (-v1: its mean over the physics steps; -v0: their largest), ``info["peak_contact_force"]``
+    at the last step."""
     window = max(1, int(round(hold / dt)))
     return {
         "tail_load_fraction": float(np.mean([i["tail_load_fraction"] for i in infos[-window:]])),

@@ -62,8 +62,8 @@ DEFAULT_MIN_TENSION = wire_module.PRETENSION  # N, the paper's pretension on eve
 DEFAULT_MAX_TENSION = wire_module.PAPER_MAX_TENSION  # N, the wire module's maximum ([P] §V-A)
 #: -v1 reward terms of every task: chatter costs ACTION_RATE_COST_WEIGHT x sum over wires of (change of the commanded
 #: tension since the last control step / 500 N)^2 per step; an overload OVERLOAD_COST_WEIGHT x sum over wires of
-#: max(0, peak delivered tension / rated load - 1) per step. CHOSEN: a full-range bang-bang flip of every wire costs
-#: 0.4 per step (about the healthy reward), a wire at twice its rated load 1.0 per step.
+#: max(0, peak delivered tension / rated load - 1) per step. CHOSEN: a full-range bang-bang flip of every wire (10 ->
+#: 500 N) costs 0.96 per step (about twice Hop's and TailSit's healthy reward), a wire at twice its rated load 1.0.
 ACTION_RATE_COST_WEIGHT = 0.1
 OVERLOAD_COST_WEIGHT = 1.0
 DEFAULT_CAMERA = "track"  # envs_assets/parts/torso.xml: follows the robot's centre of mass, side view

@@ -8,7 +8,7 @@ Everything here runs once per control step, so it works on views into MjData bou
 and on constants cached at construction; nothing looks anything up by name.
 
 Timing: quantities MuJoCo computes inside ``mj_step`` (touch sensors, wire lengths and velocities, motor current,
-contacts, centre of mass) are those of the start of the last physics step, 1 ms before the joint angles and
+contacts, centre of mass) are those of the start of the last physics step (-v1: 0.5 ms, -v0: 1 ms) before the joint angles and
 velocities, which are the integrated state. That is what a sensor sampled at the last physics tick reads, and it
 avoids an extra ``mj_forward`` per control step (which would cost about a tenth of the physics time).
 """
