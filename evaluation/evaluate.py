@@ -79,6 +79,8 @@ class SB3Policy:
         import stable_baselines3 as sb3
         from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
+        if not Path(path).is_file():  # SB3 would try path + ".zip" and report that name instead
+            raise FileNotFoundError(f"no SB3 model file at {path}")
         errors = []
         self.model = None
         for name in self.ALGORITHMS:

@@ -170,6 +170,8 @@ def test_unknown_policy_is_rejected():
     env = gym.make("kangaroo_gym/KangarooJump-v1")
     with pytest.raises(ValueError, match="unknown policy"):
         ev.load_policy("no-such-policy", env)
+    with pytest.raises(FileNotFoundError, match="no SB3 model file at runs/missing/final_model.zip$"):
+        ev.load_policy("runs/missing/final_model.zip", env)  # a missing .zip is named as given
 
 
 def test_sb3_zip_with_vecnormalize_statistics(tmp_path):
