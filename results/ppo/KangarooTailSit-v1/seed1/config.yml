@@ -15,7 +15,7 @@ hyperparams:
   n_envs: 1
   n_epochs: 10
   n_steps: 2048
-  n_timesteps: 1000000.0
+  n_timesteps: 1100000.0
   normalize: true
   policy: MlpPolicy
   policy_kwargs: dict(log_std_init=-0.5, activation_fn=nn.Tanh, net_arch=dict(pi=[64,
@@ -31,7 +31,7 @@ num_threads: 1
 progress_bar: false
 verbose: 0
 command: python -m training.train --algo ppo --env kangaroo_gym/KangarooTailSit-v1
-  --seed 1 --no-progress-bar --verbose 0
+  --seed 1 -n 700000 --no-progress-bar --verbose 0
 versions:
   python: 3.11.7
   stable_baselines3: 2.9.2
@@ -39,4 +39,4 @@ versions:
   gymnasium: 1.4.0
   mujoco: 4.1.0
   kangaroo_gym: 0.1.0
-  git_commit: ac03c949f2781c0a870379721165238ac3f01874
+  git_commit: aebe7938dee6f5b0394d0118f732a992ea798837
