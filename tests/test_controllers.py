@@ -661,3 +661,33 @@ def test_raibert_cone_metric_is_the_pseudo_inverse(envs):
         np.testing.assert_allclose(
             c._cone_metric(J, e, e_perp), reference, rtol=0.0, atol=1e-12 * np.abs(reference).max()
         )
+
+
+@pytest.mark.parametrize("name", ["raibert", "hop-cycle"])
+def test_a_pickled_or_copied_controller_acts_as_the_original(name):
+    """A controller pickled (a worker process) or deep-copied mid-episode goes on with the same actions, bit for
+    bit: its kinematics' views into MuJoCo data are bound again on unpickling (they came back as stale copies, and
+    the copies' actions differed by up to 2.0 within 150 steps)."""
+    import copy
+    import pickle
+
+    env = gym.make("kangaroo_gym/KangarooHop-v1")
+    controller = make_controller(name, env)
+    obs, _ = env.reset(seed=0)
+    state = None
+    for _ in range(60):
+        action, state = controller.predict(obs, state)
+        obs, *_ = env.step(action)
+    twins = [
+        (pickle.loads(pickle.dumps(controller)), copy.deepcopy(state)),
+        (copy.deepcopy(controller), copy.deepcopy(state)),
+    ]
+    for _ in range(150):
+        action, state = controller.predict(obs, state)
+        for i, (twin, twin_state) in enumerate(twins):
+            twin_action, twin_state = twin.predict(obs, twin_state)
+            twins[i] = (twin, twin_state)
+            np.testing.assert_array_equal(twin_action, action)
+        obs, _, terminated, truncated, _ = env.step(action)
+        if terminated or truncated:
+            break

@@ -125,7 +125,12 @@ class Kinematics:
         self._scratch = mujoco.MjData(m)
         self._chain_model, self._chain_qpos = leg_chain_model(variant, version, m)
         self._chain = mujoco.MjData(self._chain_model)
-        cm, c, s = self._chain_model, self._chain, self._scratch
+        self._bind_leg_views()
+
+    def _bind_leg_views(self) -> None:
+        """``_legs``: per leg, views into the chain's, the posed and the scratch MjData (the feet's frames), and its
+        addresses. Views do not survive a pickle (they come back as copies), so ``__setstate__`` binds them again."""
+        m, cm, c, s = self.model, self._chain_model, self._chain, self._scratch
         self._legs = []
         for side in range(2):
             foot, leg = self._foot[side], slice(3 * side, 3 * side + 3)
@@ -144,6 +149,15 @@ class Kinematics:
                     ((self.data.xmat[foot], self.data.xpos[foot]), (s.xmat[foot], s.xpos[foot])),
                 )
             )
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        del state["_legs"]
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._bind_leg_views()
 
     # -- posing ------------------------------------------------------------------------------------------------------
 
