@@ -26,6 +26,7 @@ ROOT = Path(__file__).resolve().parents[1]
 # handling (pyproject has no ``pythonpath`` setting).
 sys.path.insert(0, str(ROOT))
 
+import train_cli  # noqa: E402  (tests/train_cli.py)
 from stable_baselines3 import PPO, SAC  # noqa: E402
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator  # noqa: E402
 
@@ -46,12 +47,8 @@ TINY = {
         "policy_kwargs:dict(net_arch=[16])",
     ],
 }
-QUIET = ["--no-progress-bar", "--verbose", "0"]
-
-
-def _env() -> dict[str, str]:
-    # The repository on the path of every subprocess (and of SubprocVecEnv workers).
-    return {**os.environ, "PYTHONPATH": f"{ROOT}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
+QUIET = train_cli.QUIET
+_env = train_cli.env  # the repository on the path of every subprocess (and of SubprocVecEnv workers)
 
 
 def _only_run(runs_dir: Path) -> Path:
@@ -308,18 +305,6 @@ def test_a_model_trained_through_an_env_wrapper_is_published_and_evaluated_insid
 # -- interruption and resume -----------------------------------------------------------------------------------------
 
 
-def _start(args: list[str]) -> subprocess.Popen:
-    return subprocess.Popen(
-        [sys.executable, "-m", "training.train", *args, *QUIET],
-        cwd=ROOT,
-        env=_env(),
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-        start_new_session=True,
-    )
-
-
 def _wait_for_checkpoint(proc: subprocess.Popen, runs_dir: Path, timeout: float = 90.0) -> None:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -335,7 +320,7 @@ def _wait_for_checkpoint(proc: subprocess.Popen, runs_dir: Path, timeout: float 
 def test_resume_after_ctrl_c_continues_steps_schedule_and_logs(tmp_path):
     """PPO with 2 SubprocVecEnv workers; SIGINT to the whole process group, as Ctrl-C in a terminal."""
     total = 3000
-    proc = _start(
+    proc = train_cli.start(
         [
             "--algo",
             "ppo",
@@ -367,15 +352,7 @@ def test_resume_after_ctrl_c_continues_steps_schedule_and_logs(tmp_path):
     assert latest_checkpoint(run_dir / "checkpoints", True, False)[0] == stopped
     monitor_rows = len((run_dir / "monitor" / "0.monitor.csv").read_text().splitlines())
 
-    resumed = subprocess.run(
-        [sys.executable, "-m", "training.train", "--resume", str(run_dir), *QUIET],
-        cwd=ROOT,
-        env=_env(),
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    assert resumed.returncode == 0, resumed.stdout + resumed.stderr
+    train_cli.resume(run_dir)
     second = _sessions(run_dir)[1]
     assert int(second["start_step"]) == stopped and second["status"] == "finished"
     model = PPO.load(run_dir / "final_model.zip", device="cpu")
@@ -404,7 +381,7 @@ def test_a_killed_session_keeps_its_row_and_the_resume_marks_it(tmp_path):
     """kill -9 (no clean stop, as at the end of a machine session): sessions.csv still holds the session's steps
     and wall time up to its last checkpoint, and the resumed session marks it killed and starts where it ended."""
     total = 4000
-    proc = _start(
+    proc = train_cli.start(
         [
             "--algo",
             "ppo",
@@ -434,15 +411,7 @@ def test_a_killed_session_keeps_its_row_and_the_resume_marks_it(tmp_path):
     run_dir = _only_run(tmp_path)
     (first,) = _sessions(run_dir)
     assert first["status"] == "running" and 0 < int(first["end_step"]) < total and float(first["wall_time_s"]) > 0
-    resumed = subprocess.run(
-        [sys.executable, "-m", "training.train", "--resume", str(run_dir), *QUIET],
-        cwd=ROOT,
-        env=_env(),
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    assert resumed.returncode == 0, resumed.stdout + resumed.stderr
+    train_cli.resume(run_dir)
     first, second = _sessions(run_dir)
     assert first["status"].startswith("killed")
     assert int(second["start_step"]) >= int(first["end_step"]) and second["status"] == "finished"
@@ -451,7 +420,7 @@ def test_a_killed_session_keeps_its_row_and_the_resume_marks_it(tmp_path):
 
 def test_resume_after_sigterm_restores_the_replay_buffer(tmp_path):
     total = 1000
-    proc = _start(
+    proc = train_cli.start(
         [
             "--algo",
             "sac",
@@ -477,15 +446,7 @@ def test_resume_after_sigterm_restores_the_replay_buffer(tmp_path):
     stopped = int(_sessions(run_dir)[0]["end_step"])
     assert 0 < stopped < total
 
-    resumed = subprocess.run(
-        [sys.executable, "-m", "training.train", "--resume", str(run_dir), *QUIET],
-        cwd=ROOT,
-        env=_env(),
-        capture_output=True,
-        text=True,
-        timeout=120,
-    )
-    assert resumed.returncode == 0, resumed.stdout + resumed.stderr
+    train_cli.resume(run_dir)
     step, paths = latest_checkpoint(run_dir / "checkpoints", True, True)
     assert step == total
     with paths["replay_buffer"].open("rb") as f:

@@ -10,7 +10,6 @@ import random
 import re
 import shutil
 import signal
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -23,6 +22,7 @@ pytest.importorskip("stable_baselines3")
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+import train_cli  # noqa: E402  (tests/train_cli.py)
 from stable_baselines3 import PPO  # noqa: E402
 
 from training.callbacks import complete_checkpoints  # noqa: E402
@@ -30,23 +30,7 @@ from training.train import train  # noqa: E402
 
 JUMP = "kangaroo_gym/KangarooJump-v1"
 TINY_PPO = ["n_steps:128", "batch_size:64", "n_epochs:1", "policy_kwargs:dict(net_arch=[16])"]
-QUIET = ["--no-progress-bar", "--verbose", "0"]
-
-
-def _env() -> dict[str, str]:
-    return {**os.environ, "PYTHONPATH": f"{ROOT}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
-
-
-def _popen(args: list[str]) -> subprocess.Popen:
-    return subprocess.Popen(
-        [sys.executable, "-m", "training.train", *args, *QUIET],
-        cwd=ROOT,
-        env=_env(),
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-        start_new_session=True,
-    )
+QUIET = train_cli.QUIET
 
 
 def _sessions(run_dir: Path) -> list[dict[str, str]]:
@@ -67,7 +51,7 @@ def _newest_checkpoint(run_dir: Path) -> int:
 def test_kill_9_at_random_moments_loses_at_most_the_last_checkpoint_interval(tmp_path):
     total, save_freq = 2560, 128
     rng = random.Random(7)
-    proc = _popen(
+    proc = train_cli.start(
         [
             "--algo",
             "ppo",
@@ -103,7 +87,7 @@ def test_kill_9_at_random_moments_loses_at_most_the_last_checkpoint_interval(tmp
         proc.communicate(timeout=30)
         kills += 1
         newest = _newest_checkpoint(run_dir)
-        proc = _popen(["--resume", str(run_dir)])
+        proc = train_cli.start(["--resume", str(run_dir)])
         if kills == 6:  # then let it finish
             break
         # the resumed session starts from the newest checkpoint the killed one completed
