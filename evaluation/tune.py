@@ -486,6 +486,11 @@ def cross_entropy(
 
 
 def _load_json_arg(text: str, what: str) -> dict[str, Any]:
+    """A JSON object given inline or as a file; a previous output file gives its point (the Gaussian's mean), or
+    with ``FILE:best`` its best single candidate's."""
+    best = text.endswith(":best") and Path(text[: -len(":best")]).exists()
+    if best:
+        text = text[: -len(":best")]
     path = Path(text)
     try:
         is_file = not text.lstrip().startswith("{") and path.exists()
@@ -495,7 +500,9 @@ def _load_json_arg(text: str, what: str) -> dict[str, Any]:
     if not isinstance(value, dict):
         raise TuneError(f"{what}: must be a JSON object, got {type(value).__name__}")
     if "point" in value and "config" in value:  # a previous output file: its point (the Gaussian's mean)
-        value = value["point"] or {}
+        value = (value.get("best_point") if best else value["point"]) or {}
+    elif best:
+        raise TuneError(f"{what}: {text}:best needs an output file of evaluation.tune")
     return value
 
 
@@ -523,7 +530,11 @@ def tune(argv: list[str] | None = None, log: Callable[[str], None] = print) -> d
         metavar="NAME=LOW:HIGH",
         help="a searched argument and its box (NAME*=LOW:HIGH: a factor on its start value)",
     )
-    ap.add_argument("--init", default=None, help="start point: JSON {search name: value} or a previous --out file")
+    ap.add_argument(
+        "--init",
+        default=None,
+        help="start point: JSON {search name: value}, a previous --out file (its mean) or FILE:best (its best candidate)",
+    )
     ap.add_argument("--fixed", default=None, help="JSON {argument: value} held fixed")
     ap.add_argument("--env-kwargs", default=None, help="JSON gym.make keyword arguments")
     ap.add_argument("--iterations", type=int, default=8)

@@ -77,6 +77,18 @@ def test_tiny_search_writes_params_within_the_box(tmp_path):
     env.close()
 
 
+def test_init_from_a_previous_output_its_mean_or_its_best_candidate(tmp_path):
+    out = tmp_path / "tune.json"
+    tune(_tiny(out, "--iterations", "1"), log=lambda line: None)
+    saved = json.loads(out.read_text())
+    assert tune_mod._load_json_arg(str(out), "--init") == saved["point"]
+    assert tune_mod._load_json_arg(f"{out}:best", "--init") == saved["best_point"] != saved["point"]
+    plain = tmp_path / "plain.json"
+    plain.write_text('{"stance_time": 0.11}')
+    with pytest.raises(TuneError, match="needs an output file"):
+        tune_mod._load_json_arg(f"{plain}:best", "--init")
+
+
 def test_resume_continues_without_repeating_finished_iterations(tmp_path):
     out = tmp_path / "tune.json"
     first = []
