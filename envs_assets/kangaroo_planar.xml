@@ -30,6 +30,6 @@
 
   <!-- Standing on flat feet, torso 20 deg nose-up, tail at rest: envs_assets/tools/make_keyframes.py. -->
   <keyframe>
-    <key name="home" qpos="0 0.555987 0.349066 -0.650934 -1.4 -0.4 -0.650934 -1.4 -0.4 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0"/>
+    <key name="home" qpos="0 0.555987 0.349066 -0.650934 -1.4 -0.4 -0.650934 -1.4 -0.4 -0.235523 -0.162969 -0.112425 -0.0743711 -0.0460077 -0.0253431 -0.0111453 -0.0027769 0 0 0 0 0 0 0 0 0 0"/>
   </keyframe>
 </mujoco>

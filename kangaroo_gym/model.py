@@ -12,7 +12,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from . import wire_module
+from . import robot, wire_module
 from .assets import model_path
 
 # The spool lookups live in the robot layer (robot.py); importable from here too, where they always were.
@@ -47,10 +47,16 @@ WIRE_SOLREF = (0.004, 1.0)
 SPOOL_BODY_MASS = 1e-4
 
 
-def standing_qpos(model: mujoco.MjModel, posture=STANDING_POSTURE, pitch: float = STANDING_PITCH) -> np.ndarray:
+def standing_qpos(
+    model: mujoco.MjModel,
+    posture=STANDING_POSTURE,
+    pitch: float = STANDING_PITCH,
+    tail_tension: float | None = None,
+) -> np.ndarray:
     """qpos standing on flat-ish feet: both legs at ``posture`` (hip, knee, ankle; rad), the torso pitched
-    ``pitch`` nose-up, the tail at rest, the root height such that the lowest sole or toe point touches z = 0
-    (spools, if any, at 0)."""
+    ``pitch`` nose-up, the root height such that the lowest sole or toe point touches z = 0 (spools, if any, at 0).
+    The tail: at its springs' rest angles (straight) if ``tail_tension`` is None (-v0), else where it rests under
+    gravity with both tail wires at ``tail_tension`` N (-v1: ``tail_rest_angles``)."""
     data = mujoco.MjData(model)
     if has_name(model, mujoco.mjtObj.mjOBJ_JOINT, "root"):  # 3D: free joint
         data.joint("root").qpos[3:] = [np.cos(pitch / 2), 0.0, -np.sin(pitch / 2), 0.0]  # nose-up: about -y
@@ -71,7 +77,47 @@ def standing_qpos(model: mujoco.MjModel, posture=STANDING_POSTURE, pitch: float 
             lowest, data.geom_xpos[sole][2] - abs(axis_z) * model.geom_size[sole][1] - model.geom_size[sole][0]
         )
     data.qpos[z_index] -= lowest
+    if tail_tension is not None:
+        data.qpos[RobotIndex(model).tail_qpos] = tail_rest_angles(model, data.qpos, tail_tension)
     return data.qpos.copy()
+
+
+def tail_rest_angles(model: mujoco.MjModel, qpos: np.ndarray, tension: float, tol: float = 1e-8) -> np.ndarray:
+    """(8,) tail joint angles (rad) at which the tail hangs at rest, the torso held at ``qpos``: each joint's spring
+    torque balances gravity and the pull of both tail wires at ``tension`` N (a bent tail under two equal wire
+    tensions bends further, as a loaded column does).
+
+    Why: a tail at its springs' rest angle (straight) is not at rest under gravity; released from there under the
+    standing tensions, it swings down to its first joint's stop (-30 deg) and its reaction pitches the torso
+    forward, so that the robot fell in 0.4-0.5 s under action 0 (-v1, seeds 0-9). The wire forces come from the
+    tendon lengths' derivatives (their moment arms), by finite differences; the fixed-point iteration reaches 1e-8 rad in a
+    few dozen steps (14 ms)."""
+    idx = RobotIndex(model)
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos
+    qa, dof = idx.tail_qpos, idx.tail_dof
+    stiffness = model.jnt_stiffness[idx.tail_joint]
+    rest = model.qpos_spring[qa]
+    wires = idx.tendon[-len(robot.TAIL_WIRES) :]
+    eps = 1e-6
+    for _ in range(500):
+        mujoco.mj_forward(model, data)  # qvel = 0: qfrc_bias is gravity
+        gravity = data.qfrc_bias[dof].copy()
+        length = data.ten_length[wires].copy()
+        arms = np.empty((len(wires), len(qa)))  # d length / d joint angle
+        for k, a in enumerate(qa):
+            data.qpos[a] += eps
+            mujoco.mj_kinematics(model, data)
+            mujoco.mj_comPos(model, data)
+            mujoco.mj_tendon(model, data)
+            arms[:, k] = (data.ten_length[wires] - length) / eps
+            data.qpos[a] -= eps
+        target = rest + (-gravity - arms.T @ np.full(len(wires), float(tension))) / stiffness
+        step = target - data.qpos[qa]
+        data.qpos[qa] += step
+        if float(np.abs(step).max()) < tol:
+            return data.qpos[qa].copy()
+    raise RuntimeError(f"the tail's rest angles did not converge (last step {np.abs(step).max():.2e} rad)")
 
 
 def build_spec(
@@ -138,7 +184,10 @@ def build_spec(
             act.nsample = nsample
             act.delay = float(command_delay)
     if start_posture is not None:
-        qpos = standing_qpos(mujoco.MjModel.from_xml_path(model_path(variant, version)), start_posture)
+        tail = None if version == "v0" else wire_module.STANDING_PRETENSION  # as the model file's keyframe
+        qpos = standing_qpos(
+            mujoco.MjModel.from_xml_path(model_path(variant, version)), start_posture, tail_tension=tail
+        )
         spec.key("home").qpos = qpos
     if slack_wires:
         _add_spools(spec, variant, None if start_posture is None else qpos)

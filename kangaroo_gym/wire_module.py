@@ -32,6 +32,10 @@ MAX_TENSION = TORQUE_CONSTANT * PEAK_CURRENT * GEAR  # N, 500.1
 PAPER_MAX_TENSION = 500.0
 #: The paper's pretension on every leg wire (N, [P] §VI-A): the envs' default ``min_tension`` and the QP's lower bound.
 PRETENSION = 10.0
+#: -v1: the least tension (N) of any wire at action 0 (the envs' standing tensions, ``neutral_tension="standing"``,
+#: and the tail wires' tension there, which the home keyframe's tail rests under): a pretension above the paper's
+#: 10 N ([P] §VI-A), so that actions below 0 still lower every wire. CHOSEN.
+STANDING_PRETENSION = 30.0
 NO_LOAD_SPEED = SUPPLY_VOLTAGE / TORQUE_CONSTANT * SPOOL_RADIUS  # m/s of wire shortening, 4.0
 
 

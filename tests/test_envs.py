@@ -330,9 +330,11 @@ def test_info_matches_the_named_physics_api():
         np.testing.assert_allclose(info["wire_tension"], phys.actual_tension(), atol=1e-9)
         np.testing.assert_allclose(obs[base.obs_index("wire_length")], phys.wire_paid_out(), rtol=1e-6)
         # the encoder reads the path less the wire's stretch (tension / (EA / length): 4 mm at 500 N on the longest
-        # wire), or more than the path while the wire is slack
+        # wire), or more than the path while the wire is slack; tension = k s + c ds/dt, so a wire relaxing at up to
+        # 4 m/s (the module's no-load speed) is stretched up to 4 c / k (2 mm) more than tension / k
         stretch = phys.wire_lengths() - phys.wire_paid_out()
-        assert np.all(stretch < info["wire_tension_peak"] / base.model.tendon_stiffness[:10] + 1e-3)
+        k, c = base.model.tendon_stiffness[:10], base.model.tendon_damping[:10]
+        assert np.all(stretch < (info["wire_tension_peak"] + 4.0 * c) / k + 2e-4)
         assert np.any(stretch > 1e-4)
         np.testing.assert_allclose(info["com_velocity"], phys.com_velocity(), atol=1e-12)
         if terminated:

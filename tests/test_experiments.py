@@ -18,8 +18,8 @@ def single_jump():
 
 def test_single_jump_lands_near_the_paper(single_jump):
     res = single_jump["result"]
-    assert 0.07 <= res["hip_rise_m"] <= 0.13  # [P] §VI-A: about 10 cm (-v1: 9.7 cm)
-    # [P] §VI-A: about 3 cm. -v1: 0.7 cm; the -v0 robot's 1.3 cm came partly from the flexor's rigidly coupled rotor
+    assert 0.07 <= res["hip_rise_m"] <= 0.13  # [P] §VI-A: about 10 cm (-v1: 9.5 cm)
+    # [P] §VI-A: about 3 cm. -v1: 0.9 cm; the -v0 robot's 1.3 cm came partly from the flexor's rigidly coupled rotor
     # catching the leg as it stopped paying out (envs_assets/README.md step 7).
     assert 0.003 <= res["sole_lift_m"] <= 0.05
     peaks = np.array(list(res["peak_tension_N"].values()))

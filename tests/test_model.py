@@ -129,6 +129,48 @@ def test_home_keyframe_stands_on_the_floor(phys):
     assert phys.leg_joint_angles() == pytest.approx(np.tile(robot.STANDING_POSTURE, 2), abs=1e-6)
 
 
+def test_home_tail_hangs_at_rest_under_the_standing_pretension(phys):
+    """The keyframe's tail is where gravity, its springs and 30 N on both tail wires balance (-v0: straight), so
+    that under action 0 it stays put: within 0.01 rad over 0.2 s, where the straight tail swung 0.15 rad."""
+    import gymnasium as gym
+
+    from kangaroo_gym.model import tail_rest_angles
+    from kangaroo_gym.wire_module import STANDING_PRETENSION
+
+    m = phys.model
+    key = m.key_qpos[m.key("home").id]
+    tail = key[phys.index.tail_qpos]
+    np.testing.assert_allclose(tail, tail_rest_angles(m, key, STANDING_PRETENSION), atol=1e-5)
+    assert -0.3 < tail[0] < -0.2 and np.all(np.diff(tail) > 0)  # bent most at the base, least at the tip
+    variant = "planar" if phys.index.is_planar else "3d"
+    v0 = mujoco.MjModel.from_xml_path(model_path(variant, "v0"))
+    assert np.all(v0.key_qpos[v0.key("home").id][phys.index.tail_qpos] == 0.0)
+
+    env_id = "kangaroo_gym/KangarooHop-v1" if variant == "planar" else "kangaroo_gym/KangarooHop3D-v1"
+    env = gym.make(env_id, reset_noise_scale=0.0)
+    base = env.unwrapped
+    env.reset(seed=0)
+    start = base.data.qpos[base.robot_index.tail_qpos].copy()
+    for _ in range(20):
+        env.step(np.zeros(10, np.float32))
+    assert np.abs(base.data.qpos[base.robot_index.tail_qpos] - start).max() < 0.01
+
+
+def test_action_zero_stands_until_the_open_loop_stance_tips():
+    """Action 0 (the standing tensions) holds the robot up for 0.8 s or more on every seed (0.86-1.88 s measured;
+    0.41-0.51 s when the tail started straight): what a fresh policy's mean action gets before it must balance."""
+    import gymnasium as gym
+
+    env = gym.make("kangaroo_gym/KangarooJump-v1")
+    for seed in range(5):
+        env.reset(seed=seed)
+        for k in range(300):
+            _, _, terminated, truncated, _ = env.step(np.zeros(10, np.float32))
+            if terminated or truncated:
+                break
+        assert (k + 1) * env.unwrapped.dt >= 0.8, seed
+
+
 def test_moment_arm_matrix_equals_finite_differences(phys):
     m, d = phys.model, phys.data
     rng = np.random.default_rng(1)

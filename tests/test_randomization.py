@@ -33,7 +33,7 @@ def test_the_nominal_robot_reports_the_models_values():
     assert p["floor_friction"] == 1.0 and p["motor_resistance"] == 0.15 and p["torque_constant"] == 0.1005
     assert p["rotor_inertia"] == 1.6e-4 and p["relay_friction"] == pytest.approx(2.0, abs=1e-4)
     assert p["tail_stiffness"] == 10.0 and p["command_delay"] == 0.0 and p["tension_noise_std"] == 0.0
-    assert p["wire_stiffness"]["tail_upper"] == pytest.approx(1.5e5 / 0.425, rel=1e-3)  # EA / free length
+    assert p["wire_stiffness"]["tail_upper"] == pytest.approx(1.5e5 / 0.4477, rel=1e-3)  # EA / free length at home
     env.reset(seed=1)
     assert env.model_params() == p  # nothing is drawn without randomize
 

@@ -67,10 +67,10 @@ def test_an_overload_costs_reward_and_rules_out_success():
     env = gym.make("kangaroo_gym/KangarooTailSit-v1", reset_noise_scale=0.0)
     base = env.unwrapped
     env.reset(seed=0)
-    base.wire_rated_load = 100.0  # below the standing gastrocnemius' 212 N
+    base.wire_rated_load = 100.0  # below the standing gastrocnemius' 244 N
     _, _, _, _, info = env.step(np.zeros(10, np.float32))
     assert info["wire_overload"] and base.wire_overloaded
-    assert info["reward_overload"] < -1.0  # 212 N / 100 N: 1.1 on each leg
+    assert info["reward_overload"] < -1.0  # 244 N / 100 N: 1.4 on each leg
     base.hold_elapsed = 10.0  # as if the sit had been held long enough
     base.peak_contact_force = 0.0
     assert not base._task_success()
@@ -133,6 +133,47 @@ def test_tailsit_v1_contact_force_is_the_control_steps_mean():
     assert env.step_contact_peak < max(forces) or np.ptp(forces) == 0.0
 
 
+def test_jump_lift_record_pays_each_new_ballistic_apex_and_a_fall_takes_it_back():
+    """`lift_mode="record"`: each step pays 50 x the rise of the best ballistic apex of the centre of mass so far
+    (never negative), so an episode that stays up sums to 50 x (best - start); a fall returns all of it."""
+    from kangaroo_gym.controllers import make_controller
+
+    env = gym.make("kangaroo_gym/KangarooJump-v1", lift_mode="record")
+    base = env.unwrapped
+    g = abs(base.model.opt.gravity[2])
+
+    def apex():
+        vz = float(base._com_velocity[2])
+        return float(base._com_view[2]) - base.standing_com_height + max(vz, 0.0) ** 2 / (2 * g)
+
+    controller = make_controller("jump-land", env)
+    obs, _ = env.reset(seed=1)
+    best = start = apex()
+    state, paid = None, []
+    for _ in range(300):
+        action, state = controller.predict(obs, state)
+        obs, _, terminated, truncated, info = env.step(action)
+        best = max(best, apex())
+        paid.append(info["reward_lift"])
+        if terminated or truncated:
+            break
+    assert info["is_success"] and min(paid) >= 0.0
+    assert sum(paid) == pytest.approx(50.0 * (best - start), rel=1e-9) and sum(paid) > 2.0
+
+    push = np.zeros(10, np.float32)
+    push[[0, 2, 4, 6]] = 0.5  # every extensor at 0.5 for good: a high push that falls
+    env.reset(seed=0)
+    total = 0.0
+    for _ in range(300):
+        _, _, terminated, _, info = env.step(push)
+        total += info["reward_lift"]
+        if terminated:
+            break
+    assert terminated and total == pytest.approx(0.0, abs=1e-9) and info["reward_lift"] < -1.0
+    with pytest.raises(ValueError, match="lift_mode"):
+        gym.make("kangaroo_gym/KangarooJump-v1", lift_mode="ballistic")
+
+
 def test_jump_lift_shaping_is_potential_based_and_rewards_a_push_up():
     """Jump-v1's `lift` term: gamma Phi(s') - Phi(s) with Phi the weighted ballistic apex of the centre of mass.
     With gamma = 1 it telescopes (an episode's sum is Phi(end) - Phi(start), 0 at a fall); a push upwards earns
@@ -173,7 +214,9 @@ def test_jump_lift_shaping_is_potential_based_and_rewards_a_push_up():
         lift, jump = lift + info["reward_lift"], jump + info["reward_jump"]
         if terminated or truncated:
             break
-    assert info["is_success"] and jump > 3.0 and abs(lift) < 0.1 * jump
+    # what is left of the shaping is (gamma - 1) x the potential summed over the episode (the rest posture a few mm
+    # off the standing centre of mass): small against the jump's pay (0.80 against 4.2 here)
+    assert info["is_success"] and jump > 3.0 and abs(lift) < 0.25 * jump
     # -v0 keeps its terms
     assert "lift" not in gym.make("kangaroo_gym/KangarooJump-v0").unwrapped._reward_names
 
@@ -216,20 +259,20 @@ def test_tailsit_v1_pays_sitting_after_a_hard_contact_shrunk_by_the_excess():
 
 
 def test_tailsit_v1_approach_pays_the_tail_near_the_floor():
-    """`approach` = 0.5 (feet down / 2) (1 - min(c, 0.25 m) / 0.25 m), c the tail's clearance: about 0 standing
-    (the tail 0.23 m up), 0.5 in the scripted sit (tail on the floor), never more than `healthy_reward`."""
+    """`approach` = 0.5 (feet down / 2) (1 - min(c, 0.10 m) / 0.10 m), c the tail's clearance: about 0 standing
+    (the tail hangs 0.10 m up), 0.5 in the scripted sit (tail on the floor), never more than `healthy_reward`."""
     from kangaroo_gym.controllers import make_controller
 
     env = gym.make("kangaroo_gym/KangarooTailSit-v1")
     base = env.unwrapped
     controller = make_controller("tailsit", env)
     obs, _ = env.reset(seed=0)
-    assert 0.2 < base.tail_clearance() < 0.25
+    assert 0.08 < base.tail_clearance() < 0.11
     state, paid = None, []
     for _ in range(500):
         action, state = controller.predict(obs, state)
         obs, _, terminated, truncated, info = env.step(action)
-        near = 1.0 - min(max(base.tail_clearance(), 0.0), 0.25) / 0.25
+        near = 1.0 - min(max(base.tail_clearance(), 0.0), 0.10) / 0.10
         assert info["reward_approach"] == pytest.approx(0.25 * base._feet_in_contact() * near, abs=1e-12)
         paid.append(info["reward_approach"])
         if terminated or truncated:

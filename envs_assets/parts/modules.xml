@@ -46,14 +46,14 @@
     <geom name="right_iliopsoas_tibialis_spool" class="wire_spool" size="0.00803858520900321 0.006"/>
     <site name="right_iliopsoas_tibialis_anchor" class="wire_spool" pos="-0.000388119 -0 0.00802921"/>
   </body>
-  <body name="tail_upper_spool" pos="-0.245 0 0.00696141">
+  <body name="tail_upper_spool" pos="-0.244441 0 0.00945367">
     <joint name="tail_upper_spool" class="wire_spool"/>
     <geom name="tail_upper_spool" class="wire_spool" size="0.00803858520900321 0.006"/>
-    <site name="tail_upper_anchor" class="wire_spool" pos="4.09045e-18 -0 0.00803859"/>
+    <site name="tail_upper_anchor" class="wire_spool" pos="-0.000660522 -0 0.0080114"/>
   </body>
-  <body name="tail_lower_spool" pos="-0.245 0 -0.0630386">
+  <body name="tail_lower_spool" pos="-0.244491 0 -0.0608151">
     <joint name="tail_lower_spool" class="wire_spool"/>
     <geom name="tail_lower_spool" class="wire_spool" size="0.00803858520900321 0.006"/>
-    <site name="tail_lower_anchor" class="wire_spool" pos="-3.71859e-18 -0 0.00803859"/>
+    <site name="tail_lower_anchor" class="wire_spool" pos="-0.000589976 -0 0.00801691"/>
   </body>
 </mujoco>

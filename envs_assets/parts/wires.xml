@@ -106,9 +106,9 @@
       <site site="right_iliopsoas_tibialis_shank_distal"/>
       <site site="right_iliopsoas_tibialis_foot_insertion"/>
     </spatial>
-    <!-- free length 0.4250 m at home: k = EA / length, c = 2 zeta sqrt(k m_rotor) -->
-    <spatial name="tail_upper" class="wire" springlength="0 3.4854752" stiffness="352941"
-             damping="186.966">
+    <!-- free length 0.4477 m at home: k = EA / length, c = 2 zeta sqrt(k m_rotor) -->
+    <spatial name="tail_upper" class="wire" springlength="0 3.5081518" stiffness="335063"
+             damping="182.169">
       <site site="tail_upper_anchor"/>
       <geom geom="tail_upper_spool" turns="60"/>
       <site site="tail_upper_exit"/>
@@ -121,9 +121,9 @@
       <site site="tail_link7_upper"/>
       <site site="tail_link8_upper"/>
     </spatial>
-    <!-- free length 0.4250 m at home: k = EA / length, c = 2 zeta sqrt(k m_rotor) -->
-    <spatial name="tail_lower" class="wire" springlength="0 3.4854752" stiffness="352941"
-             damping="186.966">
+    <!-- free length 0.4008 m at home: k = EA / length, c = 2 zeta sqrt(k m_rotor) -->
+    <spatial name="tail_lower" class="wire" springlength="0 3.4612818" stiffness="374245"
+             damping="192.526">
       <site site="tail_lower_anchor"/>
       <geom geom="tail_lower_spool" turns="60"/>
       <site site="tail_lower_exit"/>

@@ -2,7 +2,9 @@
 
 Prints the <keyframe> blocks that kangaroo_planar.xml and kangaroo_3d.xml carry (derivation step 5 of
 envs_assets/README.md). The height is the one at which the lowest point of the soles just touches the floor
-(z = 0), so that the standing robot starts without penetration; the tail is at its spring rest angle (0).
+(z = 0), so that the standing robot starts without penetration; the tail where it hangs at rest under gravity
+with both tail wires at the standing pretension (30 N, what action 0 commands them), its joints' springs bent
+0.24 rad at the base to 0.003 rad at the tip (kangaroo_gym.model.tail_rest_angles).
 
 Run: python envs_assets/tools/make_keyframes.py [--write]     (--write puts them into the two model files)
 """
@@ -16,10 +18,11 @@ import numpy as np
 
 from kangaroo_gym.assets import model_path
 from kangaroo_gym.model import standing_qpos
+from kangaroo_gym.wire_module import STANDING_PRETENSION
 
 
 def home_qpos(variant: str) -> np.ndarray:
-    return standing_qpos(mujoco.MjModel.from_xml_path(model_path(variant)))
+    return standing_qpos(mujoco.MjModel.from_xml_path(model_path(variant)), tail_tension=STANDING_PRETENSION)
 
 
 if __name__ == "__main__":

@@ -8,7 +8,7 @@ hinge in the torso, ``SPOOL_OFFSET`` behind the module's exit pulley along the w
 ``SPOOL_TURNS`` turns of the wire on it at home (MuJoCo >= 4.1 spools: the wire's length grows by radius x angle as
 the drum winds it in, and it can pay out, slack, far beyond what the legs pull). The wire is a MuJoCo cable
 (``springlength="0 L"``): pull-only, with the line's axial stiffness EA over its free length (exit pulley to
-insertion in the home posture) and a damping of ``LINE_DAMPING_RATIO`` against the rotor (2.5 kg along the wire on -v1: ``wire_module.REFLECTED_MASS``).
+insertion in the home posture, the tail hanging at rest as in the keyframe) and a damping of ``LINE_DAMPING_RATIO`` against the rotor (2.5 kg along the wire on -v1: ``wire_module.REFLECTED_MASS``).
 L is its length at home with the drum at 0, so the home keyframe has every wire just taut; the envs' reset winds
 each in to its pretension (``kangaroo_gym.model.tighten_wires``). The module (``dcmotor``, class ``wire_module``)
 drives the drum's hinge; its armature is the rotor inertia.
@@ -81,6 +81,18 @@ def _bare_model() -> mujoco.MjModel:
         tmp.unlink()
 
 
+def home_qpos(model: mujoco.MjModel) -> np.ndarray:
+    """The home posture (``standing_qpos``) with the tail where the planar model file's keyframe has it: hanging at
+    rest (``tools/make_keyframes.py``, which needs the wires' pull, so it runs first; the wires' lengths do not
+    change their moment arms, so a second pass changes nothing)."""
+    qpos = standing_qpos(model)
+    full = mujoco.MjModel.from_xml_path(str(ASSETS / "kangaroo_planar.xml"))
+    home = full.key_qpos[full.key("home").id]
+    for joint in robot.TAIL_JOINTS:
+        qpos[model.jnt_qposadr[model.joint(joint).id]] = home[full.jnt_qposadr[full.joint(joint).id]]
+    return qpos
+
+
 #: Distance (m) from a module's exit pulley back to where the wire leaves its drum, and the turns on the drum at home
 #: (CHOSEN: the drum inside the module, behind its pulley; 60 turns = 3.0 m of wire, more than a slack rotor pays out
 #: from 4 m/s against its 10 N pretension: 2.4 m).
@@ -92,7 +104,7 @@ def design() -> list[dict]:
     """Per wire: the drum's centre in the torso frame, its anchor, path, free length, rest length, k and c."""
     model = _bare_model()
     data = mujoco.MjData(model)
-    data.qpos[:] = standing_qpos(model)
+    data.qpos[:] = home_qpos(model)
     mujoco.mj_kinematics(model, data)
     torso = model.body("torso").id
     R, p = data.xmat[torso].reshape(3, 3), data.xpos[torso]
@@ -197,7 +209,7 @@ def rest_lengths(wires: list[dict]) -> None:
     (ASSETS / "parts" / "wires.xml").write_text(wires_xml(wires))
     model = mujoco.MjModel.from_xml_path(str(ASSETS / "kangaroo_planar.xml"))
     data = mujoco.MjData(model)
-    data.qpos[:] = standing_qpos(model)
+    data.qpos[:] = home_qpos(model)
     mujoco.mj_kinematics(model, data)
     mujoco.mj_comPos(model, data)
     mujoco.mj_tendon(model, data)

@@ -37,8 +37,9 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
     -1 -> `min_tension`, 0 -> `env.unwrapped.neutral_tension`, +1 -> `max_tension` (default 10 and 500 N), linear
     on each side of 0. The neutral tensions (`neutral_tension="standing"`, the default) are those that hold the
     standing posture (each foot carrying half the weight, the paper's QP with every wire at 30 N or more: about
-    30, 54, 212 and 74 N on each leg's four wires, 30 N on the tail's), so an untrained policy's mean action stands
-    instead of pulling 255 N on every wire; `neutral_tension="midpoint"` maps linearly, as -v0 does.
+    30, 55, 244 and 91 N on each leg's four wires, 30 N on the tail's, under which the tail of the `home` keyframe
+    hangs at rest), so an untrained policy's mean action stands (0.9-1.9 s, seeds 0-9, before the open-loop
+    stance tips over: tension commands give the joints no stiffness) instead of pulling 255 N on every wire; `neutral_tension="midpoint"` maps linearly, as -v0 does.
     `env.unwrapped.tension_to_action(f)` is the inverse. Values outside [-1, 1] are clipped; NaN, inf or a wrong
     shape raise `ValueError`. The command goes through the wire module (MuJoCo `dcmotor` on a drum: 40 A, 50 V
     back-EMF, rotor inertia, relay friction) and the wire (a pull-only cable of Dyneema line, stiffness 1.5e5 N per
@@ -103,7 +104,7 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
       delivered tension over the physics steps of this control step (`info["wire_tension_peak"]`).
 
     ## Starting State
-    Standing on flat feet in the `home` keyframe (torso 20 deg nose-up, tail relaxed), every wire commanded at
+    Standing on flat feet in the `home` keyframe (torso 20 deg nose-up, the tail hanging at rest; -v0: straight), every wire commanded at
     its neutral tension (action 0; -v0: `min_tension`, action -1) and its drum wound in so that it holds it. Uniform noise in [-reset_noise_scale, reset_noise_scale] is added to the leg and tail joint
     angles and to every velocity, then the root height is corrected so the soles still just touch the floor.
     `reset(options={"target_speed": v})` sets the target speed of that episode (range `TARGET_SPEED_RANGE` =

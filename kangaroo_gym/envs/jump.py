@@ -11,6 +11,9 @@ from ..robot import STANDING_PITCH, STANDING_TORSO_HEIGHT
 from . import checks
 from .base import KangarooEnv
 
+#: -v1 `lift` forms (``lift_mode``): the potential-based shaping, or the record of the ballistic apex.
+LIFT_MODES = ("potential", "record")
+
 
 class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
     r"""
@@ -55,6 +58,11 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
       (exactly so for a learner whose discount is `lift_discount`), but a fresh policy, which never leaves the
       floor, learns that pushing up is the way to the `jump` term. (Without it, PPO on -v1 learnt to stand still:
       `jump` is 0 until a clear flight, which random tensions around the standing ones never produce.)
+      `lift_mode="record"` pays instead each new record of that ballistic apex as it is set,
+      `lift_reward_weight * max(0, Phi - best Phi so far)` (Phi here unweighted, the episode's start the first
+      record), and takes all of it back on the step of a fall: over an episode `lift_reward_weight` x the highest
+      ballistic apex reached if the robot stays up, else 0. Unlike the potential it is not returned when the centre
+      of mass comes down, so a harder push keeps paying more, the way towards a clear flight;
     - `rest = rest_reward_weight * exp(-(|v_com| / rest_speed_scale)^2)` on steps after the landing that follows a
       clear flight, with both feet on the floor; 0 before;
     - `healthy = healthy_reward` on every step that does not end in a fall (0 on the falling step);
@@ -95,6 +103,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
     | `ctrl_cost_weight`   | float | 0.01        | weight of the tension cost                               |
     | `lift_reward_weight` | float | 50.0        | weight of the `lift` shaping potential per metre (-v1; the `jump` term's weight) |
     | `lift_discount`      | float | 0.99        | the shaping's gamma: the learner's discount (SB3's default, training/hyperparams) |
+    | `lift_mode`          | str   | "potential" | `lift`'s form (-v1): "potential" (shaping) or "record" (each new ballistic apex, taken back at a fall) |
     | `min_flight_time`    | float | 0.1         | shortest flight that counts as a clear flight (s); about 1.2 cm of sole clearance |
     | `rest_speed`         | float | 0.05        | largest centre-of-mass speed at rest (m/s)               |
     | `rest_pitch_rate`    | float | 0.2         | largest |pitch rate| at rest (rad/s)                     |
@@ -134,6 +143,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         max_roll: float = 0.6,
         lift_reward_weight: float = 50.0,
         lift_discount: float = 0.99,
+        lift_mode: str = "potential",
         **kwargs,
     ):
         utils.EzPickle.__init__(
@@ -152,6 +162,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
             max_roll=max_roll,
             lift_reward_weight=lift_reward_weight,
             lift_discount=lift_discount,
+            lift_mode=lift_mode,
             **kwargs,
         )
         self._jump_reward_weight = checks.number("jump_reward_weight", jump_reward_weight)
@@ -170,6 +181,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         self._max_roll = checks.number("max_roll", max_roll, 0.0, math.pi / 2, lo_open=True)
         self._lift_reward_weight = checks.number("lift_reward_weight", lift_reward_weight, 0.0)
         self._lift_discount = checks.number("lift_discount", lift_discount, 0.0, 1.0)
+        self._lift_mode = checks.choice("lift_mode", lift_mode, LIFT_MODES)
         super().__init__(**kwargs)
         self._half_over_g = 0.5 / float(abs(self.model.opt.gravity[2]))
 
@@ -182,6 +194,8 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         self._rest_elapsed = 0.0
         self._apex_paid = 0.0
         self._lift_potential = self._lift_phi()
+        self._lift_record = self._lift_potential  # "record": the best ballistic apex so far (weighted)
+        self._lift_paid = 0.0
 
     def _lift_phi(self) -> float:
         """The `lift` shaping potential: the centre of mass's ballistic apex over its standing height, weighted."""
@@ -229,9 +243,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
             self._rest_elapsed = 0.0
         terms = {"jump": jump}
         if self.version != "v0":
-            phi = 0.0 if fallen else self._lift_phi()
-            terms["lift"] = self._lift_discount * phi - self._lift_potential
-            self._lift_potential = phi
+            terms["lift"] = self._lift_term(fallen)
         terms.update(
             {
                 "rest": rest,
@@ -240,6 +252,23 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
             }
         )
         return self._v1_costs(terms), fallen
+
+    def _lift_term(self, fallen: bool) -> float:
+        """The `lift` term of this step (see the class docstring, Rewards)."""
+        if self._lift_mode == "potential":
+            phi = 0.0 if fallen else self._lift_phi()
+            lift = self._lift_discount * phi - self._lift_potential
+            self._lift_potential = phi
+            return lift
+        if fallen:  # "record": a fall takes back what the episode's records paid
+            lift, self._lift_paid = -self._lift_paid, 0.0
+            return lift
+        phi = self._lift_phi()
+        if phi <= self._lift_record:
+            return 0.0
+        lift, self._lift_record = phi - self._lift_record, phi
+        self._lift_paid += lift
+        return lift
 
     def _task_success(self) -> bool:
         return (

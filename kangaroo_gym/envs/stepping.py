@@ -26,9 +26,7 @@ from .. import wire_module
 #: others run with them off (bit-identical physics: sensors only read the state). The accelerometer needs a second
 #: RNE pass (mj_rnePostConstraint) on every step it is computed: 7 % of a -v1 mj_step (envs_assets/README.md, step 9).
 _SENSORS_OFF = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
-#: -v1: the least tension (N) of any wire at action 0 (the standing tensions, ``neutral_tension="standing"``): a
-#: pretension above the paper's 10 N ([P] §VI-A), so that actions below 0 still lower every wire. CHOSEN.
-STANDING_PRETENSION = 30.0
+STANDING_PRETENSION = wire_module.STANDING_PRETENSION  # N, the least tension of any wire at action 0 (-v1)
 
 
 class SteppingMixin:

@@ -19,9 +19,9 @@ from .base import KangarooEnv
 SETTLE_TIME = 0.1
 
 #: -v1: the tail clearance (m, lowest point of its links above the floor) at and above which `approach` pays 0.
-#: The home posture holds the tail 0.23 m up (seeds 0-9 of the reset noise: 0.22-0.24 m); 0.25 m puts every start
-#: at or near 0. CHOSEN.
-TAIL_CLEARANCE_REF = 0.25
+#: The home posture holds the tail 0.10 m up, hanging at rest (seeds 0-9 of the reset noise, after the settle:
+#: 0.094-0.101 m); 0.10 m puts every start at or near 0. CHOSEN.
+TAIL_CLEARANCE_REF = 0.10
 
 
 class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
@@ -59,8 +59,8 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
       E = 1.4) keeps 17 % of the pay, less than a soft sit earns even if it takes twice as long; a cost instead of
       the factor (tried: 100 per body weight of E) made PPO's episodes end in a fall within 0.2 s, which avoids it;
     - `approach = approach_reward_weight * (feet on the floor / 2) * (1 - min(c, c_ref) / c_ref)` (-v1), `c` the
-      tail's clearance (lowest point of its links above the floor, m, at least 0), `c_ref` 0.25 m (the home posture
-      holds the tail 0.23 m up): it pays the way down to the floor, a crouch that brings the tail near it, which
+      tail's clearance (lowest point of its links above the floor, m, at least 0), `c_ref` 0.10 m (the home posture
+      holds the tail 0.10 m up): it pays the way down to the floor, a crouch that brings the tail near it, which
       nothing else does before the tail touches, and no more than `healthy_reward` by default, so that sitting
       (which adds `support` and `still`) pays most. (A potential-based form, 20 per metre of clearance, left PPO
       standing tall with the tail raised to 0.52 m after 7e5 steps: the credit of the way down was small against
@@ -77,7 +77,7 @@ class KangarooTailSitEnv(KangarooEnv, utils.EzPickle):
     "Physical parameters of the kangaroo robot").
 
     ## Starting State
-    Standing on flat feet in the `home` keyframe (torso 20 deg nose-up, tail relaxed, tip off the floor), every
+    Standing on flat feet in the `home` keyframe (torso 20 deg nose-up, the tail hanging at rest 0.10 m off the floor; -v0: straight, 0.23 m), every
     wire at its neutral tension (action 0; -v0: `min_tension`); uniform noise of half-width `reset_noise_scale` on the leg and tail joint angles and on
     every velocity, root height corrected so that the soles just touch the floor. -v1: then `settle_time` (0.1 s)
     of physics under that command before the episode starts, so that it starts from rest on the floor (from the
