@@ -282,7 +282,7 @@ def test_tailsit_v1_approach_pays_the_tail_near_the_floor():
 
 
 def test_tailsit_v1_fresh_policy_returns_vary_with_what_it_does():
-    """A fresh policy's signal: action 0 (falls in 0.4 s), gentle noise and rough noise earn distinct returns,
+    """A fresh policy's signal: action 0 (stands about a second, then tips over), gentle noise and rough noise earn distinct returns,
     rough noise less than gentle (the impact, action-rate and overload costs), and the scripted sit far more."""
     env = gym.make("kangaroo_gym/KangarooTailSit-v1")
     rng = np.random.default_rng(0)
