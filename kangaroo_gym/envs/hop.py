@@ -174,7 +174,8 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
       a rated load of 780 N per wire (breaking load 3.9 kN / safety factor 5) with `info["wire_overload"]` and an
       `overload` cost; joint stops and the floor hard (constraint time constant 0.5 ms, a 0.5 ms step, MuJoCo's
       discrete integrator; 20 physics steps per 10 ms control step); action 0 = the standing tensions and the
-      robot starts there; reward terms `gait`, `action_rate`, `overload`; success needs no overload and the
+      robot starts there, its tail hanging at rest (-v0: straight, which swung onto its stop); reward terms
+      `gait`, `action_rate`, `overload`; success needs no overload and the
       in-phase gait. Learned -v0 results do not carry over.
     - v0: initial release (kangaroo_gym 0.1); superseded by v1: its wires could push (the rotor's inertia, down
       to -3.4 kN under adversarial actions) and its joint stops and floor were soft (0.7 rad past a stop, toes

@@ -15,7 +15,7 @@ hyperparams:
   n_envs: 1
   n_epochs: 10
   n_steps: 2048
-  n_timesteps: 1100000.0
+  n_timesteps: 700000.0
   normalize: true
   policy: MlpPolicy
   policy_kwargs: dict(log_std_init=-0.5, activation_fn=nn.Tanh, net_arch=dict(pi=[64,
@@ -39,4 +39,4 @@ versions:
   gymnasium: 1.4.0
   mujoco: 4.1.0
   kangaroo_gym: 0.1.0
-  git_commit: aebe7938dee6f5b0394d0118f732a992ea798837
+  git_commit: 99590ed9c74e948c9fc96a22022ac008598203cc
