@@ -131,7 +131,7 @@ def test_home_keyframe_stands_on_the_floor(phys):
 
 def test_home_tail_hangs_at_rest_under_the_standing_pretension(phys):
     """The keyframe's tail is where gravity, its springs and 30 N on both tail wires balance (-v0: straight), so
-    that under action 0 it stays put: within 0.01 rad over 0.2 s, where the straight tail swung 0.15 rad."""
+    that under action 0 it stays put: within 0.01 rad over 0.2 s, where the straight tail swung 0.29 rad (its first joint)."""
     import gymnasium as gym
 
     from kangaroo_gym.model import tail_rest_angles
