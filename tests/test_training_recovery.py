@@ -48,6 +48,19 @@ def _newest_checkpoint(run_dir: Path) -> int:
     return found[0][0] if found else 0
 
 
+def test_a_killed_sessions_row_ends_at_the_checkpoint_the_next_one_starts_from(tmp_path):
+    """A kill between a checkpoint and the rewrite of sessions.csv leaves the row one checkpoint behind; the next
+    session marks it killed and ends it where it resumes (seen once in the kill -9 test below: 1024 against 1152)."""
+    from training.train import SessionLog
+
+    first = SessionLog(tmp_path, 0)
+    first.update(1024)  # the last rewrite before the kill; the 1152-step checkpoint was written after it
+    SessionLog(tmp_path, 1152)
+    rows = _sessions(tmp_path)
+    assert [r["status"] for r in rows] == [SessionLog.KILLED, SessionLog.RUNNING]
+    assert int(rows[0]["end_step"]) == int(rows[1]["start_step"]) == 1152
+
+
 def test_kill_9_at_random_moments_loses_at_most_the_last_checkpoint_interval(tmp_path):
     total, save_freq = 2560, 128
     rng = random.Random(7)

@@ -321,7 +321,10 @@ class SessionLog:
             if len(self.rows) < len(rows):
                 print(f"warning: {len(rows) - len(self.rows)} damaged row(s) of {self.path} dropped", flush=True)
         if self.rows and self.rows[-1]["status"] == self.RUNNING:
+            # Its last checkpoint is the one this session starts from: a kill between writing a checkpoint and
+            # rewriting this file left the row one checkpoint behind (or a damaged newest checkpoint was skipped).
             self.rows[-1]["status"] = self.KILLED
+            self.rows[-1]["end_step"] = start_step
         now = _utc_now()
         self.row = {
             "started_utc": now,
