@@ -178,7 +178,7 @@ def test_jump_lift_shaping_is_potential_based_and_rewards_a_push_up():
     """Jump-v1's `lift` term: gamma Phi(s') - Phi(s) with Phi the weighted ballistic apex of the centre of mass.
     With gamma = 1 it telescopes (an episode's sum is Phi(end) - Phi(start), 0 at a fall); a push upwards earns
     on the step it happens; the scripted jump that lands and rests earns about nothing from it in total."""
-    env = gym.make("kangaroo_gym/KangarooJump-v1", lift_discount=1.0)
+    env = gym.make("kangaroo_gym/KangarooJump-v1", lift_mode="potential", lift_discount=1.0, overload_forfeit=0.0)
     base = env.unwrapped
     assert "lift" in base._reward_names
     g = abs(base.model.opt.gravity[2])
@@ -204,7 +204,7 @@ def test_jump_lift_shaping_is_potential_based_and_rewards_a_push_up():
 
     from kangaroo_gym.controllers import make_controller
 
-    env = gym.make("kangaroo_gym/KangarooJump-v1")
+    env = gym.make("kangaroo_gym/KangarooJump-v1", lift_mode="potential")
     controller = make_controller("jump-land", env)
     obs, _ = env.reset(seed=1)
     state, lift, jump = None, 0.0, 0.0
@@ -301,3 +301,55 @@ def test_tailsit_v1_fresh_policy_returns_vary_with_what_it_does():
     assert returns[0.1] > returns[0.6] + 5.0 and abs(returns[0.1] - returns[0.0]) > 0.5
     totals, *_ = _tailsit_episode(env)
     assert sum(totals.values()) > 10 * returns[0.0] > 0
+
+
+def test_jump_overloads_take_back_a_share_of_the_height_pay():
+    """Jump-v1's overload forfeit: `jump` and `lift` pay their credit x 1 / (1 + E), E the episode's summed overload
+    excess; with `overload_forfeit=0` they are the credit itself. An episode without overloads is not touched."""
+    push = np.zeros(10, np.float32)
+    push[[0, 2, 4, 6]] = 1.0  # every extensor at full tension from standing: a hard push that overloads
+
+    def episode(**kwargs):
+        env = gym.make("kangaroo_gym/KangarooJump-v1", **kwargs)
+        env.reset(seed=0)
+        height, excess = 0.0, 0.0
+        for _ in range(20):  # the push and the rise, before any landing or fall
+            _, _, terminated, _, info = env.step(push)
+            height += info["reward_jump"] + info["reward_lift"]
+            excess += -info["reward_overload"]  # overload_cost_weight 1: the step's excess
+            assert not terminated
+        return height, excess
+
+    credit, excess = episode(overload_forfeit=0.0)
+    assert excess > 0.1 and credit > 1.0  # the push overloads and rises
+    paid, excess_again = episode()
+    assert excess_again == pytest.approx(excess, rel=1e-12)
+    assert paid == pytest.approx(credit / (1.0 + excess), rel=1e-9)
+    half, _ = episode(overload_forfeit=0.5)
+    assert half == pytest.approx(credit / (1.0 + 0.5 * excess), rel=1e-9)
+
+    from kangaroo_gym.controllers import make_controller
+
+    totals = {}
+    for forfeit in (0.0, 1.0):
+        env = gym.make("kangaroo_gym/KangarooJump-v1", overload_forfeit=forfeit)
+        controller = make_controller("jump-land", env)
+        obs, _ = env.reset(seed=1)
+        state, total = None, 0.0
+        for _ in range(300):
+            action, state = controller.predict(obs, state)
+            obs, reward, terminated, truncated, info = env.step(action)
+            total += reward
+            if terminated or truncated:
+                break
+        assert info["is_success"]
+        totals[forfeit] = total
+    assert totals[1.0] == totals[0.0]  # the scripted landing jump does not overload: nothing forfeited
+    with pytest.raises(ValueError, match="overload_forfeit"):
+        gym.make("kangaroo_gym/KangarooJump-v1", overload_forfeit=-1.0)
+
+
+def test_jump_v1_defaults_record_lift_and_a_stronger_rest():
+    v1, v0 = gym.make("kangaroo_gym/KangarooJump-v1").unwrapped, gym.make("kangaroo_gym/KangarooJump-v0").unwrapped
+    assert v1._lift_mode == "record" and v1._rest_reward_weight == pytest.approx(0.1)
+    assert v0._rest_reward_weight == pytest.approx(0.02)

@@ -11,6 +11,12 @@ from ..robot import STANDING_PITCH, STANDING_TORSO_HEIGHT
 from . import checks
 from .base import KangarooEnv
 
+#: -v1 default of `rest_reward_weight`: after a landing (~0.7 s into the 3 s episode) rest pays up to ~22, about half
+#: of what a 0.43 m jump earns (`jump` + `lift`). CHOSEN: with -v0's 0.02 (at most ~4) PPO on -v1 learnt to jump
+#: 0.43 m, land and stay up the 3 s, but ended the episodes still moving or on one foot (0/10 at 1e6 steps).
+REST_REWARD_WEIGHT = 0.1
+REST_REWARD_WEIGHT_V0 = 0.02
+
 #: -v1 `lift` forms (``lift_mode``): the potential-based shaping, or the record of the ballistic apex.
 LIFT_MODES = ("potential", "record")
 
@@ -50,19 +56,26 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
       keeps the height's credit close to the push; the take-back makes staying up after a high jump worth its
       height. Without it PPO learnt to jump 0.40 m, land and fall soon after, for more return than the
       scripted landing jump that succeeds: docs/training.md);
-    - `lift = gamma * Phi(s') - Phi(s)` (-v1), potential-based shaping (Ng, Harada and Russell 1999) with
-      `Phi = lift_reward_weight * (z_com - z_com,standing + max(0, v_z)^2 / (2 g))`, the height the centre of mass
-      would reach if it flew from here, and `gamma = lift_discount`; `Phi = 0` on the falling step. It pays a push
-      upwards as it happens and takes it back as the centre of mass comes down, so over an episode it sums to
-      about `Phi(end) - Phi(start)`, nothing for a jump that returns to standing: the optimal policy is unchanged
-      (exactly so for a learner whose discount is `lift_discount`), but a fresh policy, which never leaves the
-      floor, learns that pushing up is the way to the `jump` term. (Without it, PPO on -v1 learnt to stand still:
-      `jump` is 0 until a clear flight, which random tensions around the standing ones never produce.)
-      `lift_mode="record"` pays instead each new record of that ballistic apex as it is set,
-      `lift_reward_weight * max(0, Phi - best Phi so far)` (Phi here unweighted, the episode's start the first
-      record), and takes all of it back on the step of a fall: over an episode `lift_reward_weight` x the highest
-      ballistic apex reached if the robot stays up, else 0. Unlike the potential it is not returned when the centre
-      of mass comes down, so a harder push keeps paying more, the way towards a clear flight;
+    - `lift` (-v1), with `Phi = z_com - z_com,standing + max(0, v_z)^2 / (2 g)` the height the centre of mass
+      would reach if it flew from here: `lift_mode="record"` (default) pays each new record of that ballistic apex
+      as it is set, `lift_reward_weight * max(0, Phi - best Phi so far)` (the episode's start the first record),
+      and takes all of it back on the step of a fall: over an episode `lift_reward_weight` x the highest ballistic
+      apex reached if the robot stays up, else 0. It is not returned when the centre of mass comes down, so a
+      harder push keeps paying more, the way towards a clear flight (PPO, 4e5 steps: a 0.43 m jump).
+      `lift_mode="potential"` is potential-based shaping (Ng, Harada and Russell 1999) instead,
+      `gamma * lift_reward_weight * Phi(s') - lift_reward_weight * Phi(s)` with `gamma = lift_discount` and
+      `Phi = 0` on the falling step: it pays a push upwards as it happens and takes it back as the centre of mass
+      comes down, so over an episode it sums to about the final minus the first potential, and leaves the optimal
+      policy unchanged (exactly so for a learner whose discount is `lift_discount`); PPO on it learnt to stand
+      still (4e5 steps: the credit of a push is returned before the `jump` term pays, docs/training.md). (Without
+      any `lift`, PPO on -v1 also stood still: `jump` is 0 until a clear flight, which random tensions around the
+      standing ones never produce.);
+    - -v1, the overload forfeit: `jump` and `lift` each pay in total their credit above (what they pay without
+      overloads) times `1 / (1 + overload_forfeit * E)`, E the episode's overload excess so far (the sum over its
+      steps of `sum_i max(0, F_i / wire_rated_load - 1)`, the `overload` cost's measure): the step of an overload
+      takes back part of the height already paid. A jump with overloads cannot succeed; the `overload` cost alone
+      (0.07 for a wire at 835 N) left PPO's 0.43 m jump overloading its wires at the push and the landing, while a
+      fresh policy's chatter (E of several per episode) still keeps part of the pay for pushing up;
     - `rest = rest_reward_weight * exp(-(|v_com| / rest_speed_scale)^2)` on steps after the landing that follows a
       clear flight, with both feet on the floor; 0 before;
     - `healthy = healthy_reward` on every step that does not end in a fall (0 on the falling step);
@@ -97,13 +110,14 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
     |----------------------|-------|-------------|----------------------------------------------------------|
     | `variant`            | str   | "planar"    | "planar" or "3d"                                         |
     | `jump_reward_weight` | float | 50.0        | reward per metre of apex height                          |
-    | `rest_reward_weight` | float | 0.02        | weight of `rest` (at most 5 over an episode: less than a 10 cm jump earns, so that height is worth more than an early landing) |
+    | `rest_reward_weight` | float | None        | weight of `rest` (None: 0.1 on -v1, at most ~22 after a landing, half of what a 0.43 m jump earns; 0.02 on -v0, at most 5 over an episode: less than a 10 cm jump earns, so that height is worth more than an early landing) |
     | `rest_speed_scale`   | float | 0.2         | speed scale of `rest` (m/s)                              |
     | `healthy_reward`     | float | 0.05        | reward per step without a fall                           |
     | `ctrl_cost_weight`   | float | 0.01        | weight of the tension cost                               |
     | `lift_reward_weight` | float | 50.0        | weight of the `lift` shaping potential per metre (-v1; the `jump` term's weight) |
     | `lift_discount`      | float | 0.99        | the shaping's gamma: the learner's discount (SB3's default, training/hyperparams) |
-    | `lift_mode`          | str   | "potential" | `lift`'s form (-v1): "potential" (shaping) or "record" (each new ballistic apex, taken back at a fall) |
+    | `lift_mode`          | str   | "record"    | `lift`'s form (-v1): "record" (each new ballistic apex, taken back at a fall) or "potential" (shaping) |
+    | `overload_forfeit`   | float | 1.0         | -v1: share of the height pay an overload takes back, per rated load of excess (pay x 1 / (1 + this x E)); 0: none |
     | `min_flight_time`    | float | 0.1         | shortest flight that counts as a clear flight (s); about 1.2 cm of sole clearance |
     | `rest_speed`         | float | 0.05        | largest centre-of-mass speed at rest (m/s)               |
     | `rest_pitch_rate`    | float | 0.2         | largest |pitch rate| at rest (rad/s)                     |
@@ -115,8 +129,9 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
 
     ## Version History
     - v1: the faithful robot (pull-only wires, rated load, hard stops and floor, action 0 standing: see
-      `KangarooHopEnv`); reward terms `lift` (shaping towards the jump), `action_rate` and `overload`; success
-      needs no overload.
+      `KangarooHopEnv`); reward terms `lift` (the record of the ballistic apex, towards the jump; the
+      potential-based form an option), `action_rate` and `overload`; `jump` and `lift` shrink with the episode's
+      overloads; `rest` weighs 0.1 (-v0 0.02); success needs no overload.
     - v0: initial release (kangaroo_gym 0.1). Before the release the `jump` term was changed twice: height paid
       at an upright touchdown instead of while airborne, then taken back by a later fall.
     """
@@ -130,7 +145,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         self,
         *,
         jump_reward_weight: float = 50.0,
-        rest_reward_weight: float = 0.02,
+        rest_reward_weight: float | None = None,
         rest_speed_scale: float = 0.2,
         healthy_reward: float = 0.05,
         ctrl_cost_weight: float = 0.01,
@@ -143,7 +158,8 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         max_roll: float = 0.6,
         lift_reward_weight: float = 50.0,
         lift_discount: float = 0.99,
-        lift_mode: str = "potential",
+        lift_mode: str = "record",
+        overload_forfeit: float = 1.0,
         **kwargs,
     ):
         utils.EzPickle.__init__(
@@ -163,9 +179,12 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
             lift_reward_weight=lift_reward_weight,
             lift_discount=lift_discount,
             lift_mode=lift_mode,
+            overload_forfeit=overload_forfeit,
             **kwargs,
         )
         self._jump_reward_weight = checks.number("jump_reward_weight", jump_reward_weight)
+        if rest_reward_weight is None:  # -v1: rest pays enough to be sought after a landing; -v0 unchanged
+            rest_reward_weight = REST_REWARD_WEIGHT_V0 if kwargs.get("version", "v1") == "v0" else REST_REWARD_WEIGHT
         self._rest_reward_weight = checks.number("rest_reward_weight", rest_reward_weight)
         self._rest_speed_scale = checks.number("rest_speed_scale", rest_speed_scale, 0.0, lo_open=True)  # m/s
         self._healthy_reward = checks.number("healthy_reward", healthy_reward)
@@ -182,6 +201,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         self._lift_reward_weight = checks.number("lift_reward_weight", lift_reward_weight, 0.0)
         self._lift_discount = checks.number("lift_discount", lift_discount, 0.0, 1.0)
         self._lift_mode = checks.choice("lift_mode", lift_mode, LIFT_MODES)
+        self._overload_forfeit = checks.number("overload_forfeit", overload_forfeit, 0.0)
         super().__init__(**kwargs)
         self._half_over_g = 0.5 / float(abs(self.model.opt.gravity[2]))
 
@@ -196,6 +216,10 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         self._lift_potential = self._lift_phi()
         self._lift_record = self._lift_potential  # "record": the best ballistic apex so far (weighted)
         self._lift_paid = 0.0
+        # The height's credit (jump and lift as paid without overloads) and what the episode's overloads left of it.
+        self._height_credit = [0.0, 0.0]
+        self._height_paid = [0.0, 0.0]
+        self._overload_total = 0.0
 
     def _lift_phi(self) -> float:
         """The `lift` shaping potential: the centre of mass's ballistic apex over its standing height, weighted."""
@@ -243,7 +267,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
             self._rest_elapsed = 0.0
         terms = {"jump": jump}
         if self.version != "v0":
-            terms["lift"] = self._lift_term(fallen)
+            terms["jump"], terms["lift"] = self._forfeit_overloaded_height(jump, self._lift_term(fallen))
         terms.update(
             {
                 "rest": rest,
@@ -269,6 +293,26 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
         lift, self._lift_record = phi - self._lift_record, phi
         self._lift_paid += lift
         return lift
+
+    def _forfeit_overloaded_height(self, jump: float, lift: float) -> tuple[float, float]:
+        """`jump` and `lift` of this step under the overload forfeit: each term has paid, in total, its credit (what it
+        pays without overloads) x ``1 / (1 + overload_forfeit x E)``, E the episode's overload excess so far."""
+        excess = self._overload_excess()
+        if excess == 0.0 and self._overload_total == 0.0:  # the common case: nothing forfeited yet
+            self._height_credit[0] += jump
+            self._height_credit[1] += lift
+            self._height_paid[0] += jump
+            self._height_paid[1] += lift
+            return jump, lift
+        self._overload_total += excess
+        share = 1.0 / (1.0 + self._overload_forfeit * self._overload_total)
+        out = []
+        for i, raw in enumerate((jump, lift)):
+            self._height_credit[i] += raw
+            paid = share * self._height_credit[i]
+            out.append(paid - self._height_paid[i])
+            self._height_paid[i] = paid
+        return out[0], out[1]
 
     def _task_success(self) -> bool:
         return (
