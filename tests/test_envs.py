@@ -522,7 +522,10 @@ def launch(env: gym.Env, up_speed: float) -> None:
 
 @pytest.mark.parametrize("variant", ["planar", "3d"])
 def test_jump_reward_sums_to_weight_times_apex(variant):
-    env = gym.make(f"kangaroo_gym/KangarooJump{'3D' if variant == '3d' else ''}-v1", reset_noise_scale=0.0)
+    # overload_forfeit 0: the hard landing at action 0 overloads a wire, which would take back part of the pay
+    env = gym.make(
+        f"kangaroo_gym/KangarooJump{'3D' if variant == '3d' else ''}-v1", reset_noise_scale=0.0, overload_forfeit=0.0
+    )
     env.reset(seed=0)
     launch(env, 2.5)  # the slack legs first unfold (feet still down), then the robot flies
     total, rise = 0.0, 0.0
@@ -558,7 +561,7 @@ def test_a_jump_that_ends_in_a_fall_earns_no_jump_reward():
 
 def test_a_fall_after_the_landing_takes_the_jump_reward_back():
     """Landing upright pays the height; falling later in the episode takes it all back on the falling step."""
-    env = gym.make("kangaroo_gym/KangarooJump-v1", reset_noise_scale=0.0)
+    env = gym.make("kangaroo_gym/KangarooJump-v1", reset_noise_scale=0.0, overload_forfeit=0.0)  # see above
     base = env.unwrapped
     env.reset(seed=0)
     launch(env, 2.5)

@@ -102,55 +102,59 @@ class RaibertGains:
         return (base or cls()).replace(**{k: tuple(v) if isinstance(v, list) else v for k, v in data.items()})
 
 
-#: Gain presets by env version (``env.unwrapped.version``). -v1: the final mean, unrounded, of the second of
-#:     python -m evaluation.tune raibert --env kangaroo_gym/KangarooHop-v1 --target-speed 1.0 1.5 --seeds 100-102
-#:         --seconds 10 --iterations 12 --population 10 --sigma 0.04 --rng 7 --out raibert_v1a.json
-#:     python -m evaluation.tune raibert --env kangaroo_gym/KangarooHop-v1 --target-speed 1.0 --seeds 100-105
-#:         --seconds 10 --iterations 10 --population 10 --sigma 0.03 --rng 8 --init raibert_v1a.json:best
-#:         --out raibert_v1.json
-#: the first started from the previous -v1 preset (made for the straight-tailed home keyframe by a 27-iteration
-#: search from -v0's gains, docs/baseline.md), which landed too hard once the keyframe's tail hung at rest.
+#: Gain presets by env version (``env.unwrapped.version``). -v1: the final mean, unrounded, of the third of
+#:     python -m evaluation.tune raibert --env kangaroo_gym/KangarooHop-v1 --target-speed 1.5 --seeds 100-105
+#:         --seconds 10 --iterations 14 --population 10 --sigma 0.05 --rng 11 --out raibert_v1_15a.json
+#:     python -m evaluation.tune raibert --env kangaroo_gym/KangarooHop-v1 --target-speed 1.5 --seeds 100-105
+#:         --seconds 10 --iterations 12 --population 10 --sigma 0.03 --rng 12 --init raibert_v1_15a.json:best
+#:         --out raibert_v1_15b.json
+#:     python -m evaluation.tune raibert --env kangaroo_gym/KangarooHop-v1 --target-speed 1.0 1.5 --seeds 100-105
+#:         --seconds 10 --iterations 10 --population 10 --sigma 0.02 --rng 13 --overload-weight 1.0
+#:         --init raibert_v1_15b.json:best --out raibert_v1.json
+#: the first started from the previous -v1 preset (8/10 at 1.0 m/s, 0/10 at 1.5 on held-out seeds; made by two
+#: searches at 1.0 m/s on the home keyframe with the tail hanging at rest, docs/baseline.md). The speed the first two
+#: searched alone, 1.5 m/s, is the harder one; the third holds both.
 PRESETS: dict[str, RaibertGains] = {
     "v0": RaibertGains(),
     "v1": RaibertGains(
-        stance_time=0.11765292804966165,
-        rest_length=0.5003550887454338,
-        touchdown_length=0.47518253681814454,
-        damping=114.64364065783917,
-        apex_height=0.08632858816687,
-        apex_height_speed=0.0013757173404646034,
-        energy_gain=42.246143968729164,
-        energy_force_max=324.1902359731879,
-        axial_force_max=4.1188417641019015,
-        contact_along=0.014965265172523836,
-        pitch_target=0.5331838021496688,
-        pitch_kp=2.2055096499231435,
-        pitch_kd=7.1307542323149615,
-        liftoff_pitch_rate=1.8186560960684122,
-        liftoff_pitch_rate_speed=1.5110646105460401,
-        launch_force=2.47046660849127,
-        launch_time=0.14276287883818944,
-        speed_gain=0.057157575773123734,
-        speed_integral_gain=0.015724836787832472,
-        speed_integral_limit=0.06252953852058855,
-        placement_offset=-0.008635787442662045,
-        touchdown_length_speed=-0.030935691825365874,
-        touchdown_speed_matching=0.11914891823866305,
-        touchdown_descent_matching=0.10062056359929805,
-        matching_window=0.05911141116737749,
-        touchdown_foot_pitch=0.002949883528920283,
-        swing_kp=(107.57354863504754, 71.71569909003168, 12.267159054873842),
-        swing_kd=(5.029141448042606, 3.352760965361737, 0.5646755310082926),
-        swing_torque_limit=(25.58260281492842, 25.58260281492842, 6.822027417314246),
-        tail_kp=0.21430516965656143,
-        tail_kd=0.1993087729110143,
-        tail_cocontraction=120.20494865568071,
-        max_tension=457.5325011175045,
-        min_tension=47.267675406232975,
-        flight_max_tension=443.4211480100076,
-        landing_max_tension=425.36651680752135,
-        landing_time=0.026094021932433403,
-        overload_guard=719.7061112968979,
-        guard_impedance=426.3857766114786,
+        stance_time=0.11454272021598885,
+        rest_length=0.5076050452550458,
+        touchdown_length=0.4674801685254606,
+        damping=94.9161800582906,
+        apex_height=0.0901056007406553,
+        apex_height_speed=0.003957869036755425,
+        energy_gain=35.14834380174122,
+        energy_force_max=339.93988092718286,
+        axial_force_max=4.652419141606219,
+        contact_along=0.0216268836588385,
+        pitch_target=0.5497825255577558,
+        pitch_kp=12.015001782527378,
+        pitch_kd=9.653127292533771,
+        liftoff_pitch_rate=2.0843760491607877,
+        liftoff_pitch_rate_speed=1.5019756454289364,
+        launch_force=2.4715266707499404,
+        launch_time=0.14080356305094954,
+        speed_gain=0.0644630966470659,
+        speed_integral_gain=0.015152070112082004,
+        speed_integral_limit=0.06587228640720327,
+        placement_offset=-0.005754715459776023,
+        touchdown_length_speed=-0.013454913039916083,
+        touchdown_speed_matching=0.14160112463888544,
+        touchdown_descent_matching=0.13084429989405028,
+        matching_window=0.065278895422729,
+        touchdown_foot_pitch=-0.0051845165769515145,
+        swing_kp=(103.55211476936375, 69.03474317957583, 11.808574491243235),
+        swing_kd=(5.4354403562324975, 3.6236269041549987, 0.6102950575418945),
+        swing_torque_limit=(26.190053512573396, 26.190053512573396, 6.984014270019572),
+        tail_kp=0.29941998955904336,
+        tail_kd=0.32021349303384655,
+        tail_cocontraction=109.9962300670519,
+        max_tension=490.11187813841667,
+        min_tension=57.66326004535033,
+        flight_max_tension=469.91345049093263,
+        landing_max_tension=397.12769155777016,
+        landing_time=0.025878636533511093,
+        overload_guard=736.0458871385308,
+        guard_impedance=377.035322672266,
     ),
 }

@@ -56,10 +56,10 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
       keeps the height's credit close to the push; the take-back makes staying up after a high jump worth its
       height. Without it PPO learnt to jump 0.40 m, land and fall soon after, for more return than the
       scripted landing jump that succeeds: docs/training.md);
-    - `lift` (-v1), with `Phi = z_com - z_com,standing + max(0, v_z)^2 / (2 g)` the height the centre of mass
-      would reach if it flew from here: `lift_mode="record"` (default) pays each new record of that ballistic apex
-      as it is set, `lift_reward_weight * max(0, Phi - best Phi so far)` (the episode's start the first record),
-      and takes all of it back on the step of a fall: over an episode `lift_reward_weight` x the highest ballistic
+    - `lift = lift_reward_weight * max(0, Phi - best Phi so far)` (-v1, `lift_mode="record"`, the default), with
+      `Phi = z_com - z_com,standing + max(0, v_z)^2 / (2 g)` the height the centre of mass would reach if it flew
+      from here: it pays each new record of that ballistic apex as it is set (the episode's start the first
+      record), and takes all of it back on the step of a fall: over an episode `lift_reward_weight` x the highest ballistic
       apex reached if the robot stays up, else 0. It is not returned when the centre of mass comes down, so a
       harder push keeps paying more, the way towards a clear flight (PPO, 4e5 steps: a 0.43 m jump).
       `lift_mode="potential"` is potential-based shaping (Ng, Harada and Russell 1999) instead,
