@@ -13,14 +13,14 @@ setup: $(BIN)/python
 	$(BIN)/python -m pip install -c constraints.txt -e ".[dev,train]"
 
 # The main job on defaults: the paper's single jump replayed on the model (table, plot and video in outputs/), then
-# on KangarooHop-v0 the shipped learned policy (results/sac/KangarooHop-v0/best, the best learned Hop entry of the leaderboard)
-# against the analytic baseline hoppers through the evaluation harness: one comparison table, JSON, a time plot and
-# a video of each policy.
+# on KangarooJump-v1 the shipped learned policy (results/ppo-actionfilter/KangarooJump-v1/best, the best learned
+# Jump entry of the leaderboard) against the scripted jumps through the evaluation harness: one comparison table,
+# JSON, a time plot and a video of each policy.
 demo: setup
 	$(BIN)/python -m kangaroo_gym.experiments single-jump
-	$(BIN)/python -m evaluation.evaluate --env kangaroo_gym/KangarooHop-v0 --episodes 10 --seed 0 \
-		--policy results/sac/KangarooHop-v0/best/final_model.zip raibert hop-cycle \
-		--json outputs/hop/compare.json --plot outputs/hop --video outputs/hop
+	$(BIN)/python -m evaluation.evaluate --env kangaroo_gym/KangarooJump-v1 --episodes 10 --seed 0 \
+		--policy results/ppo-actionfilter/KangarooJump-v1/best/final_model.zip jump-land jump-max \
+		--json outputs/jump/compare.json --plot outputs/jump --video outputs/jump
 
 test: setup
 	$(BIN)/python -m pytest

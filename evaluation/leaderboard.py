@@ -1,7 +1,8 @@
 """The leaderboard: the analytic baselines and every published learned policy, per task, by the harness.
 
     python -m evaluation.leaderboard                       # all planar tasks, 10 episodes per policy and seed
-    python -m evaluation.leaderboard --tasks Jump --episodes 5 --json results/leaderboard.json --readme results/README.md
+    python -m evaluation.leaderboard --episodes 10 --seed 0 --randomized --json results/leaderboard.json \
+        --readme results/README.md --write-best              # what results/ holds
 
 For each task it runs ``evaluation.evaluate`` (the same episodes, seeds ``seed .. seed + episodes - 1``, the env's
 defaults) on the task's baseline controllers and on every published run ``results/{algo}/{env name}/seed*/``
