@@ -120,3 +120,20 @@ def test_leaderboard_reproduces_one_episode_per_learned_entry():
             # whose episode 0 then misses success); then only the return within the spread holds.
             if abs(again["return"] - recorded["return"]) <= 1e-6 * abs(recorded["return"]):
                 assert again["success"] == recorded["success"], (task, algo)
+
+
+def test_the_demo_runs_the_leaderboards_best_learned_policy_of_its_task():
+    """``make demo`` (the README's main job) evaluates a shipped policy: it must exist, be a ``best`` link of the
+    leaderboard, be on the env the demo runs, and be that task's best learned entry by pooled success."""
+    import re
+
+    makefile = (ROOT / "Makefile").read_text()
+    demo = makefile.split("\ndemo:", 1)[1].split("\n\n", 1)[0]
+    (policy,) = re.findall(r"(results/\S+/best/final_model\.zip)", demo)
+    (env_id,) = re.findall(r"--env (kangaroo_gym/\S+)", demo)
+    assert (ROOT / policy).exists(), policy
+    algo, env_name = policy.split("/")[1:3]
+    assert env_id.split("/")[-1] == env_name
+    (tb,) = [tb for tb in _board()["tasks"].values() if tb["env"] == env_id]
+    learned = {a: e["summary"]["success"]["mean"] for a, e in tb["entries"].items() if e["kind"] == "learned"}
+    assert learned[algo] == max(learned.values()), learned
