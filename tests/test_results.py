@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 from pathlib import Path
 
 import gymnasium as gym
@@ -125,8 +126,6 @@ def test_leaderboard_reproduces_one_episode_per_learned_entry():
 def test_the_demo_runs_the_leaderboards_best_learned_policy_of_its_task():
     """``make demo`` (the README's main job) evaluates a shipped policy: it must exist, be a ``best`` link of the
     leaderboard, be on the env the demo runs, and be that task's best learned entry by pooled success."""
-    import re
-
     makefile = (ROOT / "Makefile").read_text()
     demo = makefile.split("\ndemo:", 1)[1].split("\n\n", 1)[0]
     (policy,) = re.findall(r"(results/\S+/best/final_model\.zip)", demo)
