@@ -353,3 +353,29 @@ def test_jump_v1_defaults_record_lift_and_a_stronger_rest():
     v1, v0 = gym.make("kangaroo_gym/KangarooJump-v1").unwrapped, gym.make("kangaroo_gym/KangarooJump-v0").unwrapped
     assert v1._lift_mode == "record" and v1._rest_reward_weight == pytest.approx(0.1)
     assert v0._rest_reward_weight == pytest.approx(0.02)
+
+
+def test_hop_target_speed_range_draws_a_command_per_episode_from_the_seed():
+    env = gym.make("kangaroo_gym/KangarooHop-v1", target_speed_range=(0.5, 1.5))
+    u = env.unwrapped
+    targets = []
+    for seed in range(12):
+        obs, info = env.reset(seed=seed)
+        assert 0.5 <= u.target_speed <= 1.5
+        assert obs[u.obs_index("target_speed")] == pytest.approx(u.target_speed)  # the policy sees its command
+        targets.append(u.target_speed)
+    assert np.ptp(targets) > 0.5  # spread over the range, not one value
+    env.reset(seed=3)
+    assert u.target_speed == targets[3]  # from the seed
+    _, info = env.reset(seed=3, options={"target_speed": 2.5})  # an explicit command wins
+    assert u.target_speed == 2.5
+    obs, _, _, _, info = env.step(np.zeros(env.action_space.shape, np.float32))
+    assert info["target_speed"] == 2.5
+    # the draw comes after the reset noise: the physics of a seed is the same with or without the range
+    plain = gym.make("kangaroo_gym/KangarooHop-v1")
+    plain.reset(seed=3)
+    env.reset(seed=3)
+    np.testing.assert_array_equal(plain.unwrapped.data.qpos, u.data.qpos)
+    for bad, error in (((1.5, 0.5), ValueError), ((0.0, 5.0), ValueError), (1.0, TypeError)):
+        with pytest.raises(error, match="target_speed_range"):
+            gym.make("kangaroo_gym/KangarooHop-v1", target_speed_range=bad)

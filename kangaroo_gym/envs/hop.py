@@ -108,7 +108,9 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
     its neutral tension (action 0; -v0: `min_tension`, action -1) and its drum wound in so that it holds it. Uniform noise in [-reset_noise_scale, reset_noise_scale] is added to the leg and tail joint
     angles and to every velocity, then the root height is corrected so the soles still just touch the floor.
     `reset(options={"target_speed": v})` sets the target speed of that episode (range `TARGET_SPEED_RANGE` =
-    [0, 3] m/s); without it the constructor's `target_speed` is used.
+    [0, 3] m/s); without it the constructor's `target_speed` is used, or with `target_speed_range=(lo, hi)` one
+    drawn uniformly per episode from the env's seed (a speed-command curriculum for training; success is judged
+    against the episode's own target).
 
     ## Episode End
     - Termination (a fall): torso centre below `min_torso_height`, pitch outside `pitch_range`, |roll| above
@@ -140,6 +142,7 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
     |---------------------------|-------|----------|------------------------------------------------------------|
     | `variant`                 | str   | "planar" | "planar" or "3d"                                           |
     | `target_speed`            | float | 2.0      | forward speed to hold (m/s), in [0, 3]                     |
+    | `target_speed_range`      | tuple | None     | (lo, hi) in [0, 3]: a target drawn per episode instead     |
     | `forward_reward_weight`   | float | 1.0      | weight of `forward`                                        |
     | `speed_tolerance`         | float | 1.0      | width of the speed kernel (m/s)                            |
     | `healthy_reward`          | float | 0.5      | reward per step without a fall                             |
@@ -192,6 +195,7 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
         self,
         *,
         target_speed: float = DEFAULT_TARGET_SPEED,
+        target_speed_range: tuple[float, float] | None = None,
         forward_reward_weight: float = 1.0,
         speed_tolerance: float = 1.0,
         healthy_reward: float = 0.5,
@@ -211,6 +215,7 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
         utils.EzPickle.__init__(
             self,
             target_speed=target_speed,
+            target_speed_range=target_speed_range,
             forward_reward_weight=forward_reward_weight,
             speed_tolerance=speed_tolerance,
             healthy_reward=healthy_reward,
@@ -228,6 +233,11 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
             **kwargs,
         )
         self._default_target_speed = _check_target_speed(target_speed)
+        self._target_speed_range = (
+            None
+            if target_speed_range is None
+            else checks.interval("target_speed_range", target_speed_range, *TARGET_SPEED_RANGE)
+        )
         self._forward_reward_weight = checks.number("forward_reward_weight", forward_reward_weight)
         self._speed_tolerance = checks.number("speed_tolerance", speed_tolerance, 0.0, lo_open=True)  # m/s
         self._healthy_reward = checks.number("healthy_reward", healthy_reward)
@@ -258,7 +268,12 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
         return {"target_speed": _check_target_speed(options.pop("target_speed"))} if "target_speed" in options else {}
 
     def _task_reset(self, options: dict[str, Any]) -> None:
-        self.target_speed = options.get("target_speed", self._default_target_speed)
+        if "target_speed" in options:
+            self.target_speed = options["target_speed"]
+        elif self._target_speed_range is not None:  # a command per episode, from the env's seed (after the reset noise)
+            self.target_speed = float(self.np_random.uniform(*self._target_speed_range))
+        else:
+            self.target_speed = self._default_target_speed
         self.hop_count = 0
         self.forward_speed = 0.0
         self.energy = 0.0  # J drawn from the supply since reset
