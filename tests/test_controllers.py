@@ -314,6 +314,42 @@ def test_raibert_flight_places_the_foot_ahead_when_fast(envs):
     assert t_fast[flexors].sum() > t_slow[flexors].sum() + 1.0
 
 
+def test_raibert_prelanding_cap_acts_on_the_step_before_a_predicted_touchdown(envs):
+    """prelanding_time: in flight, the legs' tensions are capped on a step where a sole end reaches the floor within
+    that time at its current descent (the touch sensors see the touchdown a step later), and not while the feet
+    are high, rising, or just off the floor (before min_flight_time)."""
+    from kangaroo_gym.controllers.raibert import PRESETS, SOLE_ENDS
+
+    env = envs["kangaroo_gym/KangarooHop-v1"]
+    cap = 120.0
+    on = RaibertHopper(env, prelanding_time=0.01, prelanding_max_tension=cap)
+    off = RaibertHopper(env, prelanding_time=None)
+    assert PRESETS["v0"].prelanding_time is None and PRESETS["v1"].prelanding_time == 0.01  # -v0: off
+    rest = _obs(env, foot_contact=[0.0, 0.0])
+    on.kin.pose(rest)  # the standing posture: the height of the lowest sole end
+    low = min(on.kin.foot_point_list(s, a)[2] for s in (0, 1) for a in SOLE_ENDS)
+    height0 = rest[env.unwrapped.obs_index("torso_height")][0]
+
+    def step(clearance, vz, phase_time=0.2):
+        # the whole robot translated (joint velocities 0): every foot point clears the floor by clearance at vz
+        obs = _obs(env, foot_contact=[0.0, 0.0], torso_height=height0 - low + clearance, torso_velocity=[1.0, vz])
+        state = dict(on.initial_state(), phase="flight", phase_id=0, phase_time=phase_time, hops=3, t=1.0)
+        a_on, s_on = on.predict(obs, dict(state))
+        a_off, _ = off.predict(obs, dict(state))
+        return s_on["prelanding"], _tensions(on, a_on)[:8], _tensions(off, a_off)[:8]
+
+    near, legs, legs_off = step(0.005, -1.0)  # 5 ms to contact, within the 10 ms
+    assert near and legs_off.max() > cap + 20.0  # the cap binds here
+    assert legs.max() <= cap + 1.0
+    np.testing.assert_allclose(legs, np.minimum(legs_off, cap), atol=1.0)
+    for clearance, vz, phase_time in [(0.05, -1.0, 0.2), (0.015, -1.0, 0.2), (0.005, 1.0, 0.2), (0.005, -1.0, 0.02)]:
+        near, legs, legs_off = step(clearance, vz, phase_time)  # high, 15 ms away, rising, just lifted off
+        assert not near, (clearance, vz, phase_time)
+        np.testing.assert_allclose(legs, legs_off, atol=1e-6)
+    with pytest.raises(ValueError, match="prelanding"):
+        RaibertHopper(env, preset="v0", prelanding_time=0.01)  # no cap to apply
+
+
 @pytest.mark.parametrize("name", sorted(ENV_FOR))
 def test_batched_and_single_predict_agree(envs, name):
     env = envs[ENV_FOR[name]]

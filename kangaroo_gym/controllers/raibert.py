@@ -32,8 +32,11 @@ base joint, ``TAIL_WIRE_ARM (f_upper - f_lower)``, on top of a co-contraction of
 
 Tensions: per leg the QP (``min_tension`` to ``max_tension``, ``flight_max_tension`` in flight). Where the wires
 cannot give the stance's torques, the QP's fallback takes the nearest ground force they can give, support first
-(``base.ground_force_metric``, ``cone_weights``). On -v1 two caps keep the rotors' momentum from overloading the
-wires: ``landing_max_tension`` early in a stance, and ``overload_guard - guard_impedance v`` for a wire reeling in.
+(``base.ground_force_metric``, ``cone_weights``). On -v1 caps keep the rotors' momentum from overloading the wires:
+``landing_max_tension`` early in a stance, and ``overload_guard - guard_impedance v`` for a wire reeling in. The
+touch sensors tell a touchdown one control step late, so with ``prelanding_time`` a cap
+(``prelanding_max_tension``, else the landing's) also acts in flight once a foot is predicted to reach the floor
+within that time: the lower end of its sole (heel or toe) at height z falling at v_z < 0, z + v_z T_pre < 0.
 
 v* is the observation's ``target_speed`` (at most ``speed_command_limit``). The gains are a ``RaibertGains`` preset per
 env version (``PRESETS``), made by ``python -m evaluation.tune raibert`` (docs/baseline.md); what the law achieves and
@@ -53,6 +56,10 @@ from .base import KangarooController, ground_force_metric
 from .raibert_gains import PRESETS, RaibertGains
 
 __all__ = ["PRESETS", "RaibertGains", "RaibertHopper"]
+
+#: m, the ends of the sole's bottom line from the ankle (heel and toe: envs_assets/parts/leg.xml), where a foot in
+#: flight first meets the floor (the line is straight, so its lowest point is one of them).
+SOLE_ENDS = (-0.05, 0.20)
 
 
 class RaibertHopper(KangarooController):
@@ -89,6 +96,12 @@ class RaibertHopper(KangarooController):
             raise ValueError(f"cone_weights must be 3 positive weights, got {g.cone_weights!r}")
         self._cone_weights = self.cone_weights.tolist()
         self._flight_allocator = None  # None: the stance's QP (max_tension)
+        if (
+            self.prelanding_time is not None
+            and self.prelanding_max_tension is None
+            and self.landing_max_tension is None
+        ):
+            raise ValueError("prelanding_time needs prelanding_max_tension or landing_max_tension")
         if self.flight_max_tension is not None:
             if not self.min_tension < self.flight_max_tension:
                 raise ValueError(f"need min_tension < flight_max_tension: {self.min_tension} {self.flight_max_tension}")
@@ -142,6 +155,12 @@ class RaibertHopper(KangarooController):
             p_vel, jacobians = 0.5 * (v0 + v1), [j0, j1]
         length_rate = float(e @ (com_vel - p_vel))
         self._update_phase(o, state, velocity, length, length_rate, v_target)
+        state["prelanding"] = (  # not at lift-off, where a sole end can still descend into the floor
+            self.prelanding_time is not None
+            and state["phase"] == "flight"
+            and state["phase_time"] >= self.min_flight_time - 1e-9
+            and self._landing_near()
+        )
 
         pitch_moment = -self.pitch_kp * (pitch - self.pitch_target) - self.pitch_kd * pitch_rate
         metrics = None
@@ -214,6 +233,17 @@ class RaibertHopper(KangarooController):
             )
         state["hop_distance"], state["hop_start"] = 0.0, state["t"] + self.dt
         self._set_phase(state, "flight")
+
+    def _landing_near(self) -> bool:
+        """In flight: whether a foot reaches the floor within ``prelanding_time`` s at its current descent (the lower
+        end of each sole, z + v_z T_pre < 0 with v_z < 0; the own model as posed)."""
+        kin = self.kin
+        for side in (0, 1):
+            point = min((kin.foot_point_list(side, along) for along in SOLE_ENDS), key=lambda p: p[2])
+            vz = float(kin.point_velocity(side, np.array(point))[2])
+            if vz < 0.0 and point[2] + vz * self.prelanding_time < 0.0:
+                return True
+        return False
 
     def _launch(self, points, e: np.ndarray, length: float, pitch_moment: float, jacobians=None) -> np.ndarray:
         """A push of ``launch_force`` body weights from the contact points through the COM, plus the pitch servo
@@ -348,13 +378,18 @@ class RaibertHopper(KangarooController):
         the numpy operations they replace in comments; ``o``: the observation as floats)."""
         allocator = self._flight_allocator if state["phase"] == "flight" else None
         legs, state["qp_feasible"] = self.leg_tension_list(tau, allocator, metrics)
+        cap = None
         if (
             self.landing_max_tension is not None
             and state["phase"] == "stance"
             and state["phase_time"] < self.landing_time - 1e-9
         ):
             # The landing impact yanks the wires out against the resting drums: less tension before it.
-            cap = max(self.landing_max_tension, self.min_tension)
+            cap = self.landing_max_tension
+        elif state["prelanding"]:  # ... and from the step before it, which the touch sensors do not see
+            cap = self.prelanding_max_tension if self.prelanding_max_tension is not None else self.landing_max_tension
+        if cap is not None:
+            cap = max(cap, self.min_tension)
             legs = [cap if t > cap else t for t in legs]  # np.minimum(legs, cap)
         if self.overload_guard is not None:
             # A wire reeling in at speed v carries the rotor's momentum; when the joint stops it the cable's tension

@@ -80,6 +80,8 @@ class RaibertGains:
     flight_max_tension: float | None = None  # [N] the cap in flight; None: max_tension
     landing_max_tension: float | None = None  # [N] the cap in the first landing_time of a stance; None: none
     landing_time: float = 0.03  # [s]
+    prelanding_time: float | None = None  # [s] in flight, the cap from when a foot is this near the floor; None: off
+    prelanding_max_tension: float | None = None  # [N] that cap; None: landing_max_tension
     overload_guard: float | None = None  # [N] each wire at most guard - impedance x reel-in speed; None: off
     guard_impedance: float = 600.0  # [N s/m]
 
@@ -113,7 +115,8 @@ class RaibertGains:
 #:         --init raibert_v1_15b.json:best --out raibert_v1.json
 #: the first started from the previous -v1 preset (8/10 at 1.0 m/s, 0/10 at 1.5 on held-out seeds; made by two
 #: searches at 1.0 m/s on the home keyframe with the tail hanging at rest, docs/baseline.md). The speed the first two
-#: searched alone, 1.5 m/s, is the harder one; the third holds both.
+#: searched alone, 1.5 m/s, is the harder one; the third holds both. The pre-landing cap (prelanding_time one control
+#: step, prelanding_max_tension 300 N) was added by hand after the searches (docs/baseline.md).
 PRESETS: dict[str, RaibertGains] = {
     "v0": RaibertGains(),
     "v1": RaibertGains(
@@ -154,6 +157,8 @@ PRESETS: dict[str, RaibertGains] = {
         flight_max_tension=469.91345049093263,
         landing_max_tension=397.12769155777016,
         landing_time=0.025878636533511093,
+        prelanding_time=0.01,
+        prelanding_max_tension=300.0,
         overload_guard=736.0458871385308,
         guard_impedance=377.035322672266,
     ),
