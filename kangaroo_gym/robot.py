@@ -38,6 +38,9 @@ WORKING_RANGE = {"hip": (-1.1, 0.1), "knee": (-2.1, -0.6), "ankle": (-0.8, 0.6)}
 #: Depth (m) of the sole's bottom line below the ankle frame: the sole capsule's axis at z = -0.02 m and its radius
 #: 0.015 m (envs_assets/parts/leg.xml). The controllers' foot points lie on that line.
 SOLE_DEPTH = 0.035
+#: Ends of that line (m along the foot from the ankle): the heel end of the sole capsule and the toe sphere's centre
+#: (envs_assets/parts/leg.xml). The line is straight, so its lowest point is one of them.
+SOLE_ENDS = (-0.05, 0.20)
 #: Moment arm (m) of both tail wires about every tail joint: their relay sites sit 0.035 m above and below each
 #: link's axis (envs_assets/parts/tail.xml; [P] table "Physical parameters used in tail simulation").
 TAIL_WIRE_ARM = 0.035

@@ -318,7 +318,8 @@ def test_raibert_prelanding_cap_acts_on_the_step_before_a_predicted_touchdown(en
     """prelanding_time: in flight, the legs' tensions are capped on a step where a sole end reaches the floor within
     that time at its current descent (the touch sensors see the touchdown a step later), and not while the feet
     are high, rising, or just off the floor (before min_flight_time)."""
-    from kangaroo_gym.controllers.raibert import PRESETS, SOLE_ENDS
+    from kangaroo_gym import robot
+    from kangaroo_gym.controllers.raibert import PRESETS
 
     env = envs["kangaroo_gym/KangarooHop-v1"]
     cap = 120.0
@@ -327,7 +328,7 @@ def test_raibert_prelanding_cap_acts_on_the_step_before_a_predicted_touchdown(en
     assert PRESETS["v0"].prelanding_time is None and PRESETS["v1"].prelanding_time == 0.01  # -v0: off
     rest = _obs(env, foot_contact=[0.0, 0.0])
     on.kin.pose(rest)  # the standing posture: the height of the lowest sole end
-    low = min(on.kin.foot_point_list(s, a)[2] for s in (0, 1) for a in SOLE_ENDS)
+    low = min(on.kin.foot_point_list(s, a)[2] for s in (0, 1) for a in robot.SOLE_ENDS)
     height0 = rest[env.unwrapped.obs_index("torso_height")][0]
 
     def step(clearance, vz, phase_time=0.2):

@@ -40,6 +40,23 @@ def test_paper_masses_and_dimensions(phys):
     assert _subtree_mass(m, "tail_link1") == pytest.approx(1.6, rel=0.01)  # [P] tail mass
 
 
+def test_sole_line_constants_match_the_foot_geoms(phys):
+    """robot.SOLE_DEPTH / SOLE_ENDS (the controllers' foot points and the Raibert hopper's touchdown prediction) are
+    the bottom line of the sole capsule and toe sphere in the foot frame."""
+    m = phys.model
+    for side in robot.SIDES:
+        sole, toe = m.geom(f"{side}_sole"), m.geom(f"{side}_toe")
+        assert sole.type[0] == mujoco.mjtGeom.mjGEOM_CAPSULE and toe.type[0] == mujoco.mjtGeom.mjGEOM_SPHERE
+        radius, half = sole.size[0], sole.size[1]
+        mat = np.zeros(9)
+        mujoco.mju_quat2Mat(mat, sole.quat)  # the capsule's frame: its z axis runs along the sole
+        ends = sole.pos + np.outer((-half, half), mat.reshape(3, 3)[:, 2])
+        assert ends[:, 2] - radius == pytest.approx([-robot.SOLE_DEPTH] * 2, abs=1e-6)
+        assert toe.pos[2] - toe.size[0] == pytest.approx(-robot.SOLE_DEPTH, abs=1e-6)
+        assert min(ends[:, 0]) == pytest.approx(robot.SOLE_ENDS[0], abs=1e-6)  # the heel end
+        assert toe.pos[0] == pytest.approx(robot.SOLE_ENDS[1], abs=1e-6)
+
+
 def test_tail_parameters(phys):
     m = phys.model
     ids = [m.joint(n).id for n in robot.TAIL_JOINTS]

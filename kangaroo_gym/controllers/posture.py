@@ -9,7 +9,7 @@ import numpy as np
 from .. import robot
 from .kinematics import Kinematics
 
-#: Sole extent (m from the ankle along the foot, envs_assets/parts/leg.xml: heel -0.05, toe 0.20), kept a little
+#: Sole extent (m from the ankle along the foot, ``robot.SOLE_ENDS``: heel -0.05, toe 0.20), kept a little
 #: inside the edges so a centre of pressure placed there does not tip the foot.
 SOLE_RANGE = (-0.035, 0.17)
 STANDING_POSTURE = robot.STANDING_POSTURE  # rad, hip, knee, ankle (robot.py)

@@ -52,14 +52,11 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from .. import robot
 from .base import KangarooController, ground_force_metric
 from .raibert_gains import PRESETS, RaibertGains
 
 __all__ = ["PRESETS", "RaibertGains", "RaibertHopper"]
-
-#: m, the ends of the sole's bottom line from the ankle (heel and toe: envs_assets/parts/leg.xml), where a foot in
-#: flight first meets the floor (the line is straight, so its lowest point is one of them).
-SOLE_ENDS = (-0.05, 0.20)
 
 
 class RaibertHopper(KangarooController):
@@ -239,7 +236,7 @@ class RaibertHopper(KangarooController):
         end of each sole, z + v_z T_pre < 0 with v_z < 0; the own model as posed)."""
         kin = self.kin
         for side in (0, 1):
-            point = min((kin.foot_point_list(side, along) for along in SOLE_ENDS), key=lambda p: p[2])
+            point = min((kin.foot_point_list(side, along) for along in robot.SOLE_ENDS), key=lambda p: p[2])
             vz = float(kin.point_velocity(side, np.array(point))[2])
             if vz < 0.0 and point[2] + vz * self.prelanding_time < 0.0:
                 return True
