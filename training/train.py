@@ -101,6 +101,14 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
         help="auto: SubprocVecEnv for n_envs > 1, DummyVecEnv for 1",
     )
     p.add_argument("--env-kwargs", nargs="+", default=None, metavar="KEY:VALUE", help="keyword arguments of gym.make")
+    p.add_argument(
+        "--eval-env-kwargs",
+        nargs="+",
+        default=None,
+        metavar="KEY:VALUE",
+        help="keyword arguments of the evaluation env that differ from --env-kwargs (e.g. start_states:None, so "
+        "that a run trained with start states is evaluated from the task's own start)",
+    )
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--runs-dir", default="runs")
     p.add_argument(
@@ -184,6 +192,7 @@ def new_config(args: argparse.Namespace) -> dict[str, Any]:
         "conf_file": str(conf_file),
         "hyperparams": dict(sorted(hyperparams.items())),
         "env_kwargs": parse_overrides(args.env_kwargs),
+        "eval_env_kwargs": parse_overrides(args.eval_env_kwargs),
         "vec_env": vec_env,
     }
     for key, default in DEFAULTS.items():
@@ -275,6 +284,15 @@ def env_factory(env_id: str, in_subprocess: bool):
     return make
 
 
+def env_kwargs_of(config: dict[str, Any], eval_env: bool = False) -> dict[str, Any]:
+    """The keyword arguments of the run's training env, or of its evaluation env (``env_kwargs`` updated with
+    ``eval_env_kwargs``; a run made before that option has none)."""
+    kwargs = dict(config.get("env_kwargs") or {})
+    if eval_env:
+        kwargs.update(config.get("eval_env_kwargs") or {})
+    return kwargs
+
+
 def make_envs(
     config: dict[str, Any], exp: Experiment, run_dir: Path, seed: int, eval_env: bool = False, resuming: bool = False
 ) -> VecEnv:
@@ -287,7 +305,7 @@ def make_envs(
         env_factory(config["env"], subproc),
         n_envs=1 if eval_env else exp.n_envs,
         seed=seed,
-        env_kwargs=config["env_kwargs"],
+        env_kwargs=env_kwargs_of(config, eval_env),
         monitor_dir=None if eval_env else str(run_dir / "monitor"),
         monitor_kwargs=monitor_kwargs,
         wrapper_class=exp.wrap_env(),

@@ -11,6 +11,7 @@ task lives in this package, one concern a module:
     tension.py       the tension each wire delivers (``info["wire_tension"]``) and the -v1 overload
     info.py          the info dict, and the step that ends an episode whose physics diverged
     task_api.py      the task interface and the reward helpers every task calls
+    start_states.py  how an episode starts: standing (the task's start) or in a recorded state (an option)
     state.py         copies and pickles that carry the episode
     render.py        render and close (MuJoCo's renderer, the -v1 wires drawn as capsules)
 
@@ -29,6 +30,7 @@ which resets ``act`` and the command-delay history too.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping
 from typing import Any
 
@@ -38,12 +40,13 @@ import numpy as np
 from gymnasium import spaces
 
 from .. import robot, wire_module
-from ..model import SPOOL_STORE, build_model, tighten_wires
+from ..model import SPOOL_STORE, build_model
 from . import checks
 from .info import InfoMixin
 from .observation import ObservationMixin
 from .randomization import Randomizer, resolve_ranges
 from .render import RenderMixin, check_display
+from .start_states import StartMixin
 from .state import EpisodeStateMixin
 from .stepping import STANDING_PRETENSION, SteppingMixin  # noqa: F401 (STANDING_PRETENSION: its old home)
 from .task_api import TaskMixin
@@ -70,7 +73,15 @@ DEFAULT_CAMERA = "track"  # envs_assets/parts/torso.xml: follows the robot's cen
 
 
 class KangarooEnv(
-    TaskMixin, ObservationMixin, SteppingMixin, TensionMixin, InfoMixin, EpisodeStateMixin, RenderMixin, gym.Env
+    TaskMixin,
+    ObservationMixin,
+    SteppingMixin,
+    StartMixin,
+    TensionMixin,
+    InfoMixin,
+    EpisodeStateMixin,
+    RenderMixin,
+    gym.Env,
 ):
     """Base class of the kangaroo tasks; not registered itself. See a task's docstring for the documentation.
 
@@ -102,6 +113,10 @@ class KangarooEnv(
             (every physical parameter drawn at each reset from its default range, from the env's seed), or a dict
             of ranges by parameter name overriding the defaults (None leaves one nominal); ``model_params()``
             gives the episode's values.
+        start_states: a training option (``kangaroo_gym.envs.start_states``): the path of a bank of recorded
+            states (``python -m training.start_states``); None (the default) starts every episode standing.
+        start_state_probability: with ``start_states``, the share of resets that start in a state drawn from the
+            bank (from the env's seed); the others start standing as usual.
         render_mode: None, ``"human"``, ``"rgb_array"`` or ``"depth_array"`` (``"human"`` needs a display).
         width, height: render size (pixels).
         camera_name: MJCF camera to render from (``"track"`` follows the robot), or None for a free camera.
@@ -128,6 +143,8 @@ class KangarooEnv(
         action_rate_cost_weight: float = ACTION_RATE_COST_WEIGHT,
         overload_cost_weight: float = OVERLOAD_COST_WEIGHT,
         randomize: bool | dict = False,
+        start_states: str | os.PathLike | None = None,
+        start_state_probability: float = 0.5,
         render_mode: str | None = None,
         width: int = 640,
         height: int = 480,
@@ -221,6 +238,7 @@ class KangarooEnv(
         self._resolve_indices()
         self._allocate_buffers()
         self._randomizer = Randomizer(m, ranges, self.robot_index, tension_noise_std, command_delay)
+        self._init_start_states(start_states, start_state_probability)  # start_states.py
         if "command_delay" in ranges or built_delay != command_delay:
             m.actuator_delay[:] = command_delay  # until the first draw: the buffers are sized for the range
 
@@ -323,6 +341,13 @@ class KangarooEnv(
         """Control period (s): frame_skip x the physics timestep."""
         return self._dt
 
+    @property
+    def last_action(self) -> np.ndarray:
+        """The (clipped) action the wires hold now, a copy: ``reset_action`` after a standing reset, the recorded
+        step's action after a start from ``start_states``, else the last step's (the observation's
+        ``previous_action``)."""
+        return self._action.copy()
+
     # -- domain randomization ------------------------------------------------------------------------------------
 
     def model_params(self) -> dict[str, Any]:
@@ -360,36 +385,17 @@ class KangarooEnv(
                 f"{sorted(self._reset_option_names) or 'none'}"
             )
         super().reset(seed=seed)
-        m, d = self.model, self.data
+        m = self.model
         if self._randomizer.ranges:  # a new robot for this episode, from the env's seed, before anything moves
             self._randomizer.apply(m, self._randomizer.sample(self.np_random))
             self._model_changed()
-        # mj_resetDataKeyframe resets everything, including act and the delay history.
-        mujoco.mj_resetDataKeyframe(m, d, self._home_key)
-        s = self._reset_noise_scale
-        if s > 0.0:
-            rng = self.np_random
-            d.qpos[self._leg_qpos] += rng.uniform(-s, s, self._leg_qpos.size)
-            d.qpos[self._tail_qpos] += rng.uniform(-s, s, self._tail_qpos.size)
-            d.qvel[:] += rng.uniform(-s, s, m.nv)
-            # Keep the soles on the floor as in the home pose: shift the root height by the change of the lowest
-            # foot point that the joint noise caused.
-            mujoco.mj_kinematics(m, d)
-            d.qpos[self._z_qpos] += self._home_foot_bottom - self._lowest_foot_point(d)
-        # The robot starts with every wire commanded at its neutral tension (-v1: action 0, standing) or at
-        # min_tension (-v0: action -1), each wire wound in to hold it (spools; no-op on the -v0 default).
-        self._action[:] = self.reset_action
-        self._set_ctrl(self._action)
-        self._ctrl_prev[:] = self._ctrl
-        tighten_wires(
-            m, d, self.action_to_tension(self._action) if self._piecewise else self.min_tension, self.robot_index
-        )
-        for i in self._delayed_actuators:  # with a command delay, the robot has held that command for a while
-            mujoco.mj_initCtrlHistory(m, d, i, None, np.full((m.actuator_history[i, 0], 1), d.ctrl[i]))
-        mujoco.mj_forward(m, d)
-        if self._settle_time > 0.0:  # the robot settles onto the floor under that command before the episode starts
-            mujoco.mj_step(m, d, max(1, round(self._settle_time / m.opt.timestep)))
-            mujoco.mj_forward(m, d)
+        bank, p = self._start_states, self._start_state_probability
+        # (no draw at probability 0 or 1: with 0, the episodes are exactly those of the env without a bank)
+        self.started_from_bank = bank is not None and (p >= 1.0 or (p > 0.0 and self.np_random.random() < p))
+        if self.started_from_bank:
+            self._reset_from_bank(bank)
+        else:
+            self._reset_standing()
         self._diverged = False
         self.wire_overloaded = False  # an overload happened in this episode (-v1)
         if self._cable:

@@ -110,7 +110,10 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
     `reset(options={"target_speed": v})` sets the target speed of that episode (range `TARGET_SPEED_RANGE` =
     [0, 3] m/s); without it the constructor's `target_speed` is used, or with `target_speed_range=(lo, hi)` one
     drawn uniformly per episode from the env's seed (a speed-command curriculum for training; success is judged
-    against the episode's own target).
+    against the episode's own target). With `start_states=PATH` (a training option, off by default) a share
+    `start_state_probability` of the resets instead restore a recorded state of a hop (e.g. the Raibert hopper's,
+    `python -m training.start_states`), without reset noise; the episode's elapsed time, hop count and distance
+    start there.
 
     ## Episode End
     - Termination (a fall): torso centre below `min_torso_height`, pitch outside `pitch_range`, |roll| above
@@ -169,6 +172,9 @@ class KangarooHopEnv(KangarooEnv, utils.EzPickle):
     | `tension_noise_std`       | float | 0.0      | std of the measured-tension noise (N)                      |
     | `contact_threshold`       | float | 5.0      | touch force (N) that counts as contact                     |
     | `slack_wires`             | bool  | False    | -v0 only: rotors as spool joints, wires as ropes           |
+    | `randomize`               | bool, dict | False | domain randomization (`kangaroo_gym.envs.randomization`)  |
+    | `start_states`            | path  | None     | training option: a bank of recorded states some episodes start in (`kangaroo_gym.envs.start_states`; `python -m training.start_states`) |
+    | `start_state_probability` | float | 0.5      | share of resets that start from `start_states` (the others stand) |
     | `render_mode`, `width`, `height`, `camera_name`, `default_camera_config` | | | rendering (camera "track" follows the robot) |
 
     ## Version History

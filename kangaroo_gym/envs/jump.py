@@ -125,7 +125,7 @@ class KangarooJumpEnv(KangarooEnv, utils.EzPickle):
     | `min_torso_height`   | float | 0.30        | fall below this torso height (m)                         |
     | `pitch_range`        | tuple | (-0.4, 1.2) | allowed torso pitch (rad)                                |
     | `max_roll`           | float | 0.6         | allowed |roll| in 3D (rad)                                |
-    | common arguments     |       |             | `version`, `frame_skip` (None: 100 Hz), `physics_timestep`, `min_tension`, `max_tension`, `neutral_tension`, `action_rate_cost_weight`, `overload_cost_weight`, `reset_noise_scale`, `command_delay`, `tension_noise_std`, `contact_threshold`, `slack_wires` (-v0), rendering: see `KangarooHopEnv` |
+    | common arguments     |       |             | `version`, `frame_skip` (None: 100 Hz), `physics_timestep`, `min_tension`, `max_tension`, `neutral_tension`, `action_rate_cost_weight`, `overload_cost_weight`, `reset_noise_scale`, `command_delay`, `tension_noise_std`, `contact_threshold`, `slack_wires` (-v0), `randomize`, `start_states`, `start_state_probability`, rendering: see `KangarooHopEnv` |
 
     ## Version History
     - v1: the faithful robot (pull-only wires, rated load, hard stops and floor, action 0 standing: see

@@ -154,8 +154,8 @@ class ActionFilter(gym.Wrapper, gym.utils.RecordConstructorArgs):
 
     It filters the wire tensions themselves: the action space is the kangaroo env's (``Box(-1, 1, (10,))``);
     out-of-range values are clipped before filtering, NaN, inf or a wrong shape raise ``ValueError``. At reset the
-    state is the env's starting action (``reset_action``: 0, the standing tensions, on -v1; -1, every wire at
-    ``min_tension``, on -v0). (With ``JointTorqueAction``, put the
+    state is the env's starting action (``env.unwrapped.last_action``: ``reset_action``, 0, the standing tensions,
+    on -v1, -1, every wire at ``min_tension``, on -v0; a recorded action after a start from ``start_states``). (With ``JointTorqueAction``, put the
     filter inside it: ``JointTorqueAction(ActionFilter(env))`` filters the tensions the QP chose.)
 
     Args:
@@ -178,12 +178,12 @@ class ActionFilter(gym.Wrapper, gym.utils.RecordConstructorArgs):
         self.alpha = dt / (tc + dt)
         self._low = env.action_space.low.astype(np.float64)
         self._high = env.action_space.high.astype(np.float64)
-        self._start = float(base.reset_action)
-        self._state = np.full(self._low.shape, self._start)
+        self._base = base
+        self._state = np.full(self._low.shape, float(base.reset_action))
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
-        self._state[:] = self._start  # the env's starting action
+        self._state[:] = self._base.last_action  # the env's starting action
         info["filtered_action"] = self._state.copy()
         return obs, info
 
