@@ -293,6 +293,11 @@ def test_a_model_trained_through_an_env_wrapper_is_published_and_evaluated_insid
         run_label({"algo": "ppo", "hyperparams": {}, "env_kwargs": {"impact_cost_weight": 4.0, "hold_time": 0.5}})
         == "ppo-hold_time0.5-impact_cost_weight4.0"
     )
+    start = {"start_states": "runs/start_states/hop-v1-raibert.npz", "overload_cost_weight": 10.0}
+    assert (
+        run_label({"algo": "sac", "hyperparams": {}, "env_kwargs": start})
+        == "sac-overload_cost_weight10.0-startstates_hop_v1_raibert"
+    )
     wrapped = wrap_for_model(gym.make(JUMP), dest / "final_model.zip")
     assert isinstance(wrapped, JointTorqueAction) and wrapped.action_space == model.action_space
     # a model trained on the bare env is not wrapped

@@ -147,7 +147,8 @@ def run_label(config: dict) -> str:
     """The leaderboard entry a run belongs to: its algorithm, plus the env wrappers it was trained through, lower
     case and joined by ``-`` (``sac``; ``sac-jointtorqueaction`` for ``env_wrapper:...JointTorqueAction``), plus
     every env keyword argument it was trained with as ``-{name}{value}`` (``ppo-impact_cost_weight4.0`` for
-    ``--env-kwargs impact_cost_weight:4.0``), so that runs on another action space or another reward are never
+    ``--env-kwargs impact_cost_weight:4.0``; a ``start_states`` bank by its file name,
+    ``-startstates_hop_v1_raibert``), so that runs on another action space or another reward are never
     pooled with the others. (The leaderboard evaluates every run on the default task: a reward keyword changes
     what the policy was trained on, not what it is scored on.)"""
     label = str(config["algo"])
@@ -156,6 +157,8 @@ def run_label(config: dict) -> str:
         name = next(iter(item)) if isinstance(item, dict) else item
         label += "-" + str(name).replace(":", ".").split(".")[-1].lower()
     for key, value in sorted((config.get("env_kwargs") or {}).items()):
+        if key == "start_states" and value:  # a bank's path: its file name says which bank
+            key, value = "startstates_", Path(str(value)).stem
         label += "-" + re.sub(r"[^A-Za-z0-9_.]+", "_", f"{key}{value}").strip("_")
     return label
 
