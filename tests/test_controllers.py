@@ -351,6 +351,42 @@ def test_raibert_prelanding_cap_acts_on_the_step_before_a_predicted_touchdown(en
         RaibertHopper(env, preset="v0", prelanding_time=0.01)  # no cap to apply
 
 
+def test_raibert_slack_limit_caps_only_a_slack_wire(envs):
+    """slack_reel_speed: a leg wire whose drum has reeled in more than its path needs (the own model's cable length
+    below its rest length: slack) is commanded at most env min + slack_impedance (slack_reel_speed - reel-in speed),
+    so its drum does not run onto the line; a taut wire, however fast its drum reels in, keeps its command; the
+    -v0 preset has the limit off and the -v0 robot (no drums) refuses it."""
+    from kangaroo_gym.controllers.raibert import PRESETS
+
+    env = envs["kangaroo_gym/KangarooHop-v1"]
+    assert PRESETS["v0"].slack_reel_speed is None and PRESETS["v1"].slack_reel_speed == 0.8
+    on, off = RaibertHopper(env, slack_reel_speed=0.8), RaibertHopper(env, slack_reel_speed=None)
+    lo, impedance = on.env_min_tension, on.slack_impedance
+    at_length, at_speed = env.unwrapped.obs_index("wire_length").start, env.unwrapped.obs_index("wire_velocity").start
+    wire = 3  # left iliopsoas-tibialis: the wire the landing slackens (docs/baseline.md)
+
+    def legs(paid_out, reel_in):
+        obs = _obs(env)
+        obs[at_length + wire] += paid_out  # the encoder: this much more wire paid out than at the reset
+        obs[at_speed + wire] = -reel_in
+        state = dict(on.initial_state(), phase="stance", phase_id=1, phase_time=0.05, hops=3, t=1.0)
+        a_on, _ = on.predict(obs, dict(state))
+        a_off, _ = off.predict(obs, dict(state))
+        return _tensions(on, a_on)[:8], _tensions(off, a_off)[:8]
+
+    for reel_in in (0.0, 0.5, 0.75, 1.2):
+        cap = lo + impedance * max(0.8 - reel_in, 0.0)
+        slack, slack_off = legs(0.005, reel_in)  # 5 mm slack (the pretension stretches it by < 1 mm)
+        assert slack[wire] == pytest.approx(min(slack_off[wire], cap), abs=0.5), reel_in
+        np.testing.assert_allclose(np.delete(slack, wire), np.delete(slack_off, wire), atol=1e-6)
+        taut, taut_off = legs(0.0, reel_in)
+        np.testing.assert_allclose(taut, taut_off, atol=1e-6)
+    slack, slack_off = legs(0.005, 0.75)
+    assert slack_off[wire] > slack[wire] + 20.0  # the cap binds (22.5 N against the QP's floor, 57.7 N)
+    with pytest.raises(ValueError, match="slack_reel_speed"):
+        RaibertHopper(gym.make("kangaroo_gym/KangarooHop-v0"), slack_reel_speed=0.8)
+
+
 @pytest.mark.parametrize("name", sorted(ENV_FOR))
 def test_batched_and_single_predict_agree(envs, name):
     env = envs[ENV_FOR[name]]

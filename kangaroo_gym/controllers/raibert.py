@@ -36,7 +36,10 @@ cannot give the stance's torques, the QP's fallback takes the nearest ground for
 ``landing_max_tension`` early in a stance, and ``overload_guard - guard_impedance v`` for a wire reeling in. The
 touch sensors tell a touchdown one control step late, so with ``prelanding_time`` a cap
 (``prelanding_max_tension``, else the landing's) also acts in flight once a foot is predicted to reach the floor
-within that time: the lower end of its sole (heel or toe) at height z falling at v_z < 0, z + v_z T_pre < 0.
+within that time: the lower end of its sole (heel or toe) at height z falling at v_z < 0, z + v_z T_pre < 0. With
+``slack_reel_speed`` a slack leg wire (its cable length, from the own model's path and the drum's encoder, below its
+rest length) is commanded at most ``env min + slack_impedance (slack_reel_speed - v)``, v its drum's reel-in speed,
+so that the drum does not run onto the line and snap it taut.
 
 v* is the observation's ``target_speed`` (at most ``speed_command_limit``). The gains are a ``RaibertGains`` preset per
 env version (``PRESETS``), made by ``python -m evaluation.tune raibert`` (docs/baseline.md); what the law achieves and
@@ -53,6 +56,7 @@ import gymnasium as gym
 import numpy as np
 
 from .. import robot
+from ..model import SPOOL_STORE
 from .base import KangarooController, ground_force_metric
 from .raibert_gains import PRESETS, RaibertGains
 
@@ -104,6 +108,14 @@ class RaibertHopper(KangarooController):
                 raise ValueError(f"need min_tension < flight_max_tension: {self.min_tension} {self.flight_max_tension}")
             cap = min(self.flight_max_tension, self.max_tension)
             self._flight_allocator = self.make_allocator(self.min_tension, cap)
+        self._slack_offset = None  # per leg wire: stretch = own path length at drum angle 0 - encoder - this
+        if self.slack_reel_speed is not None:
+            idx, km = self.kin.index, self.kin.model
+            if not idx.cables:
+                raise ValueError("slack_reel_speed needs wires that are cables on drums (-v1)")
+            legs = idx.tendon[:8]
+            rest = km.tendon_lengthspring[legs, 1] - idx.encoder_zero(km, SPOOL_STORE)[:8]
+            self._slack_tendons, self._slack_offset = legs, rest.tolist()
         self._has_target = "target_speed" in self.reader.layout
         self._obs_at = {name: part.start for name, part in self.reader.layout.items()}  # where each part starts
         self._swing = list(zip(self.swing_kp.tolist(), self.swing_kd.tolist(), self.swing_torque_limit.tolist()))
@@ -398,9 +410,29 @@ class RaibertHopper(KangarooController):
                 cap = cap if cap > floor else floor  # np.maximum(..., min_tension)
                 capped.append(cap if t > cap else t)  # np.minimum(legs, cap)
             legs = capped
+        if self._slack_offset is not None:
+            legs = self._slack_limit(o, legs)
         # the tail's pitch servo: N m on the torso, nose-up
         moment = -self.tail_kp * (pitch - self.pitch_target) - self.tail_kd * pitch_rate
         return legs + self.tail_tension_list(moment, self.tail_cocontraction)
+
+    def _slack_limit(self, o: list[float], legs: list[float]) -> list[float]:
+        """A slack leg wire's command capped at ``env min + slack_impedance (slack_reel_speed - v)``, v its drum's
+        reel-in speed, so that the drum takes the slack up at most that fast. The wire is slack where its stretch,
+        the own model's cable length (the path at the posed joints plus the wire the encoder says the drum has reeled
+        in) less the cable's rest length, is below 0: it delivers nothing, a command accelerates the rotor (2.5 kg
+        along the wire) and the line snaps taut at about T + v sqrt(k m) (docs/baseline.md)."""
+        paths = self.kin.data.ten_length[self._slack_tendons].tolist()
+        lengths = o[self.reader.layout["wire_length"]][:8]
+        speeds = o[self.reader.layout["wire_velocity"]][:8]
+        lo, top, impedance = self.env_min_tension, self.slack_reel_speed, self.slack_impedance
+        out = []
+        for t, path, length, offset, v in zip(legs, paths, lengths, self._slack_offset, speeds):
+            if path - length - offset < 0.0:  # slack
+                cap = lo + impedance * (top + v if top + v > 0.0 else 0.0)  # v < 0: reeling in
+                t = cap if t > cap else t
+            out.append(t)
+        return out
 
     def _cone_metric(self, jacobian: np.ndarray, e: np.ndarray, e_perp: np.ndarray) -> np.ndarray:
         """Metric of one leg's joint-torque error for the stance's fallback (``base.ground_force_metric``)."""

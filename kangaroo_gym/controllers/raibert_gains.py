@@ -84,6 +84,8 @@ class RaibertGains:
     prelanding_max_tension: float | None = None  # [N] that cap; None: landing_max_tension
     overload_guard: float | None = None  # [N] each wire at most guard - impedance x reel-in speed; None: off
     guard_impedance: float = 600.0  # [N s/m]
+    slack_reel_speed: float | None = None  # [m/s] a slack leg wire's drum reels in at most this fast; None: off
+    slack_impedance: float = 250.0  # [N s/m] its cap, env min + impedance x (slack_reel_speed - reel-in speed)
 
     def replace(self, **changes) -> RaibertGains:
         unknown = sorted(set(changes) - set(self.as_dict()))
@@ -116,7 +118,9 @@ class RaibertGains:
 #: the first started from the previous -v1 preset (8/10 at 1.0 m/s, 0/10 at 1.5 on held-out seeds; made by two
 #: searches at 1.0 m/s on the home keyframe with the tail hanging at rest, docs/baseline.md). The speed the first two
 #: searched alone, 1.5 m/s, is the harder one; the third holds both. The pre-landing cap (prelanding_time one control
-#: step, prelanding_max_tension 300 N) was added by hand after the searches (docs/baseline.md).
+#: step, prelanding_max_tension 300 N) was added by hand after the searches, then the slack limit (slack_reel_speed
+#: 0.8 m/s, chosen at 1.5 m/s on seeds 0-39 and 100-139 among 0.3-1.0 m/s; slack_impedance 250 N s/m, the rotor's
+#: 2.48 kg over the 10 ms control step) against the snaps of wires gone slack (docs/baseline.md).
 PRESETS: dict[str, RaibertGains] = {
     "v0": RaibertGains(),
     "v1": RaibertGains(
@@ -161,5 +165,6 @@ PRESETS: dict[str, RaibertGains] = {
         prelanding_max_tension=300.0,
         overload_guard=736.0458871385308,
         guard_impedance=377.035322672266,
+        slack_reel_speed=0.8,
     ),
 }
