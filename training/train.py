@@ -146,6 +146,10 @@ DEFAULTS = {
 
 # -- configuration ---------------------------------------------------------------------------------------------------
 
+#: What a run's config.yml must hold to be resumed: one cut short (a power cut during a write in place, before the
+#: writes were atomic) lacks its last keys (``versions`` is written last).
+REQUIRED_CONFIG_KEYS = frozenset({"algo", "env", "seed", "hyperparams", "env_kwargs", "vec_env", *DEFAULTS, "versions"})
+
 
 def _versions() -> dict[str, str]:
     import mujoco
@@ -207,9 +211,10 @@ def resumed_config(args: argparse.Namespace, run_dir: Path) -> dict[str, Any]:
     for path in (run_dir / "config.yml", run_dir / "checkpoints" / "config.yml"):  # the second: the copy
         try:
             config = yaml.safe_load(path.read_text())
-            if isinstance(config, dict) and {"env", "algo", "hyperparams"} <= set(config):
+            missing = REQUIRED_CONFIG_KEYS - set(config) if isinstance(config, dict) else REQUIRED_CONFIG_KEYS
+            if not missing:
                 break
-            raise ValueError("not a run config")
+            raise ValueError(f"not a whole run config: no {', '.join(sorted(missing))}")
         except (OSError, ValueError, yaml.YAMLError) as exc:
             print(f"warning: cannot read {path} ({type(exc).__name__}: {exc})", flush=True)
             config = None
