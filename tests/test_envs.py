@@ -18,7 +18,7 @@ import pytest
 import kangaroo_gym.envs  # noqa: F401  (registers the ids even where `import kangaroo_gym` resolves oddly)
 from kangaroo_gym.envs import ENV_IDS, ActionFilter, InPhaseLegs, JointTorqueAction, TensionLimit
 from kangaroo_gym.physics import KangarooPhysics
-from kangaroo_gym.robot import LEG_JOINT_NAMES, WIRE_NAMES
+from kangaroo_gym.robot import LEG_JOINT_NAMES, LEG_WIRES, TAIL_WIRES, WIRE_NAMES
 from kangaroo_gym.tasks import TASKS, Task, task_of
 
 REPO = Path(__file__).resolve().parents[1]
@@ -789,6 +789,34 @@ def test_in_phase_legs_drives_both_legs_with_one_command():
         env.step(np.full(6, np.nan))
     with pytest.raises(TypeError, match="works on the wire tensions"):
         InPhaseLegs(JointTorqueAction(make_planar_hop()))
+
+
+def test_in_phase_legs_with_a_differential_bounds_the_left_right_difference():
+    env = InPhaseLegs(make_planar_hop(reset_noise_scale=0.0), differential=0.2)
+    assert env.action_space.shape == (10,)
+    names = list(env.unwrapped.wire_names)
+    left = [names.index(f"left_{w}") for w in LEG_WIRES]
+    right = [names.index(f"right_{w}") for w in LEG_WIRES]
+    tail = [names.index(w) for w in TAIL_WIRES]
+    shared, diff, tail_cmd = np.array([0.1, -0.5, 0.95, 0.0]), np.array([1.0, -1.0, 1.0, 0.3]), np.array([-0.4, 0.2])
+    out = env.action(np.concatenate([shared, diff, tail_cmd]))
+    np.testing.assert_allclose(out[left], np.clip(shared + 0.2 * diff, -1, 1), atol=1e-6)  # 0.95 + 0.2 is clipped
+    np.testing.assert_allclose(out[right], shared - 0.2 * diff, atol=1e-6)
+    np.testing.assert_allclose(out[tail], tail_cmd, atol=1e-6)
+    assert np.abs(out[left] - out[right]).max() <= 2 * 0.2 + 1e-6
+    # no difference commanded: both legs get the shared command, as with differential 0
+    same = env.action(np.concatenate([shared, np.zeros(4), tail_cmd]))
+    np.testing.assert_array_equal(same[left], same[right])
+    env.reset(seed=0)
+    env.step(np.zeros(10))
+    with pytest.raises(ValueError, match="shape"):
+        env.step(np.zeros(6))
+    for bad in (-0.1, 1.5, float("nan")):
+        with pytest.raises(ValueError, match="differential must be a finite number in"):
+            InPhaseLegs(make_planar_hop(), differential=bad)
+    for bad in (True, "0.2"):
+        with pytest.raises(TypeError, match="differential must be a number"):
+            InPhaseLegs(make_planar_hop(), differential=bad)
 
 
 # -- rendering ----------------------------------------------------------------------------------------------------

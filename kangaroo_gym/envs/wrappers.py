@@ -11,6 +11,7 @@ from gymnasium import spaces
 
 from .. import robot
 from ..allocation import TensionAllocator
+from . import checks
 from .base import KangarooEnv
 
 #: Default joint-torque scale (N m) of hip, knee, ankle: about what four 500 N wires on 5-9 cm moment arms give
@@ -241,13 +242,23 @@ class InPhaseLegs(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
     learned policy can only hop, so the two are compared on the same gait. The legs still differ a little in
     their states (their contacts are separate), so the wrapper constrains the command, not the motion.
 
+    With ``differential=d > 0`` the action is ``Box(-1, 1, (10,))``: the four shared commands ``c``, then four
+    differences ``e``, then the two tail wires; the left leg gets ``c + d e`` and the right ``c - d e`` (clipped to
+    [-1, 1]). Why: on -v1 one command for both legs leaves nothing to bring them back together once their states
+    drift apart: the SAC hop through this wrapper at ``d = 0`` had 7-35 % of its stances out of phase, which Hop's
+    success does not allow (docs/training.md). A small ``d`` keeps the search near the in-phase commands and lets
+    the policy correct the drift.
+
     Args:
         env: a kangaroo env or a wrapper keeping its tension action space (e.g. ``ActionFilter``).
+        differential: the largest left-right difference of a leg wire's action is ``2 d``; 0 (the default): one
+            command for both legs, the 6-entry action.
     """
 
-    def __init__(self, env: gym.Env):
-        gym.utils.RecordConstructorArgs.__init__(self)
+    def __init__(self, env: gym.Env, differential: float = 0.0):
+        gym.utils.RecordConstructorArgs.__init__(self, differential=differential)
         gym.ActionWrapper.__init__(self, env)
+        self.differential = d = checks.number("differential", differential, 0.0, 1.0)
         base = _tension_env(env, "InPhaseLegs")
         n_leg = len(robot.LEG_WIRES)
         names = list(base.wire_names)
@@ -258,10 +269,20 @@ class InPhaseLegs(gym.ActionWrapper, gym.utils.RecordConstructorArgs):
         )
         n_tail = len(robot.TAIL_WIRES)
         self._source = np.array(list(range(n_leg)) * len(robot.SIDES) + list(range(n_leg, n_leg + n_tail)))
-        self.action_space = spaces.Box(-1.0, 1.0, (n_leg + n_tail,), dtype=env.action_space.dtype)
+        # with a differential: + d e on the left leg's four, - d e on the right's, 0 on the tail's
+        self._n_leg = n_leg
+        self._sign = np.array([1.0] * n_leg + [-1.0] * n_leg + [0.0] * n_tail) * d
+        self._diff_source = np.array(list(range(n_leg)) * len(robot.SIDES) + [0] * n_tail)
+        n = n_leg + n_tail + (n_leg if d > 0.0 else 0)
+        self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=env.action_space.dtype)
 
     def action(self, action):
         a = np.clip(_checked(action, self.action_space.shape), -1.0, 1.0)
         out = np.empty(self.env.action_space.shape, dtype=self.env.action_space.dtype)
-        out[self._index] = a[self._source]
+        if self.differential > 0.0:
+            n = self._n_leg
+            shared = np.concatenate([a[:n], a[2 * n :]])  # leg commands, then tail
+            out[self._index] = np.clip(shared[self._source] + self._sign * a[n : 2 * n][self._diff_source], -1, 1)
+        else:
+            out[self._index] = a[self._source]
         return out
