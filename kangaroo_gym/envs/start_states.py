@@ -87,14 +87,8 @@ class StartStates:
 
     def check_fits(self, env) -> None:
         """Raise ``ValueError`` naming the mismatch if the bank was not recorded on a robot like ``env``'s."""
-        m = env.model
-        mine = {
-            "variant": env.variant,
-            "version": env.version,
-            "timestep": float(m.opt.timestep),
-            "nstate": int(mujoco.mj_stateSize(m, STATE_SPEC)),
-            "nu": int(m.nu),
-        }
+        mine = describe(env)
+        del mine["format"]  # checked by load
         wrong = {k: (self.meta.get(k), v) for k, v in mine.items() if self.meta.get(k) != v}
         if wrong:
             detail = ", ".join(f"{k}: bank {a!r}, env {b!r}" for k, (a, b) in wrong.items())
